@@ -1,0 +1,288 @@
+"""Typed, validated scenarios.
+
+A scenario YAML loads into :class:`Scenario` (pydantic, unknown keys rejected). Command-line overrides
+(``--set planner.T_s=3``) apply on top before validation. Errors become :class:`ScenarioError` with a
+one-line message naming the file, the key path and the allowed values.
+
+Frame: local ENU (x east, y north, z up) in metres about the geodetic ``origin``; altitudes are metres
+above mean sea level; headings are degrees clockwise from north; speeds m/s.
+"""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+
+class ScenarioError(ValueError):
+    """A bad scenario: the message is one line, ready to print."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Origin(_Strict):
+    """Geodetic origin of the local ENU frame."""
+
+    lat_deg: float = Field(ge=-90, le=90)
+    lon_deg: float = Field(ge=-180, le=180)
+    alt_m: float = 0.0  # ground elevation at the origin, m MSL (terrain is flat at this height)
+
+
+class XY(_Strict):
+    """A point in the local frame (m)."""
+
+    x_m: float
+    y_m: float
+
+
+class GoalChange(_Strict):
+    """Move a vehicle's goal in flight at time t_s (s): only that vehicle re-plans."""
+
+    t_s: float = Field(ge=0)
+    x_m: float
+    y_m: float
+
+
+class AircraftSpec(_Strict):
+    id: str = Field(min_length=1, max_length=16)
+    profile: str = "c172p"  # name of aircraft/profiles/<profile>.yaml, or a path to a profile YAML
+    start: XY
+    heading_deg: float = 0.0  # initial heading, clockwise from north
+    speed_mps: float | None = None  # initial true airspeed; None = the profile's cruise speed
+    altitude_m: float = Field(default=1000.0, gt=0)  # assigned altitude, m MSL
+    goal: XY
+    goal_changes: list[GoalChange] = []
+    join_s: float = 0.0  # time the vehicle enters the problem (arrival planner)
+    drop_out_s: float | None = None  # time the vehicle leaves the problem (arrival planner)
+
+
+class PlannerSpec(_Strict):
+    name: str = "dmpc"  # dmpc | centralized | arrival | package.module:Class
+    T_s: float = Field(default=5.0, gt=0)  # planner step
+    horizon: int = Field(default=15, ge=2, le=200)
+    separation_L_m: float = Field(default=500.0, gt=0)  # inf-norm separation L
+    goal_tolerance_m: float = Field(default=300.0, gt=0)  # terminal box half-width G
+    order: list[str] | Literal["scenario", "random"] = "scenario"  # DMPC sub-problem order
+    time_limit_s: float = Field(default=2.0, gt=0)  # per sub-problem
+    mip_rel_gap: float = Field(default=0.05, ge=0, le=1)
+    init: Literal["centralized", "sequential"] = "sequential"  # the initial feasible solution
+    options: dict[str, Any] = {}  # planner-specific; the planner validates them
+
+
+class Wind(_Strict):
+    north_mps: float = 0.0  # wind blowing *towards* north (JSBSim convention)
+    east_mps: float = 0.0
+    down_mps: float = 0.0
+
+
+class Turbulence(_Strict):
+    severity: int = Field(default=0, ge=0, le=7)  # MIL-SPEC Dryden severity (0 = off)
+    windspeed_20ft_mps: float = Field(default=0.0, ge=0)
+
+
+class LinearDisturbance(_Strict):
+    """The linear twin's disturbance: per-axis bound is each vehicle's F_w times `fraction`."""
+
+    mode: Literal["random", "worst_case", "none"] = "random"
+    fraction: float = Field(default=1.0, ge=0)
+
+
+class Simulation(_Strict):
+    duration_s: float = Field(default=600.0, gt=0)  # upper bound; the run ends when all have arrived
+    fdm_hz: float = Field(default=120.0, gt=0)
+    autopilot_hz: float = Field(default=40.0, gt=0)
+    truth_hz: float = Field(default=10.0, gt=0)
+    wind: Wind = Wind()
+    turbulence: Turbulence = Turbulence()
+    linear_disturbance: LinearDisturbance = LinearDisturbance()
+
+
+class LinkRates(_Strict):
+    """Telemetry rates (Hz) a vehicle sends; defaults are a PX4 'normal' GCS link."""
+
+    heartbeat_hz: float = Field(default=1.0, ge=0)
+    sys_status_hz: float = Field(default=1.0, ge=0)
+    global_position_int_hz: float = Field(default=5.0, ge=0)
+    local_position_ned_hz: float = Field(default=5.0, ge=0)
+    attitude_hz: float = Field(default=10.0, ge=0)
+    vfr_hud_hz: float = Field(default=4.0, ge=0)
+
+
+class Impairments(_Strict):
+    latency_s: float = Field(default=0.0, ge=0)
+    jitter_s: float = Field(default=0.0, ge=0)
+    loss: float = Field(default=0.0, ge=0, le=1)
+    reorder: float = Field(default=0.0, ge=0, le=1)
+    duplicate: float = Field(default=0.0, ge=0, le=1)
+    corrupt: float = Field(default=0.0, ge=0, le=1)
+
+
+class Signing(_Strict):
+    key_hex: str | None = None  # 64 hex characters (32-byte MAVLink 2 secret key)
+    key_file: str | None = None  # a file holding the key (hex)
+
+
+class Link(_Strict):
+    enabled: bool = True
+    gcs_system_id: int = Field(default=255, ge=1, le=255)
+    first_system_id: int = Field(default=1, ge=1, le=250)
+    rates: LinkRates = LinkRates()
+    impairments: Impairments = Impairments()
+    signing: Signing = Signing()
+    mirror: str | None = None  # e.g. udpout:127.0.0.1:14550
+    realtime: bool = False
+
+
+class Outputs(_Strict):
+    dir: str = "runs"
+    recording: bool = True
+    tlog: bool = True
+    plots: bool = True
+
+
+class Scenario(_Strict):
+    name: str
+    description: str = ""
+    seed: int = Field(default=0, ge=0)
+    origin: Origin
+    aircraft: list[AircraftSpec] = Field(min_length=1)
+    planner: PlannerSpec = PlannerSpec()
+    simulation: Simulation = Simulation()
+    link: Link = Link()
+    outputs: Outputs = Outputs()
+
+    @field_validator("aircraft")
+    @classmethod
+    def _unique_ids(cls, v: list[AircraftSpec]) -> list[AircraftSpec]:
+        ids = [a.id for a in v]
+        dup = sorted({i for i in ids if ids.count(i) > 1})
+        if dup:
+            raise ValueError(f"duplicate aircraft ids: {', '.join(dup)}")
+        return v
+
+    @model_validator(mode="after")
+    def _check_rates_and_order(self) -> "Scenario":
+        sim = self.simulation
+        # Rates must divide: each slower loop runs on an exact FDM tick (no drifting phase).
+        for name, hz in (("autopilot_hz", sim.autopilot_hz), ("truth_hz", sim.truth_hz)):
+            ratio = sim.fdm_hz / hz
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise ValueError(
+                    f"simulation.{name}={hz:g} does not divide simulation.fdm_hz={sim.fdm_hz:g}"
+                )
+        steps = self.planner.T_s * sim.fdm_hz
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(f"planner.T_s={self.planner.T_s:g} is not a whole number of FDM ticks")
+        if isinstance(self.planner.order, list):
+            ids = {a.id for a in self.aircraft}
+            if set(self.planner.order) != ids or len(self.planner.order) != len(ids):
+                raise ValueError(
+                    f"planner.order must list every aircraft id once; allowed: {', '.join(sorted(ids))}"
+                )
+        return self
+
+    def ordered_ids(self) -> tuple[str, ...]:
+        return tuple(a.id for a in self.aircraft)
+
+
+def _set_path(data: dict, dotted: str, value: Any) -> None:
+    """Apply one override ``a.b.0.c=value``; list indices are integers."""
+    keys = dotted.split(".")
+    node: Any = data
+    for i, k in enumerate(keys[:-1]):
+        if isinstance(node, list):
+            node = node[int(k)]
+        else:
+            node = node.setdefault(k, {})
+    last = keys[-1]
+    if isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
+
+
+def apply_overrides(data: dict, overrides: list[str], source: str = "--set") -> dict:
+    """Overrides ``key.path=value`` (value parsed as YAML) applied to a copy of the raw scenario."""
+    out = copy.deepcopy(data)
+    for ov in overrides:
+        if "=" not in ov:
+            raise ScenarioError(f"{source}: override {ov!r} must look like key.path=value")
+        key, raw = ov.split("=", 1)
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError as exc:
+            raise ScenarioError(f"{source}: override {ov!r}: value is not valid YAML ({exc})") from exc
+        try:
+            _set_path(out, key.strip(), value)
+        except (ValueError, IndexError, TypeError, AttributeError):
+            raise ScenarioError(f"{source}: override {ov!r}: key path {key!r} does not exist") from None
+    return out
+
+
+def _format_error(path: str, err: ValidationError) -> str:
+    e = err.errors()[0]
+    loc = ".".join(str(p) for p in e["loc"])
+    msg = e["msg"]
+    if e["type"] == "extra_forbidden":
+        parent_model = _model_at(Scenario, list(e["loc"][:-1]))
+        allowed = ", ".join(parent_model.model_fields) if parent_model else "?"
+        msg = f"unknown key; allowed: {allowed}"
+    elif e["type"] == "literal_error":
+        msg = f"bad value {e.get('input')!r}; {msg.lower()}"
+    extra = f" (and {len(err.errors()) - 1} more)" if len(err.errors()) > 1 else ""
+    return f"{path}: {loc or '<top>'}: {msg}{extra}"
+
+
+def _model_at(model: type[BaseModel], loc: list) -> type[BaseModel] | None:
+    """The model class found by following a validation error's location."""
+    import typing
+
+    cur: Any = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        if not (isinstance(cur, type) and issubclass(cur, BaseModel)) or part not in cur.model_fields:
+            return None
+        ann = cur.model_fields[part].annotation
+        args = typing.get_args(ann)
+        cur = next((a for a in (ann, *args) if isinstance(a, type) and issubclass(a, BaseModel)), ann)
+    return cur if isinstance(cur, type) and issubclass(cur, BaseModel) else None
+
+
+def load_raw(path: str | Path) -> dict:
+    p = Path(path)
+    if not p.is_file():
+        raise ScenarioError(f"{p}: no such scenario file")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        first = str(exc).splitlines()[0]
+        raise ScenarioError(f"{p}: not valid YAML: {first}") from None
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{p}: top level must be a mapping with keys: {', '.join(Scenario.model_fields)}")
+    return data
+
+
+def parse(data: dict, source: str = "<scenario>") -> Scenario:
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(_format_error(source, exc)) from None
+
+
+def load(path: str | Path, overrides: list[str] | None = None) -> Scenario:
+    """Load, override and validate a scenario file; raises ScenarioError (one line) on bad input."""
+    data = load_raw(path)
+    if overrides:
+        data = apply_overrides(data, overrides)
+    return parse(data, str(path))
+
+
+def dump(scn: Scenario) -> str:
+    """The fully resolved scenario as YAML (every default filled in): re-running it gives the same run."""
+    return yaml.safe_dump(scn.model_dump(mode="json"), sort_keys=False)

@@ -1,0 +1,217 @@
+"""The planner interface: what every planner receives each planner step and what it returns.
+
+Frame and units: the planner's local flat frame is ENU (x east, y north) in metres, seconds, m/s, m/s^2.
+Planners are 2-D (horizontal); altitude is assigned per aircraft and held by the autopilot.
+
+A planner is a class constructed once per run with a :class:`PlannerSetup` and stepped every planner
+period ``T_s`` with a :class:`PlannerInput`; it returns a :class:`PlannerOutput` (one :class:`Plan` per
+active vehicle plus solve statistics). Built-in planners are named in :data:`BUILTIN_PLANNERS`; a user
+brings their own with ``planner: {name: "mypackage.module:MyPlanner"}`` in a scenario.
+
+This module imports numpy only: planners never import jsbsim, pymavlink, rerun or harness.
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Mapping, Protocol, runtime_checkable
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class VehicleLimits:
+    """Envelope handed to the planner.
+
+    v_max_mps: speed bound V (m/s). v_min_mps: minimum speed for fixed-wing vehicles (m/s, 0 = none).
+    f_max_mps2: control force per unit mass bound F (m/s^2). f_w_mps2: disturbance bound F_w per axis
+    (m/s^2) that the robust margins assume.
+    """
+
+    v_max_mps: float
+    f_max_mps2: float
+    f_w_mps2: float
+    v_min_mps: float = 0.0
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    """A vehicle's state as the planner sees it (from decoded telemetry in the harness).
+
+    position_m, velocity_mps: shape (2,), local ENU. t_s: time of validity (s).
+    """
+
+    position_m: np.ndarray
+    velocity_mps: np.ndarray
+    t_s: float = 0.0
+
+    def as_vector(self) -> np.ndarray:
+        """State x = (r, v) in R^4."""
+        return np.concatenate([self.position_m, self.velocity_mps]).astype(float)
+
+
+@dataclass
+class Plan:
+    """A vehicle's planned trajectory with its time base.
+
+    Sample j is at time ``t0_s + j * dt_s``. positions_m, velocities_mps: (N+1, 2); accels_mps2: (N, 2),
+    the zero-order-hold input applied over [t_j, t_{j+1}). arrival_step: the planned arrival sample
+    (None if the plan does not reach the goal). Between samples the trajectory is the exact ZOH double
+    integrator; past the last sample it continues at constant velocity (the "predicted continuation").
+    """
+
+    vehicle: str
+    t0_s: float
+    dt_s: float
+    positions_m: np.ndarray
+    velocities_mps: np.ndarray
+    accels_mps2: np.ndarray
+    arrival_step: int | None = None
+
+    @property
+    def n_steps(self) -> int:
+        return int(self.accels_mps2.shape[0])
+
+    @property
+    def t_end_s(self) -> float:
+        return self.t0_s + self.n_steps * self.dt_s
+
+    def reference(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position (m), velocity (m/s), acceleration (m/s^2) at time t_s, exact between samples."""
+        tau = t_s - self.t0_s
+        n = self.n_steps
+        if tau <= 0.0:
+            # Before the time base: the plan's first sample is the best reference there is.
+            return self.positions_m[0].copy(), self.velocities_mps[0].copy(), np.zeros(2)
+        j = int(np.floor(tau / self.dt_s))
+        if j >= n:
+            v = self.velocities_mps[n]
+            return self.positions_m[n] + v * (tau - n * self.dt_s), v.copy(), np.zeros(2)
+        tau_j = tau - j * self.dt_s
+        a = self.accels_mps2[j]
+        p = self.positions_m[j] + self.velocities_mps[j] * tau_j + 0.5 * a * tau_j**2
+        v = self.velocities_mps[j] + a * tau_j
+        return p, v, a.copy()
+
+    def sample(self, times_s: np.ndarray) -> np.ndarray:
+        """Positions (len(times), 2) at the given times (m)."""
+        return np.array([self.reference(float(t))[0] for t in np.asarray(times_s)])
+
+
+@dataclass(frozen=True)
+class PlannerSetup:
+    """Everything fixed for a run.
+
+    vehicles: ids in the scenario's order. T_s: planner step (s). horizon: steps N. separation_L_m: L,
+    the required separation ||r_p - r_q||_inf >= L (m).
+    order: sub-problem order for DMPC (ids). time_limit_s: per sub-problem. mip_rel_gap: relative MIP gap.
+    goal_tolerance_m: G, the terminal box half-width (m). seed: for any random choice the planner makes.
+    options: planner-specific keys (validated by the planner; unknown keys are an error).
+    """
+
+    vehicles: tuple[str, ...]
+    limits: Mapping[str, VehicleLimits]
+    T_s: float
+    horizon: int
+    separation_L_m: float
+    goal_tolerance_m: float
+    order: tuple[str, ...] = ()
+    time_limit_s: float = 2.0
+    mip_rel_gap: float = 0.05
+    seed: int = 0
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class PlannerInput:
+    """What a planner receives each planner step.
+
+    t_s: time (s) of this step. step: planner step index k. states: measured states of the active
+    vehicles. goals: goal positions (2,) in m (a changed goal means: re-plan that vehicle). plans: the
+    plans it last heard from each vehicle (may be older than one step when the link lost them; evaluate
+    them by their time base). active: vehicles still in the problem (not arrived, not dropped).
+    """
+
+    t_s: float
+    step: int
+    states: Mapping[str, VehicleState]
+    goals: Mapping[str, np.ndarray]
+    plans: Mapping[str, Plan]
+    active: tuple[str, ...]
+
+
+@dataclass
+class SolveStats:
+    """Statistics of one (sub-)problem solve.
+
+    time_s: wall time of the solve (s). status: solver status string. mip_gap: relative gap at the end
+    (nan when unknown). fallback: the candidate solution was used instead of the solver's.
+    candidate_feasible: the explicitly built candidate passed the constraint check (None if not built).
+    """
+
+    vehicle: str
+    step: int
+    time_s: float
+    status: str
+    mip_gap: float = float("nan")
+    fallback: bool = False
+    candidate_feasible: bool | None = None
+    infeasible: bool = False
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class PlannerOutput:
+    """A plan per (active) vehicle plus statistics. arrived: vehicles that reached their goal this step."""
+
+    plans: dict[str, Plan]
+    stats: list[SolveStats] = field(default_factory=list)
+    arrived: tuple[str, ...] = ()
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+@runtime_checkable
+class Planner(Protocol):
+    """A planner: constructed with a PlannerSetup, stepped with a PlannerInput."""
+
+    def __init__(self, setup: PlannerSetup) -> None: ...
+
+    def step(self, inp: PlannerInput) -> PlannerOutput: ...
+
+
+BUILTIN_PLANNERS: Mapping[str, str] = MappingProxyType(
+    {
+        "dmpc": "planners.dmpc:DMPCPlanner",
+        "centralized": "planners.centralized:CentralizedPlanner",
+        "arrival": "planners.arrival:ArrivalPlanner",
+    }
+)
+
+
+class UnknownPlannerError(ValueError):
+    pass
+
+
+def resolve_planner(name: str) -> type:
+    """Map a built-in name or ``module:Class`` import path to the planner class.
+
+    Raises UnknownPlannerError with the known names when it cannot be found.
+    """
+    path = BUILTIN_PLANNERS.get(name, name)
+    if ":" not in path:
+        raise UnknownPlannerError(
+            f"unknown planner {name!r}; known: {', '.join(BUILTIN_PLANNERS)} or 'package.module:Class'"
+        )
+    mod_name, cls_name = path.split(":", 1)
+    try:
+        mod = importlib.import_module(mod_name)
+    except ImportError as exc:
+        raise UnknownPlannerError(f"planner {name!r}: cannot import module {mod_name!r} ({exc})") from exc
+    try:
+        cls = getattr(mod, cls_name)
+    except AttributeError as exc:
+        raise UnknownPlannerError(f"planner {name!r}: module {mod_name!r} has no {cls_name!r}") from exc
+    if not callable(getattr(cls, "step", None)):
+        raise UnknownPlannerError(f"planner {name!r}: {path} has no step(inp) method")
+    return cls
