@@ -1,8 +1,14 @@
-"""The `harness` command: parses, loads and calls; the work is in harness.run and friends."""
+"""The `harness` command: parses, loads and calls; the work is in harness.run, harness.report and friends.
+
+Exit codes: 0 success, 2 bad input (scenario, profile, arguments), 1 a run that could not complete.
+"""
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+import time
+from pathlib import Path
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -10,23 +16,165 @@ def _build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scenario: linear twin + JSBSim, report, recording, tlog")
     r.add_argument("scenario")
-    r.add_argument("--out", default=None, help="run directory (default: <outputs.dir>/<name>-<seed>)")
+    r.add_argument("--out", default=None, help="run directory (default: <outputs.dir>/<name>-<time>)")
     r.add_argument("--world", choices=["linear", "jsbsim", "both"], default="both")
-    r.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE", help="override a scenario value")
+    r.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
+                   help="override a scenario value, e.g. --set planner.T_s=3 (value parsed as YAML)")
     r.add_argument("--mavlink", default=None, metavar="udpout:HOST:PORT", help="mirror the link to a ground station")
-    r.add_argument("--realtime", action="store_true", help="pace the run to the wall clock")
+    r.add_argument("--realtime", action="store_true", help="pace the JSBSim world to the wall clock")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
-    c.add_argument("runs", nargs="+")
+    c.add_argument("runs", nargs="+", metavar="RUN")
     v = sub.add_parser("view", help="open a run's rerun recording")
     v.add_argument("run")
     return p
 
 
+class _Progress:
+    """A tqdm bar over simulated time."""
+
+    def __init__(self, world: str, duration_s: float) -> None:
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=round(duration_s), desc=f"{world:>6}", unit="sim s", leave=False, file=sys.stderr)
+        self.last = 0
+
+    def __call__(self, t_s: float) -> None:
+        n = int(t_s)
+        if n > self.last:
+            self.bar.update(n - self.last)
+            self.last = n
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def cmd_run(args) -> int:
+    from harness import report as rpt
+    from harness.run import load_profiles, run_scenario, vehicle_limits
+    from harness.scenario import dump, load
+
+    scn = load(args.scenario, args.set)
+    if args.mavlink:
+        _check_mirror(args.mavlink)
+    profiles = load_profiles(scn)  # fails early, with a one-line error, on a bad profile
+    limits = vehicle_limits(profiles)
+    worlds = ("linear", "jsbsim") if args.world == "both" else (args.world,)
+    run_dir = Path(args.out) if args.out else Path(scn.outputs.dir) / f"{scn.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    run_dir.mkdir(parents=True, exist_ok=True)
+    partial = run_dir / "PARTIAL"
+    rpt.atomic_write(partial, "this run did not finish: its outputs are incomplete\n")
+    rpt.atomic_write(run_dir / "scenario.resolved.yaml", dump(scn))
+    t0 = time.perf_counter()
+    result = run_scenario(scn, worlds=worlds, run_dir=run_dir,
+                          progress_factory=None if args.quiet else _Progress,
+                          mirror=args.mavlink, realtime=args.realtime)
+    for name, w in result.worlds.items():
+        rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
+    rep = rpt.build_report(result, limits)
+    rec = None
+    if scn.outputs.recording:
+        try:
+            from harness.recording import write_recording
+        except ImportError:
+            rec = {"error": "recording module not available"}
+        else:
+            rec = write_recording(result, run_dir / "recording.rrd", limits)
+    plots = rpt.plot(result, limits, run_dir) if scn.outputs.plots else []
+    rep["timing"] = {"wall_time_s": time.perf_counter() - t0,
+                     "per_world_wall_s": {n: w.wall_time_s for n, w in result.worlds.items()},
+                     "recording": rec}
+    rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
+    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
+    partial.unlink()
+    _summary(rep, run_dir)
+    return 0
+
+
+def _check_mirror(spec: str) -> None:
+    from harness.scenario import ScenarioError
+
+    if not spec.startswith("udpout:") or spec.count(":") != 2:
+        raise ScenarioError(f"--mavlink {spec!r}: expected udpout:HOST:PORT, e.g. udpout:127.0.0.1:14550")
+
+
+def _summary(rep: dict, run_dir: Path) -> None:
+    L = rep["separation_L_m"]
+    print(f"{rep['scenario']} (seed {rep['seed']}), L = {L:g} m")
+    for name, w in rep["worlds"].items():
+        ms = w["min_separation_m"]
+        ms_txt = "n/a" if ms is None else f"{ms:8.1f} m ({ms - L:+.1f} vs L)"
+        wp = "-".join(w["worst_pair"]) if w["worst_pair"] else "n/a"
+        reached = sum(1 for a in w["arrivals"].values() if a["reached"])
+        print(f"  {name:>6}: {w['verdict']:<32} min sep {ms_txt}, inside L {w['time_inside_L_s']:.1f} s, "
+              f"worst pair {wp}, arrived {reached}/{len(w['arrivals'])}, sim {w['sim_time_s']:.0f} s in {w['wall_time_s']:.1f} s wall")
+        if w["verdict"] != "held":
+            print(f"          {w['explanation']}")
+    print(f"run directory: {run_dir}")
+
+
+def _load_report(run: str) -> dict:
+    from harness.scenario import ScenarioError
+
+    p = Path(run) / "report.json"
+    if not p.is_file():
+        hint = " (the run did not finish: PARTIAL marker present)" if (Path(run) / "PARTIAL").exists() else ""
+        raise ScenarioError(f"{run}: no report.json{hint}")
+    return json.loads(p.read_text())
+
+
+def cmd_compare(args) -> int:
+    from harness.report import compare_worlds
+    from harness.scenario import ScenarioError
+
+    if len(args.runs) > 2:
+        raise ScenarioError("compare takes RUN (linear vs 6-DOF) or RUN_A RUN_B")
+    reps = [_load_report(r) for r in args.runs]
+    fmt = lambda x: "     n/a" if x is None else f"{x:8.1f}"  # noqa: E731
+    if len(reps) == 1:
+        rep = reps[0]
+        w = rep["worlds"]
+        if not {"linear", "jsbsim"} <= set(w):
+            raise ScenarioError(f"{args.runs[0]}: needs both worlds; has {', '.join(w)}")
+        cols = [("linear", w["linear"]), ("jsbsim", w["jsbsim"])]
+    else:
+        cols = []
+        for run, rep in zip(args.runs, reps):
+            world = "jsbsim" if "jsbsim" in rep["worlds"] else next(iter(rep["worlds"]))
+            cols.append((f"{Path(run).name}:{world}", rep["worlds"][world]))
+    (na, a), (nb, b) = cols
+    print(f"L = {reps[0]['separation_L_m']:g} m; difference = {nb} - {na}")
+    print(f"{'pair':<12}{na[-16:]:>18}{nb[-16:]:>18}{'difference':>12}")
+    for row in compare_worlds(a, b):
+        print(f"{row['a'] + '-' + row['b']:<12}{fmt(row['min_separation_a_m']):>18}{fmt(row['min_separation_b_m']):>18}"
+              f"{fmt(row['difference_m']):>12}")
+    print(f"{'minimum':<12}{fmt(a['min_separation_m']):>18}{fmt(b['min_separation_m']):>18}")
+    print(f"{'verdict':<12}{a['verdict']:>18.18}{b['verdict']:>18.18}")
+    print(f"{'max w/F_w':<12}{fmt(a['disturbance_audit']['max_ratio']):>18}{fmt(b['disturbance_audit']['max_ratio']):>18}")
+    return 0
+
+
+def cmd_view(args) -> int:
+    from harness.view import view
+
+    return view(args.run)
+
+
 def main(argv: list[str] | None = None) -> int:
+    from harness.scenario import ScenarioError
+
     args = _build_parser().parse_args(argv)
-    print(f"harness {args.cmd}: not implemented yet", file=sys.stderr)
-    return 1
+    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view}[args.cmd]
+    try:
+        return handler(args)
+    except ScenarioError as exc:
+        print(f"harness {args.cmd}: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - bad input from profiles/planners becomes one line, not a traceback
+        if type(exc).__name__ in ("ProfileError", "UnknownPlannerError", "ValueError"):
+            print(f"harness {args.cmd}: {exc}", file=sys.stderr)
+            return 2
+        raise
 
 
 if __name__ == "__main__":

@@ -67,11 +67,19 @@ class PlannerSpec(_Strict):
     horizon: int = Field(default=15, ge=2, le=200)
     separation_L_m: float = Field(default=500.0, gt=0)  # inf-norm separation L
     goal_tolerance_m: float = Field(default=300.0, gt=0)  # terminal box half-width G
-    order: list[str] | Literal["scenario", "random"] = "scenario"  # DMPC sub-problem order
+    order: list[str] | str = "scenario"  # DMPC sub-problem order: scenario | random | a list of every id
     time_limit_s: float = Field(default=2.0, gt=0)  # per sub-problem
     mip_rel_gap: float = Field(default=0.05, ge=0, le=1)
     init: Literal["centralized", "sequential"] = "sequential"  # the initial feasible solution
     options: dict[str, Any] = {}  # planner-specific; the planner validates them
+
+
+    @field_validator("order")
+    @classmethod
+    def _order_kind(cls, v):
+        if isinstance(v, str) and v not in ("scenario", "random"):
+            raise ValueError(f"bad value {v!r}; allowed: 'scenario', 'random' or a list of every aircraft id")
+        return v
 
 
 class Wind(_Strict):
@@ -234,8 +242,10 @@ def _format_error(path: str, err: ValidationError) -> str:
         msg = f"unknown key; allowed: {allowed}"
     elif e["type"] == "literal_error":
         msg = f"bad value {e.get('input')!r}; {msg.lower()}"
+    elif e["type"] == "value_error":
+        msg = msg.removeprefix("Value error, ")
     extra = f" (and {len(err.errors()) - 1} more)" if len(err.errors()) > 1 else ""
-    return f"{path}: {loc or '<top>'}: {msg}{extra}"
+    return f"{path}: {loc + ': ' if loc else ''}{msg}{extra}"
 
 
 def _model_at(model: type[BaseModel], loc: list) -> type[BaseModel] | None:
