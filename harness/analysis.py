@@ -70,8 +70,9 @@ def pair_metrics(series: Mapping[tuple[str, str], Mapping[str, np.ndarray]], L_m
             rows.append(row)
             continue
         sep = np.where(act, s["sep_inf_m"], np.inf)
-        i = int(np.argmin(sep))
         hz = np.where(act, s["horizontal_m"], np.inf)
+        # The inf-norm has plateaus (a pass abeam keeps it constant): break ties by horizontal distance.
+        i = int(np.lexsort((hz, sep))[0])
         vt = np.where(act, s["vertical_m"], np.inf)
         nmac = bool(np.any(act & (s["horizontal_m"] < NMAC_HORIZONTAL_M) & (s["vertical_m"] < NMAC_VERTICAL_M)))
         row.update(

@@ -1,0 +1,63 @@
+"""Scenario schema: every scenario loads, overrides apply, bad input gives a one-line error and exit 2."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from harness import scenario as sc
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
+def test_every_scenario_loads_and_round_trips(path):
+    s = sc.load(path)
+    again = sc.parse(__import__("yaml").safe_load(sc.dump(s)))
+    assert again == s
+
+
+def test_override_changes_value_and_is_typed():
+    s = sc.load(ROOT / "scenarios/cross5.yaml", ["planner.T_s=2.5", "aircraft.1.altitude_m=1200"])
+    assert s.planner.T_s == 2.5
+    assert s.aircraft[1].altitude_m == 1200.0
+
+
+@pytest.mark.parametrize(
+    "override, expected",
+    [
+        ("planner.bogus=1", "planner.bogus: unknown key; allowed: name, T_s"),
+        ("planner.order=fastest", "planner.order: bad value 'fastest'"),
+        ("simulation.autopilot_hz=50", "does not divide simulation.fdm_hz"),
+        ("planner.init=magic", "planner.init: bad value 'magic'"),
+        ("aircraft.0.altitude_m=-5", "aircraft.0.altitude_m"),
+        ("planner.T_s=0.0013", "not a whole number of FDM ticks"),
+        ("simulation.turbulence.severity=9", "simulation.turbulence.severity"),
+    ],
+)
+def test_bad_values_name_the_key(override, expected):
+    with pytest.raises(sc.ScenarioError) as exc:
+        sc.load(ROOT / "scenarios/cross5.yaml", [override])
+    msg = str(exc.value)
+    assert expected in msg
+    assert "\n" not in msg
+    assert msg.startswith(str(ROOT / "scenarios/cross5.yaml"))
+
+
+def test_duplicate_ids_rejected(tmp_path):
+    raw = sc.load_raw(ROOT / "scenarios/headon2.yaml")
+    raw["aircraft"][1]["id"] = raw["aircraft"][0]["id"]
+    with pytest.raises(sc.ScenarioError, match="duplicate aircraft ids"):
+        sc.parse(raw, "x.yaml")
+
+
+def test_cli_bad_input_exits_2_with_one_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\norigin: {lat_deg: 0, lon_deg: 0}\naircraft: []\n")
+    for args in (["run", str(bad)], ["run", str(tmp_path / "missing.yaml")],
+                 ["run", str(ROOT / "scenarios/cross5.yaml"), "--set", "planner.nonsense=1"]):
+        p = subprocess.run([sys.executable, "-m", "harness.cli", *args], capture_output=True, text=True, cwd=tmp_path)
+        assert p.returncode == 2, p.stderr
+        assert "Traceback" not in p.stderr
+        assert len(p.stderr.strip().splitlines()) == 1, p.stderr
