@@ -151,7 +151,7 @@ class _TrackLog:
                           bank_cmd, s.alpha_rad, s.agl_m))
 
     def track(self) -> Track:
-        a = np.array(self.rows, dtype=float).reshape(-1, 19)
+        a = np.array(self.rows, dtype=float).reshape(-1, 18)
         names = ["airspeed_mps", "throttle_norm", "aileron_norm", "elevator_norm", "rudder_norm",
                  "bank_cmd_rad", "alpha_rad", "agl_m"]
         return Track(

@@ -1,0 +1,101 @@
+"""Harness speed: simulated seconds per wall second (DESIGN section 9).
+
+Three figures for the same fleet and simulated time:
+  bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
+  loop     the JSBSim world of the run loop with a closed-form planner (tests.user_planners:GoStraight):
+           autopilot, link, truth logging, but no MILP
+  full     `harness run SCENARIO` end to end in a subprocess (both worlds, DMPC, link, recording, report)
+
+    python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
+
+Prints the figures and writes them as JSON. Timings are wall-clock of this machine; run on an idle machine.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def bare(scn, profiles, sim_s: float) -> float:
+    from aircraft.jsbsim_aircraft import JSBSimAircraft
+    from harness.run import derive_seeds, initial_speed
+
+    seeds = derive_seeds(scn.seed, len(scn.aircraft))
+    sim = scn.simulation
+    acs = [JSBSimAircraft(profiles[a.id], origin_lat_deg=scn.origin.lat_deg, origin_lon_deg=scn.origin.lon_deg,
+                          ground_alt_m=scn.origin.alt_m, start_enu_m=(a.start.x_m, a.start.y_m), alt_msl_m=a.altitude_m,
+                          heading_deg=a.heading_deg, speed_mps=initial_speed(a, profiles[a.id]), fdm_hz=sim.fdm_hz,
+                          seed=seeds.turbulence[i], wind_ned_mps=(sim.wind.north_mps, sim.wind.east_mps, sim.wind.down_mps),
+                          turbulence_severity=sim.turbulence.severity,
+                          turbulence_windspeed_20ft_mps=sim.turbulence.windspeed_20ft_mps)
+           for i, a in enumerate(scn.aircraft)]
+    n = int(round(sim_s * sim.fdm_hz))
+    t0 = time.perf_counter()
+    for ac in acs:
+        ac.advance(n)
+    return time.perf_counter() - t0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenario")
+    ap.add_argument("--out", default="bench_harness.json")
+    ap.add_argument("--sim-s", type=float, default=None, help="simulated seconds for bare/loop (default: scenario duration)")
+    ap.add_argument("--skip-full", action="store_true")
+    args = ap.parse_args()
+
+    from harness import scenario as sc
+    from harness.run import load_profiles, run_scenario
+
+    scn = sc.load(args.scenario)
+    sim_s = args.sim_s or scn.simulation.duration_s
+    profiles = load_profiles(scn)
+    res: dict = {"scenario": args.scenario, "aircraft": len(scn.aircraft), "machine": platform.processor() or platform.machine(),
+                 "cpus": os.cpu_count(), "python": platform.python_version()}
+
+    t_bare = bare(scn, profiles, sim_s)
+    res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
+    print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
+
+    loop_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}"])
+    t0 = time.perf_counter()
+    r = run_scenario(loop_scn, worlds=("jsbsim",))
+    t_loop = time.perf_counter() - t0
+    loop_sim = r.worlds["jsbsim"].info["sim_time_s"]
+    res["loop"] = {"sim_s": loop_sim, "wall_s": t_loop, "x_real_time": loop_sim / t_loop,
+                   "vs_bare": (t_loop / loop_sim) / (t_bare / sim_s)}
+    print(f"run loop without solver (autopilot + link + truth): {loop_sim:.0f} sim s in {t_loop:.2f} s = "
+          f"{loop_sim / t_loop:.0f}x real time, {res['loop']['vs_bare']:.2f}x the cost of bare stepping")
+
+    if not args.skip_full:
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(Path(args.scenario).resolve()), "--out", d,
+                                "--quiet"], capture_output=True, text=True, cwd=ROOT)
+            t_full = time.perf_counter() - t0
+            if p.returncode != 0:
+                print(p.stderr[-2000:], file=sys.stderr)
+                return 1
+            rep = json.loads((Path(d) / "report.json").read_text())
+        full_sim = rep["worlds"]["jsbsim"]["sim_time_s"]
+        res["full"] = {"sim_s_jsbsim": full_sim, "wall_s": t_full, "x_real_time": full_sim / t_full,
+                       "timing": rep.get("timing")}
+        print(f"harness run end to end (both worlds, DMPC, link, recording, report): {full_sim:.0f} sim s "
+              f"in {t_full:.1f} s wall = {full_sim / t_full:.1f}x real time")
+    Path(args.out).write_text(json.dumps(res, indent=1))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
