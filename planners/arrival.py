@@ -60,7 +60,8 @@ DEFAULT_OPTIONS: Mapping[str, Any] = {
     "lengthening": "auto",  # auto (loiter if extra >= one orbit else S-turn) | loiter | sturn | none
     "preferred_speed_mps": None,  # speed a lengthened path is sized for; default mid-band
     "lengthen_margin_mps": None,  # lengthen when the needed speed is below v_min + this; default 10 % band
-    "settle_tol_s": 2.0,  # lengthen only once the local disagreement is below this (s)
+    "settle_tol_s": 2.0,
+    "lengthen_min_early_s": 2.0,  # ... and when even v_min would arrive more than this early (s)  # lengthen only once the local disagreement is below this (s)
     "replan_deviation_m": None,  # re-plan the path when off it by more; default 2 R
     "threats": [],  # [{x_m, y_m, radius_m}, ...] circles the paths must avoid
     "threat_margin_m": 0.0,  # extra clearance around every threat
@@ -123,10 +124,17 @@ class Path:
         u = seg / np.maximum(seg_len, _EPS)[:, None]
         return self.pts[idx] + u * (s - self.cum[idx])[:, None]
 
-    def tangent(self, s: np.ndarray | float, half_window_m: float = 20.0) -> np.ndarray:
-        """Unit tangent(s), smoothed over +/- half_window_m so the dense polyline reads as a curve."""
+    def tangent(self, s: np.ndarray | float) -> np.ndarray:
+        """Unit tangent(s): the segment directions, interpolated linearly in s between segment
+        midpoints, so the dense polyline reads as a smooth curve."""
         s = np.atleast_1d(np.asarray(s, float))
-        d = self.point(s + half_window_m) - self.point(np.maximum(s - half_window_m, 0.0))
+        seg = np.diff(self.pts, axis=0)
+        seg_len = np.diff(self.cum)
+        dirs = seg / np.maximum(seg_len, _EPS)[:, None]
+        mids = 0.5 * (self.cum[:-1] + self.cum[1:])
+        tx = np.interp(s, mids, dirs[:, 0])
+        ty = np.interp(s, mids, dirs[:, 1])
+        d = np.column_stack([tx, ty])
         n = np.linalg.norm(d, axis=1)
         return d / np.maximum(n, _EPS)[:, None]
 
@@ -148,7 +156,7 @@ class Path:
         return float(self.cum[lo + k] + tt[k] * math.sqrt(L2[k])), float(d[k])
 
 
-def _arc_points(c: np.ndarray, R: float, a0: float, sweep: float, step_rad: float = math.radians(2.0)) -> np.ndarray:
+def _arc_points(c: np.ndarray, R: float, a0: float, sweep: float, step_rad: float = math.radians(1.0)) -> np.ndarray:
     """Points on a circle (centre c, radius R) from angle a0 through signed sweep (rad), a0 excluded."""
     n = max(int(math.ceil(abs(sweep) / step_rad)), 1)
     ang = a0 + sweep * np.arange(1, n + 1) / n
@@ -645,11 +653,14 @@ class ArrivalPlanner:
             if path is not None:
                 ag.path = path
                 return
-        # Nothing fits: one orbit at v_min's radius (late rather than early; the team's value waits).
+        # Nothing fits: one orbit at v_min's radius if that leaves a smaller timing error than flying
+        # on early at v_min (an orbit late makes the team's value wait for this vehicle).
         R_v = vmin**2 / self.a_lat[vid]
-        path = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter")
-        if path is not None:
-            ag.path = path
+        early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
+        if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
+            path = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter")
+            if path is not None:
+                ag.path = path
 
     def _estimate(self, ag: _Agent, x_meas: np.ndarray, t: float, in_nb: Sequence[str], active: Sequence[str]) -> tuple[np.ndarray, dict]:
         """(position, velocity) the vehicle uses, from the information filter when report noise is set."""
@@ -717,6 +728,7 @@ class ArrivalPlanner:
             "path_extra_m": {},
             "path_kind": {},
             "disagreement_s": {},
+            "bound_active": {},
             "status": {},
             "in_neighbours": {v: list(in_nb.get(v, ())) for v in active},
             "messages": [],
@@ -773,12 +785,19 @@ class ArrivalPlanner:
                 values = cons.neighbour_values(t, in_nb.get(vid, ()), self.timeout_s)
                 w = {s: self.weights.get((s, vid), 1.0) for s in values}
                 cons.update(values, w, self.gain, lo, hi)
+                info["bound_active"][vid] = bool(cons.xi_s <= lo + 1e-9 or cons.xi_s >= hi - 1e-9)
                 disagreement = cons.disagreement_s(values)
                 T = cons.xi_s - t
                 vc, status = cruise_for(D, T, v_now, vmin, vmax, a_up, a_dn)
                 margin = float(self.o["lengthen_margin_mps"]) if self.o["lengthen_margin_mps"] is not None else 0.1 * (vmax - vmin)
                 settled = disagreement <= float(self.o["settle_tol_s"])
-                too_slow = can_lengthen and vc < vmin + margin - 1e-9 and settled
+                # Worth lengthening only when the error left at v_min is more than a planner step or
+                # two: in the last seconds an S-turn no longer fits and an orbit would overshoot.
+                early_by = T - travel_time(D, v_now, vmin, a_up, a_dn)
+                too_slow = (
+                    can_lengthen and vc < vmin + margin - 1e-9 and settled
+                    and early_by > float(self.o["lengthen_min_early_s"])
+                )
                 # A lengthened path that has become too long (the team moved earlier): shorten it.
                 too_long = ag.path is not None and ag.path.extra_m > 0 and status == "late" and settled
                 if (too_slow or too_long) and t - ag.last_replan_s >= setup.T_s - 1e-9:

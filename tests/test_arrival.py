@@ -1,0 +1,428 @@
+"""The arrival planner: consensus, drop-outs, speed limits, the information filter, paths, metrics.
+
+Closed-loop tests fly the point-mass driver in tests/test_arrival_driver.py (same limits as the planner).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import harness.scenario as scenario_mod
+from harness.arrival_report import arrival_metrics, side_by_side
+from harness.result import PlannerStep, Track, WorldResult
+from planners.arrival import DEFAULT_OPTIONS, ArrivalPlanner, Path, build_path, lengthen, zoh_track
+from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
+from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
+from planners.info_filter import InformationFilter, contribution, report_covariance
+from test_arrival_driver import fly, setup_from_scenario
+
+SCEN = "scenarios/arrival4.yaml"
+
+
+def _scn(path: str = SCEN, overrides: list[str] | None = None):
+    return scenario_mod.load(path, overrides)
+
+
+# ---------------------------------------------------------------------------------------------
+# Interface and validation
+# ---------------------------------------------------------------------------------------------
+
+
+def test_selectable_by_name_and_scenarios_load():
+    assert resolve_planner("arrival") is ArrivalPlanner
+    for f in ("scenarios/arrival4.yaml", "scenarios/arrival_dropout.yaml", "scenarios/arrival_threat.yaml"):
+        s = scenario_mod.load(f)
+        assert s.planner.name == "arrival"
+        ArrivalPlanner(setup_from_scenario(s))  # the options in the file are all accepted
+
+
+def test_unknown_option_is_a_clear_error():
+    setup = setup_from_scenario(_scn(), {"gian": 0.5})
+    with pytest.raises(ValueError, match=r"unknown option\(s\) gian; allowed: coordination, topology"):
+        ArrivalPlanner(setup)
+
+
+@pytest.mark.parametrize(
+    "opts, msg",
+    [
+        ({"gain": 0.0}, "gain"),
+        ({"topology": "star"}, "unknown topology 'star'"),
+        ({"topology": [["uav1", "uavX"]]}, "unknown vehicle 'uavX'"),
+        ({"delay_s": {"uav1-uav2": 1.0}}, "from->to"),
+        ({"speed_min_mps": 260.0}, "empty speed band"),
+        ({"threats": [{"x_m": 0, "y_m": 0}]}, "threat"),
+        ({"lengthening": "spiral"}, "lengthening"),
+    ],
+)
+def test_bad_options_are_rejected(opts, msg):
+    with pytest.raises(ValueError, match=msg):
+        ArrivalPlanner(setup_from_scenario(_scn(), opts))
+
+
+# ---------------------------------------------------------------------------------------------
+# Consensus core
+# ---------------------------------------------------------------------------------------------
+
+
+def _run_network(ins, x0, steps, delay_steps=0, gain=1.0, lo=None):
+    """Agents on in-neighbour sets ``ins`` exchanging through a DelayChannel (delay in steps of 1 s)."""
+    ids = list(ins)
+    agents = {v: ConsensusAgent(v, float(x0[i])) for i, v in enumerate(ids)}
+    ch = DelayChannel({}, float(delay_steps), 0.0, 0.0, np.random.default_rng(0))
+    hist = []
+    for k in range(steps):
+        t = float(k)
+        for m in ch.deliver(t):
+            agents[m.receiver].receive(m, t)
+        for v in ids:
+            vals = agents[v].neighbour_values(t, ins[v], timeout_s=1e9)
+            b = -math.inf if lo is None else lo[v]
+            agents[v].update(vals, {}, gain, b, math.inf)
+        for r in ids:
+            for s in ins[r]:
+                ch.send(Message(t, s, r, agents[s].xi_s - t))
+        hist.append([agents[v].xi_s for v in ids])
+    return np.array(hist)
+
+
+def test_consensus_converges_to_the_average_on_a_fixed_directed_ring():
+    ids = [f"v{i}" for i in range(6)]
+    ins = parse_topology("ring", ids)
+    x0 = np.array([80.0, 40.0, 100.0, 65.0, 90.0, 71.0])
+    h = _run_network(ins, x0, 200)
+    assert np.ptp(h[-1]) < 1e-6
+    # Directed ring with eq. 16 weights (1/2 self, 1/2 neighbour) is doubly stochastic: the average stays.
+    assert h[-1].mean() == pytest.approx(x0.mean(), abs=1e-6)
+    assert np.ptp(h[0]) > 1.0  # it did have to converge
+
+
+@pytest.mark.parametrize("delay_steps", [1, 3, 7])
+def test_consensus_converges_under_delays(delay_steps):
+    ids = [f"v{i}" for i in range(5)]
+    ins = parse_topology("ring", ids)
+    x0 = np.array([80.0, 40.0, 100.0, 65.0, 90.0])
+    # Under long delays a smaller gain converges faster (gain 1 with 7 steps of delay rings slowly).
+    h = _run_network(ins, x0, 1000, delay_steps=delay_steps, gain=0.5)
+    assert np.ptp(h[-1]) < 1e-2 < np.ptp(x0)
+    assert np.ptp(h[-1]) <= np.ptp(h[300]) <= np.ptp(h[30])  # shrinking: convergence, not a stall
+    assert x0.min() <= h[-1][0] <= x0.max()
+
+
+def test_uncompensated_delay_biases_the_team_late():
+    """Without the time stamp (eq. 12's compensation) each hop adds its delay: the value drifts."""
+    ids = ["a", "b", "c"]
+    ins = parse_topology("complete", ids)
+    final = {}
+    for comp in (True, False):
+        agents = {v: ConsensusAgent(v, 100.0, compensate=comp) for v in ids}
+        ch = DelayChannel({}, 2.0, 0.0, 0.0, np.random.default_rng(0))
+        for k in range(50):
+            t = float(k)
+            for m in ch.deliver(t):
+                agents[m.receiver].receive(m, t)
+            for v in ids:
+                agents[v].update(agents[v].neighbour_values(t, ins[v], 1e9), {}, 1.0, -math.inf, math.inf)
+            for r in ids:
+                for s in ins[r]:
+                    ch.send(Message(t, s, r, agents[s].xi_s - t))
+        final[comp] = agents["a"].xi_s
+    assert final[True] == pytest.approx(100.0)
+    assert final[False] > 120.0
+
+
+def test_projection_reaches_a_point_every_vehicle_can_meet():
+    ids = ["a", "b", "c", "d"]
+    ins = parse_topology("line", ids)
+    lo = {"a": 0.0, "b": 0.0, "c": 95.0, "d": 0.0}  # c cannot arrive before 95 s
+    h = _run_network(ins, np.array([50.0, 60.0, 70.0, 80.0]), 300, lo=lo)
+    # 'line' has a as root: the root never hears c, so projected consensus needs a spanning-tree
+    # path from the constrained node; use the ring for the check and keep the line as a non-example.
+    ins = parse_topology("ring", ids)
+    h = _run_network(ins, np.array([50.0, 60.0, 70.0, 80.0]), 300, lo=lo)
+    assert np.ptp(h[-1]) < 1e-3 and h[-1][2] >= 95.0 - 1e-9
+
+
+def test_time_varying_graph_jointly_connected_converges():
+    ids = ["a", "b", "c", "d"]
+    g1 = parse_topology([["a", "b"], ["c", "d"]], ids)  # neither graph alone is connected
+    g2 = parse_topology([["b", "c"], ["d", "a"]], ids)
+    topo = TimedTopology(tuple((float(k), g1 if k % 2 == 0 else g2) for k in range(300)))
+    agents = {v: ConsensusAgent(v, x) for v, x in zip(ids, [10.0, 50.0, 30.0, 90.0])}
+    for k in range(300):
+        t = float(k)
+        ins = topo.in_neighbours(t, ids)
+        vals = {v: {s: agents[s].xi_s for s in ins[v]} for v in ids}
+        for v in ids:
+            agents[v].update(vals[v], {}, 1.0, -math.inf, math.inf)
+    xs = [a.xi_s for a in agents.values()]
+    assert max(xs) - min(xs) < 1e-6
+
+
+def test_repair_bypasses_inactive_vehicles():
+    ins = parse_topology("ring", ["a", "b", "c", "d"])  # b <- a, c <- b, d <- c, a <- d
+    r = repair(ins, {"a", "c", "d"})
+    assert r == {"a": ("d",), "c": ("a",), "d": ("c",)}
+
+
+# ---------------------------------------------------------------------------------------------
+# Closed loop (point-mass driver)
+# ---------------------------------------------------------------------------------------------
+
+
+def test_arrival4_coordinated_spread_far_below_baseline():
+    scn = _scn()
+    coord = arrival_metrics(fly(scn))
+    base = arrival_metrics(fly(scn, {"coordination": False}))
+    assert set(coord["arrived"]) == {"uav1", "uav2", "uav3", "uav4"}
+    assert coord["spread_s"] < 0.5
+    assert base["spread_s"] > 30.0
+    assert coord["convergence"]["converged_at_s"] is not None and coord["convergence"]["converged_at_s"] < 30.0
+    assert coord["convergence"]["initial_consensus_spread_s"] > 30.0
+    table = side_by_side(coord, base)
+    assert "spread" in table and "uav4" in table
+
+
+def test_nearest_vehicle_lengthens_its_path_and_stays_in_band():
+    w = fly(_scn())
+    kinds = {s.info["path_kind"]["uav2"] for s in w.steps}
+    assert kinds & {"sturn", "loiter"}
+    last = [s for s in w.steps if "uav2" in s.info["speed_cmd_mps"]][-1]
+    lo, hi = last.info["speed_limits_mps"]["uav2"]
+    # Lengthened so that it is back off the lower limit with margin (seed 2.3).
+    assert last.info["speed_cmd_mps"]["uav2"] > lo + 0.1 * (hi - lo)
+
+
+def test_consensus_under_larger_delays_and_jitter_still_arrives_together():
+    # 3-4 s delays, 20 % loss, directed ring: gain 0.5 (a full gain rings for long under such delays).
+    w = fly(_scn(), {"delay_s": 3.0, "delay_jitter_s": 1.0, "message_loss": 0.2, "gain": 0.5})
+    m = arrival_metrics(w)
+    assert set(m["arrived"]) == {"uav1", "uav2", "uav3", "uav4"}
+    assert m["spread_s"] < 1.0
+    assert m["convergence"]["consensus_spread_s"][-5] < 2.0
+
+
+def test_dropout_leaves_the_rest_agreed():
+    w = fly(_scn("scenarios/arrival_dropout.yaml"))
+    m = arrival_metrics(w)
+    assert m["not_arrived"] == ["uav1"]
+    assert m["spread_s"] < 0.5
+    after = [s for s in w.steps if s.t_s > 30.0]
+    assert after and all("uav1" not in s.info["consensus_s"] for s in after)
+    assert all(np.ptp(list(s.info["consensus_s"].values())) < 0.1 for s in after)
+
+
+def test_late_joiner_is_absorbed():
+    scn = _scn(overrides=["aircraft.3.join_s=8.0"])
+    w = fly(scn)
+    m = arrival_metrics(w)
+    assert set(m["arrived"]) == {"uav1", "uav2", "uav3", "uav4"}
+    assert m["spread_s"] < 0.5
+
+
+def test_threat_detour_keeps_out_and_arrives_together():
+    scn = _scn("scenarios/arrival_threat.yaml")
+    w = fly(scn)
+    m = arrival_metrics(w)
+    assert m["spread_s"] < 0.5
+    (th,) = scn.planner.options["threats"]
+    c = np.array([th["x_m"], th["y_m"]])
+    for v, tr in w.tracks.items():
+        d = np.linalg.norm(tr.pos_m[tr.active, :2] - c, axis=1)
+        assert d.min() > th["radius_m"] * 0.98, v
+    # uav4's path is longer than the straight line (the threat sits on it).
+    first = w.steps[0].info["path_length_m"]["uav4"]
+    assert first > np.hypot(12000.0, 7000.0) + 200.0
+
+
+def test_same_seed_same_run():
+    opts = {"report_noise_m": 30.0, "delay_jitter_s": 0.5, "message_loss": 0.1}
+    a = arrival_metrics(fly(_scn(), opts, duration_s=40.0))
+    b = arrival_metrics(fly(_scn(), opts, duration_s=40.0))
+    assert a["convergence"]["consensus_spread_s"] == b["convergence"]["consensus_spread_s"]
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    n=st.integers(2, 4),
+    data=st.data(),
+)
+def test_speed_commands_never_leave_their_limits(n, data):
+    ids = [f"v{i}" for i in range(n)]
+    vmin, vmax = 150.0, 250.0
+    setup = PlannerSetup(
+        vehicles=tuple(ids),
+        limits={v: VehicleLimits(v_max_mps=vmax, f_max_mps2=8.0, f_w_mps2=0.0, v_min_mps=vmin) for v in ids},
+        T_s=1.0,
+        horizon=20,
+        separation_L_m=500.0,
+        goal_tolerance_m=100.0,
+        seed=data.draw(st.integers(0, 1000)),
+        options={
+            "topology": data.draw(st.sampled_from(["complete", "ring", "line", "bidirectional_ring"])),
+            "delay_s": data.draw(st.floats(0.0, 3.0)),
+            "accel_min_mps2": -8.0,
+            "accel_max_mps2": 8.0,
+            "lateral_accel_mps2": 20.0,
+            "gain": data.draw(st.floats(0.2, 1.0)),
+        },
+    )
+    pl = ArrivalPlanner(setup)
+    coord = st.floats(-20000.0, 20000.0)
+    states, goals = {}, {}
+    for v in ids:
+        p = np.array([data.draw(coord), data.draw(coord)])
+        h = data.draw(st.floats(0.0, 2 * math.pi))
+        sp = data.draw(st.floats(vmin, vmax))
+        states[v] = np.concatenate([p, sp * np.array([math.cos(h), math.sin(h)])])
+        goals[v] = np.array([data.draw(coord), data.draw(coord)])
+    # Close the loop by flying each plan exactly for one step (perfect tracking), 12 steps.
+    for k in range(12):
+        inp = PlannerInput(float(k), k, {v: VehicleState(x[:2], x[2:], float(k)) for v, x in states.items()}, goals, {}, tuple(states))
+        out = pl.step(inp)
+        for v, vc in out.info["speed_cmd_mps"].items():
+            assert vmin - 1e-9 <= vc <= vmax + 1e-9
+        for v, plan in out.plans.items():
+            sp = np.linalg.norm(plan.velocities_mps, axis=1)
+            assert sp.min() >= vmin - 2.0 and sp.max() <= vmax + 2.0
+            dv = np.diff(sp) / plan.dt_s
+            assert dv.min() >= -8.0 - 1.0 and dv.max() <= 8.0 + 1.0
+        for v in list(states):
+            if v in out.arrived:
+                del states[v]
+                continue
+            p, vel, _ = out.plans[v].reference(k + 1.0)
+            states[v] = np.concatenate([p, vel])
+        if not states:
+            break
+
+
+# ---------------------------------------------------------------------------------------------
+# Information filter
+# ---------------------------------------------------------------------------------------------
+
+
+def test_information_filter_fused_beats_own_estimate():
+    rng = np.random.default_rng(7)
+    sig_p, sig_v = 40.0, 4.0
+    R = report_covariance(sig_p, sig_v)
+    own = InformationFilter.empty(1.0)
+    fused = InformationFilter.empty(1.0)
+    x = np.array([0.0, 0.0, 200.0, 50.0])
+    e_own, e_fused = [], []
+    for k in range(200):
+        t = float(k)
+        x = x + np.array([x[2], x[3], 0, 0]) * (1.0 if k else 0.0)
+        own.predict(t)
+        fused.predict(t)
+        z = [x + np.array([sig_p, sig_p, sig_v, sig_v]) * rng.standard_normal(4) for _ in range(4)]
+        own.fuse([contribution(z[0], R)])
+        fused.fuse([contribution(zi, R) for zi in z])  # own report + three neighbours' reports
+        if k > 10:
+            e_own.append(np.linalg.norm(own.x[:2] - x[:2]))
+            e_fused.append(np.linalg.norm(fused.x[:2] - x[:2]))
+    rms_own = math.sqrt(np.mean(np.square(e_own)))
+    rms_fused = math.sqrt(np.mean(np.square(e_fused)))
+    assert rms_fused < 0.7 * rms_own  # four equal sources: about 1/2 in theory
+    # And the information adds up: Y of the fused filter is larger in every direction.
+    assert np.all(np.linalg.eigvalsh(fused.Y - own.Y) > 0)
+
+
+def test_information_filter_in_the_loop_improves_on_own():
+    w = fly(_scn(), {"report_noise_m": 60.0, "topology": "complete", "observers": "in_neighbours"}, duration_s=50.0)
+    own = [f["own_err_m"] for s in w.steps[5:] for f in s.info["filter"].values()]
+    fused = [f["fused_err_m"] for s in w.steps[5:] for f in s.info["filter"].values()]
+    raw = [f["report_err_m"] for s in w.steps[5:] for f in s.info["filter"].values()]
+    assert np.mean(fused) < 0.8 * np.mean(own) < np.mean(raw)
+
+
+# ---------------------------------------------------------------------------------------------
+# Geometry and plans
+# ---------------------------------------------------------------------------------------------
+
+
+def _max_curvature(path: Path) -> float:
+    d = np.diff(path.pts, axis=0)
+    h = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    ds = np.linalg.norm(d, axis=1)
+    return float(np.max(np.abs(np.diff(h)) / (0.5 * (ds[1:] + ds[:-1]))))
+
+
+def test_paths_respect_the_turn_radius_and_lengthening_adds_what_was_asked():
+    p = np.array([0.0, 0.0])
+    u = np.array([math.cos(math.pi / 4), math.sin(math.pi / 4)])
+    g = np.array([15000.0, 5000.0])
+    base = build_path(p, u, g, 3125.0, [])
+    assert 1.0 / _max_curvature(base) > 3125.0 * 0.97
+    for extra, kind in ((3000.0, "sturn"), (30000.0, "loiter")):
+        lp = lengthen(base, p, u, g, extra, 2000.0)
+        assert lp is not None and lp.kind == kind
+        assert lp.length_m - base.length_m == pytest.approx(extra, rel=0.01)
+        assert 1.0 / _max_curvature(lp) > 2000.0 * 0.97
+        assert np.allclose(lp.pts[-1], g)
+
+
+def test_plan_is_an_exact_zoh_double_integrator_and_starts_on_the_state():
+    scn = _scn()
+    setup = setup_from_scenario(scn)
+    pl = ArrivalPlanner(setup)
+    states = {a.id: VehicleState(np.array([a.start.x_m, a.start.y_m]), 180.0 * np.array([math.sin(math.radians(a.heading_deg)), math.cos(math.radians(a.heading_deg))])) for a in scn.aircraft}
+    goals = {a.id: np.array([a.goal.x_m, a.goal.y_m]) for a in scn.aircraft}
+    out = pl.step(PlannerInput(0.0, 0, states, goals, {}, tuple(states)))
+    for v, plan in out.plans.items():
+        P, V, A, dt = plan.positions_m, plan.velocities_mps, plan.accels_mps2, plan.dt_s
+        assert np.allclose(P[1:], P[:-1] + V[:-1] * dt + 0.5 * A * dt * dt)
+        assert np.allclose(V[1:], V[:-1] + A * dt)
+        # The plan starts on the state: same place, same speed, heading within the path's sampling.
+        vm = states[v].velocity_mps
+        assert np.allclose(P[0], states[v].position_m)
+        assert np.linalg.norm(V[0]) == pytest.approx(np.linalg.norm(vm))
+        assert math.degrees(math.acos(np.clip(V[0] @ vm / np.linalg.norm(V[0]) / np.linalg.norm(vm), -1, 1))) < 0.6
+        assert len(out.info["messages"]) >= 0
+    assert {m[1] for m in out.info["messages"]} == set(states)  # everyone sent its ETA on the ring
+
+
+def test_zoh_track_follows_a_straight_reference_exactly():
+    t = np.arange(11.0)
+    pr = np.column_stack([200.0 * t, np.zeros_like(t)])
+    vr = np.tile([200.0, 0.0], (11, 1))
+    P, V, A = zoh_track(pr[0], vr[0], pr, vr, 1.0)
+    assert np.allclose(P, pr) and np.allclose(A, 0.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# Metrics (known answers)
+# ---------------------------------------------------------------------------------------------
+
+
+def test_arrival_metrics_known_answer():
+    t = np.arange(0.0, 20.01, 0.5)
+    tracks = {}
+    # a: 0 -> 1000 m east at 100 m/s; goal 1000 with G = 100 -> arrives at 9.0 s.
+    # b: starts 1500 m away at 100 m/s -> arrives at 14.0 s.
+    for v, x0 in (("a", 0.0), ("b", -500.0)):
+        x = x0 + 100.0 * t
+        tracks[v] = Track(t, np.column_stack([x, 0 * t, 0 * t + 1000]), np.column_stack([0 * t + 100, 0 * t, 0 * t]), np.ones_like(t, bool))
+    steps = [
+        PlannerStep(k, float(k), {}, {}, [], {
+            "goals": {"a": [1000.0, 0.0], "b": [1000.0, 0.0]},
+            "goal_tolerance_m": 100.0,
+            "consensus_s": {"a": 10.0 + 8.0 / (k + 1), "b": 10.0},
+            "predicted_arrival_s": {"a": 9.0, "b": 14.0},
+            "at_speed_limit": {"a": k < 3, "b": False},
+            "speed_limits_mps": {"a": [100.0, 200.0], "b": [50.0, 150.0]},
+            "coordination": True,
+        })
+        for k in range(20)
+    ]
+    m = arrival_metrics(WorldResult("linear", tracks, steps), tol_s=0.5)
+    assert m["arrival_s"]["a"] == pytest.approx(9.0)
+    assert m["arrival_s"]["b"] == pytest.approx(14.0)
+    assert m["spread_s"] == pytest.approx(5.0)
+    # 8/(k+1) <= 0.5 from k = 15 on.
+    assert m["convergence"]["converged_at_s"] == pytest.approx(15.0)
+    assert m["time_at_speed_limit_cmd_s"]["a"] == pytest.approx(3.0)
+    assert m["time_at_speed_limit_track_s"]["a"] > 0 and m["time_at_speed_limit_track_s"]["b"] == 0.0
