@@ -517,7 +517,8 @@ class MavLinkNetwork:
     def advance(self, t_s: float) -> None:
         """Deliver every packet due by t_s (s) and run both ends' receive logic; GCS heartbeats at 1 Hz."""
         t_us = int(round(t_s * 1e6))
-        if t_us >= self._next_gcs_hb_us:
+        second = t_us >= self._next_gcs_hb_us
+        if second:
             for g, v in zip(self._ground, self._by_index):
                 hb = g.ep.mav.heartbeat_encode(mav2.MAV_TYPE_GCS, mav2.MAV_AUTOPILOT_INVALID, 0, 0, mav2.MAV_STATE_ACTIVE)
                 self._ground_send(t_s, v.index, g.ep.encode(t_s, hb))
@@ -532,6 +533,8 @@ class MavLinkNetwork:
             else:
                 self._ground_receive(d[0], i, d[4])
         self._flush_records(codec.tlog_usec(t_s))
+        if second and self._tlog is not None:
+            self._tlog.flush()  # once per simulated second: `mavlogdump.py -f link.tlog.partial` can follow
         self._t_last_s = t_s
         if self._pacer is not None:
             self._pacer.pace(t_s)

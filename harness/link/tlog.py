@@ -36,6 +36,9 @@ class TlogWriter:
         self.records += 1
         self.bytes += len(data)
 
+    def flush(self) -> None:
+        self._f.flush()
+
     def close(self) -> None:
         if self._f.closed:
             return
