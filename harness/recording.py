@@ -309,7 +309,7 @@ def _log_goals(rec: rr.RecordingStream, w: str, world: WorldResult, scn: Any, G:
         half = np.tile([G, G, NMAC_VERTICAL_M / 2.0], (len(rows), 1))
         path = f"/world/{w}/{_e(vid)}/goal"
         rec.send_columns(path, indexes=_time(t), columns=rr.Boxes3D.columns(centers=centers, half_sizes=half))
-        rec.log(path, rr.Boxes3D.from_fields(colors=_palette(i, w), labels=f"goal {vid}", show_labels=False,
+        rec.log(path, rr.Boxes3D.from_fields(colors=_palette(i, w), labels=f"goal {vid}", show_labels=True,
                                              radii=rr.Radius.ui_points(1.0)), static=True)
 
 
@@ -460,11 +460,11 @@ def _summary(scn: Any, L: float, G: float, T: float, metrics: Mapping[str, list]
         worst = min(mins) if mins else None
         txt = f"{worst:.1f} m" if worst is not None else "n/a"
         lines.append(f"- **{WORLD_LABELS.get(w, w)}**: minimum separation {txt}")
-    verdicts = result.report.get("worlds", {}) if isinstance(result.report, dict) else {}
-    for w, rep in verdicts.items() if isinstance(verdicts, dict) else ():
-        v = rep.get("verdict") if isinstance(rep, dict) else None
-        if isinstance(v, dict) and "verdict" in v:
-            lines.append(f"- {WORLD_LABELS.get(w, w)} verdict: `{v['verdict']}`: {v.get('explanation', '')}")
+    # report.json's worlds.<w>.verdict / explanation, when the report was built before the recording.
+    reports = result.report.get("worlds", {}) if isinstance(result.report, dict) else {}
+    for w, rep in (reports.items() if isinstance(reports, dict) else ()):
+        if isinstance(rep, dict) and isinstance(rep.get("verdict"), str):
+            lines.append(f"- {WORLD_LABELS.get(w, w)} verdict: `{rep['verdict']}`: {rep.get('explanation', '')}")
     return "\n".join(lines) + "\n"
 
 
@@ -486,28 +486,32 @@ def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, t
     if scene_center_m is not None and scene_size_m is not None:
         c = np.asarray(scene_center_m, dtype=float)
         s = float(scene_size_m)
-        eye = rrb.EyeControls3D(kind="Orbital", position=c + np.array([0.0, -0.5 * s, 1.2 * s]), look_target=c, eye_up=[0.0, 0.0, 1.0])
+        eye = rrb.EyeControls3D(kind="Orbital", position=c + np.array([0.0, -0.35 * s, 1.5 * s]), look_target=c, eye_up=[0.0, 0.0, 1.0])
     grid = rrb.LineGrid3D(visible=True, spacing=grid_spacing_m) if grid_spacing_m else None
 
     def space(origin: str, name: str, ws: Sequence[str]) -> rrb.Spatial3DView:
         return rrb.Spatial3DView(origin=origin, name=name, eye_controls=eye, line_grid=grid,
                                  overrides={f"/world/{w}/{_e(vid)}/trail": trail for w in ws for vid in aircraft} or None)
 
+    # Plots show the whole run and pan/zoom together.
+    whole = rrb.TimeAxis(link="LinkToGlobal", view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+                                                                        end=rrb.TimeRangeBoundary.infinite()))
+
+    def plot(**kw) -> rrb.TimeSeriesView:
+        return rrb.TimeSeriesView(axis_x=whole, plot_legend=rrb.PlotLegend(visible=True), **kw)
+
     worlds = tuple(worlds)
     side = rrb.Horizontal(*[space(f"/world/{w}", WORLD_LABELS.get(w, w), [w]) for w in worlds], name="side by side")
     overlay = space("/world", "overlay", worlds)
-    sep = [rrb.TimeSeriesView(origin=f"/plots/{w}/separation", name=f"separation {WORLD_LABELS.get(w, w)} (inf-norm, m)",
-                              plot_legend=rrb.PlotLegend(visible=True)) for w in worlds]
-    dist = rrb.TimeSeriesView(origin="/plots", name="disturbance audit |w|inf / F_w",
-                              contents=[f"+ /plots/{w}/disturbance/**" for w in worlds])
+    sep = [plot(origin=f"/plots/{w}/separation", name=f"separation {WORLD_LABELS.get(w, w)} (inf-norm, m)") for w in worlds]
+    dist = plot(origin="/plots", name="disturbance audit |w|inf / F_w", contents=[f"+ /plots/{w}/disturbance/**" for w in worlds])
     per_aircraft = []
     for vid in aircraft:
-        views = [rrb.TimeSeriesView(origin="/plots", name=f"{vid} {q}",
-                                    contents=[f"+ /plots/{w}/{_e(vid)}/{q}" for w in worlds])
+        views = [plot(origin="/plots", name=f"{vid} {q}", contents=[f"+ /plots/{w}/{_e(vid)}/{q}" for w in worlds])
                  for q in ("speed_mps", "altitude_m", "attitude_deg", "controls_norm")]
         per_aircraft.append(rrb.Grid(*views, grid_columns=2, name=vid))
     planner = rrb.Horizontal(
-        rrb.TimeSeriesView(origin="/plots", name="solve time (s)", contents=[f"+ /plots/{w}/solve_time_s/**" for w in worlds]),
+        plot(origin="/plots", name="solve time (s)", contents=[f"+ /plots/{w}/solve_time_s/**" for w in worlds]),
         rrb.TextLogView(origin="/events", name="events"),
         name="planner & events",
     )
@@ -515,7 +519,7 @@ def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, t
     bottom = rrb.Tabs(rrb.Horizontal(*sep, dist, name="separation & disturbance"), planner, *per_aircraft, active_tab=0)
     return rrb.Blueprint(rrb.Vertical(top, bottom, row_shares=[3, 2]),
                          rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-                         rrb.TimePanel(timeline=TIMELINE), collapse_panels=False)
+                         rrb.TimePanel(timeline=TIMELINE, state="collapsed", play_state="paused"), collapse_panels=False)
 
 
 def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleLimits]) -> dict[str, Any]:
