@@ -1,0 +1,211 @@
+"""Centralized robust MPC: every vehicle in one MILP (the baseline, and the DMPC initialiser).
+
+Same model, envelope, arrival and avoidance constraints as the DMPC sub-problems (planners/problem.py),
+with the centralized pair margins b_pq(j) = a_p(j) + a_q(j) and cost sum_p T_p. The candidate (every
+vehicle's previous plan shifted plus its deadbeat correction) is checked, used as MIP start, bounds each
+vehicle's horizon, and is the anytime fallback. Statistics: one SolveStats per step with vehicle '*'
+(the problem is one solve, not one per vehicle).
+
+Also here: :func:`initial_solution`, the initial feasible solution both planners start from
+('centralized': one MILP with a loose gap, the paper's "first feasible solution"; 'sequential': each
+vehicle in order against the plans of the ones before it, which is feasible for the joint problem
+because every pair is constrained in the later vehicle's sub-problem).
+"""
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast,
+                             pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
+from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
+
+
+def _centralized_lb(setup: PlannerSetup, models, p: str, q: str, n: int) -> np.ndarray:
+    vp, vq = models[p], models[q]
+    Lp = pair_separation(setup, vp, vq)
+    return np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j) for j in range(n + 1)])
+
+
+def check_joint(setup: PlannerSetup, models, names, trajs: dict[str, Traj], goals, tol: float) -> list[str]:
+    """Every constraint of the centralized problem checked numerically on a joint solution."""
+    out = []
+    G_tol = setup.goal_tolerance_m
+    for i, p in enumerate(names):
+        others = []
+        for q in names[i + 1:]:
+            n = max(trajs[p].arrival, trajs[q].arrival)
+            others.append(Other(q, trajs[q].xs[:, :2], trajs[q].arrival, _centralized_lb(setup, models, p, q, n + 1)))
+        out += [f"{p}: {m}" for m in check_all(models[p], trajs[p], goals[p], G_tol, others, tol)]
+    return out
+
+
+def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: list[str], x: dict, goals: dict,
+                      cands: dict[str, Traj] | None, step: int, tol: float, time_limit_s: float,
+                      mip_rel_gap: float) -> tuple[dict[str, Traj] | None, SolveStats]:
+    """One MILP over all vehicles in ``names``; returns (trajectories or None, stats)."""
+    t0 = time.perf_counter()
+    G_tol = setup.goal_tolerance_m
+    bd = Build()
+    vvs = {}
+    for p in names:
+        H = cands[p].arrival if cands else models[p].N
+        vv = add_vehicle(bd, models[p], x[p], goals[p], G_tol, H, input_weight=opts.input_weight)
+        if vv is None:
+            st = SolveStats(vehicle="*", step=step, time_s=time.perf_counter() - t0, status="unreachable",
+                            extra={"reason": bd.infeasible_reason})
+            return None, st
+        vvs[p] = vv
+    for i, p in enumerate(names):
+        for q in names[i + 1:]:
+            n = max(vvs[p].H, vvs[q].H)
+            add_avoidance(bd, vvs[p], _centralized_lb(setup, models, p, q, n), vq=vvs[q])
+    start = start_vector(bd, [cands[p] for p in names]) if (cands and opts.mip_start) else None
+    res = bd.milp.solve(max(time_limit_s - (time.perf_counter() - t0), 1e-3), mip_rel_gap, start=start,
+                        seed=setup.seed, mip_abs_gap=opts.mip_abs_gap)
+    extra: dict[str, Any] = dict(n_binaries=int(sum(bd.milp.integer)), n_bin_avoid=bd.n_bin_avoid,
+                                 n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols, start_accepted=res.start_accepted,
+                                 objective=res.objective, timed_out=res.timed_out, vehicles=list(names))
+    trajs = None
+    if res.x is not None:
+        trajs = dict(zip(names, extract(bd, res.x)))
+        viol = check_joint(setup, models, names, trajs, goals, tol)
+        if viol:
+            extra["solution_violations"] = viol[:3]
+            trajs = None
+    st = SolveStats(vehicle="*", step=step, time_s=time.perf_counter() - t0, status=res.status,
+                    mip_gap=res.mip_gap, extra=extra)
+    return trajs, st
+
+
+def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goals: dict
+                     ) -> tuple[dict[str, Plan], list[SolveStats], str]:
+    """The initial feasible solution for ``planner`` (a DMPCPlanner or CentralizedPlanner).
+
+    Returns (plans, stats, method) with method in 'given', 'centralized', 'sequential',
+    'sequential (soft)' (the last when some vehicle had no feasible plan: the run goes on, flagged)."""
+    setup, opts, models = planner.setup, planner.opts, planner.models
+    T = setup.T_s
+    if opts.initial_plans is not None:
+        plans = {}
+        for v in active:
+            pl = opts.initial_plans.get(v)
+            if pl is None:
+                raise ValueError(f"option initial_plans has no plan for vehicle {v!r}")
+            if abs(pl.t0_s - inp.t_s) > 1e-6 or np.max(np.abs(pl.positions_m[0] - x[v][:2])) > 1e-6:
+                raise ValueError(f"option initial_plans: plan of {v!r} does not start at the current time and state")
+            plans[v] = pl
+        return plans, [], "given"
+    stats: list[SolveStats] = []
+    if opts.init == "centralized":
+        trajs, st = solve_centralized(setup, opts, models, active, x, goals, None, inp.step, planner.tol,
+                                      opts.init_time_limit_s, opts.init_mip_rel_gap)
+        st.extra["init"] = "centralized"
+        stats.append(st)
+        if trajs is not None:
+            return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
+    # sequential: each vehicle against the plans of the earlier ones (age 0: centralized margins)
+    done: dict[str, Traj] = {}
+    soft = False
+    for p in active:
+        others = []
+        for q in done:
+            n = models[p].N + 1
+            others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
+        tr, st = solve_single(models[p], x[p], goals[p], setup.goal_tolerance_m, others, None, False, setup,
+                              opts, inp.step, planner.tol, time_limit_s=opts.init_time_limit_s,
+                              mip_rel_gap=opts.init_mip_rel_gap)
+        st.extra["init"] = "sequential"
+        soft = soft or st.infeasible
+        stats.append(st)
+        done[p] = tr
+    method = "sequential (soft)" if soft else "sequential"
+    if opts.init == "centralized":
+        method = "centralized->" + method
+    return {v: traj_to_plan(v, done[v], inp.t_s, T) for v in active}, stats, method
+
+
+class CentralizedPlanner:
+    """All vehicles in one MILP per step. ``CentralizedPlanner(setup).step(inp) -> PlannerOutput``."""
+
+    name = "centralized"
+
+    def __init__(self, setup: PlannerSetup) -> None:
+        self.setup = setup
+        self.opts = MilpOptions.parse(setup.options, "centralized")
+        self.models = build_models(setup, self.opts)
+        self.order = tuple(setup.order) if setup.order else tuple(setup.vehicles)
+        self._plans: dict[str, Plan] = {}
+        self._goals: dict[str, np.ndarray] = {}
+        self._arrived: set[str] = set()
+        self.init_method: str | None = None
+        scale = max(setup.separation_L_m, max(m.v_axis_mps * setup.T_s for m in self.models.values()), 1.0)
+        self.tol = self.opts.check_tol if self.opts.check_tol is not None else 1e-6 * scale
+
+    def step(self, inp: PlannerInput) -> PlannerOutput:
+        t0 = time.perf_counter()
+        setup = self.setup
+        T = setup.T_s
+        G_tol = setup.goal_tolerance_m
+        active = [v for v in self.order if v in inp.active and v not in self._arrived]
+        for v in active:
+            if v not in inp.states or v not in inp.goals:
+                raise ValueError(f"centralized: active vehicle {v!r} has no state or no goal in PlannerInput")
+        x = {v: inp.states[v].as_vector() for v in active}
+        goals = {v: np.asarray(inp.goals[v], float) for v in active}
+        arrived = tuple(v for v in active if np.max(np.abs(x[v][:2] - goals[v])) <= G_tol + self.tol)
+        self._arrived.update(arrived)
+        active = [v for v in active if v not in arrived]
+        info: dict = {}
+        changed = [v for v in active if v in self._goals and not np.allclose(self._goals[v], goals[v])]
+        for v in changed:
+            check_reachable(self.models[v], x[v], goals[v], G_tol)
+        if changed:
+            info["goal_changed"] = changed
+        old_goals = dict(self._goals)
+        for v in active:
+            self._goals[v] = goals[v].copy()
+        if not self._plans:
+            for v in active:
+                check_reachable(self.models[v], x[v], goals[v], G_tol)
+            plans, stats, method = initial_solution(self, inp, active, x, goals)
+            self.init_method = method
+            self._plans = dict(plans)
+            info.update(init=method, step_time_s=time.perf_counter() - t0)
+            return PlannerOutput(plans=dict(plans), stats=stats, arrived=arrived, info=info)
+        if not active:
+            self._plans = {}
+            return PlannerOutput(plans={}, stats=[], arrived=arrived, info=info)
+        # candidates of everyone (old goal for a vehicle whose goal changed: only as the fallback)
+        cands: dict[str, Traj] = {}
+        for v in active:
+            prev = self._plans.get(v)
+            c = None
+            if prev is not None:
+                shift = plan_age(prev, inp.t_s, T)
+                pt = plan_to_traj(prev)
+                if 0 <= shift <= pt.arrival:
+                    c = candidate_from(self.models[v], pt.xs, pt.us, shift, x[v])
+            cands[v] = c if c is not None else coast(x[v], self.models[v].N, T)
+        cand_goals = {v: old_goals.get(v, goals[v]) for v in active}
+        viol = check_joint(setup, self.models, active, cands, cand_goals, self.tol)
+        cand_ok = not viol and not changed and all(self._plans.get(v) is not None for v in active)
+        trajs, st = solve_centralized(setup, self.opts, self.models, active, x, goals,
+                                      cands if cand_ok else None, inp.step, self.tol, setup.time_limit_s,
+                                      setup.mip_rel_gap)
+        st.candidate_feasible = not viol
+        if viol:
+            st.extra["candidate_violations"] = viol[:3]
+        if trajs is None:
+            trajs = cands
+            st.fallback = True
+            st.mip_gap = float("nan")
+            st.infeasible = bool(viol)
+        plans = {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}
+        self._plans = dict(plans)
+        info["step_time_s"] = time.perf_counter() - t0
+        info["solve_time_s"] = st.time_s
+        return PlannerOutput(plans=plans, stats=[st], arrived=arrived, info=info)

@@ -1,0 +1,250 @@
+"""Shared plumbing of the built-in MILP planners: options, plan <-> trajectory, sub-problem solving with
+the candidate as MIP start and anytime fallback, reachability errors.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, fields
+from typing import Any, Mapping
+
+import numpy as np
+
+from planners.base import Plan, PlannerSetup, SolveStats
+from planners.margins import sampled_separation
+from planners.problem import (Build, Traj, VehicleModel, add_avoidance, add_vehicle, check_pair,
+                              check_vehicle, extract, make_vehicle_model, start_vector)
+
+
+@dataclass(frozen=True)
+class MilpOptions:
+    """Planner options (``setup.options``) of the built-in DMPC and centralized planners.
+
+    init: initial feasible solution, 'sequential' (each vehicle against the earlier ones' plans) or
+      'centralized' (one MILP, first good solution; falls back to sequential if it finds none).
+    initial_plans: {vehicle: Plan} to start from instead (the same initial solution for two planners).
+    init_time_limit_s, init_mip_rel_gap: limits of the initialising solve(s).
+    polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
+    min_speed_sides: sides of the inner polygon of the minimum speed.
+    input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
+    mip_start: give the candidate to HiGHS as MIP start. prune: reachability pruning of binaries.
+    mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
+    check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
+    """
+
+    init: str = "sequential"
+    initial_plans: Mapping[str, Plan] | None = None
+    init_time_limit_s: float = 30.0
+    init_mip_rel_gap: float = 0.2
+    polygon_sides: int = 8
+    min_speed_sides: int = 8
+    input_weight: float = 0.5
+    mip_start: bool = True
+    prune: bool = True
+    mip_abs_gap: float | None = None
+    check_tol: float | None = None
+
+    @classmethod
+    def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
+        allowed = [f.name for f in fields(cls)]
+        unknown = sorted(set(options) - set(allowed))
+        if unknown:
+            raise ValueError(f"{planner}: unknown option(s) {', '.join(unknown)}; allowed: {', '.join(allowed)}")
+        o = cls(**dict(options))
+        if o.init not in ("sequential", "centralized"):
+            raise ValueError(f"{planner}: option init must be 'sequential' or 'centralized', got {o.init!r}")
+        if not 0 <= o.input_weight < 1:
+            raise ValueError(f"{planner}: option input_weight must be in [0, 1), got {o.input_weight}")
+        if o.polygon_sides < 4 or o.min_speed_sides < 3:
+            raise ValueError(f"{planner}: polygon_sides must be >= 4 and min_speed_sides >= 3")
+        return o
+
+
+def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleModel]:
+    if not setup.vehicles:
+        raise ValueError("planner setup has no vehicles")
+    missing = [v for v in setup.vehicles if v not in setup.limits]
+    if missing:
+        raise ValueError(f"planner setup: no limits for vehicle(s) {', '.join(missing)}")
+    if setup.horizon < 2:
+        raise ValueError(f"planner horizon must be >= 2 steps, got {setup.horizon}")
+    if setup.order and (sorted(setup.order) != sorted(setup.vehicles)):
+        raise ValueError("planner order must list every vehicle exactly once")
+    models = {v: make_vehicle_model(v, setup.limits[v], setup.T_s, setup.horizon, opts.polygon_sides,
+                                    opts.min_speed_sides) for v in setup.vehicles}
+    for v, vm in models.items():
+        if setup.goal_tolerance_m <= vm.margins.a_at(2):
+            raise ValueError(
+                f"vehicle {v}: goal tolerance G={setup.goal_tolerance_m} m must exceed the margin a(2)="
+                f"{vm.margins.a_at(2):.3g} m (T_s^2 F_w)")
+    return models
+
+
+def pair_separation(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel) -> float:
+    """L' for the pair (m), see planners/margins.py:sampled_separation."""
+    return sampled_separation(setup.separation_L_m, setup.T_s, vp.f_axis_mps2, vq.f_axis_mps2,
+                              vp.limits.f_w_mps2, vq.limits.f_w_mps2)
+
+
+def check_reachable(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float) -> None:
+    """Raise a clear ValueError when the goal cannot be reached within the horizon at V_max."""
+    dist = float(np.linalg.norm(np.asarray(goal, float) - x0[:2]))
+    reach = vm.v_radius_mps * vm.N * vm.T_s + np.sqrt(2.0) * G_tol
+    if dist > reach:
+        raise ValueError(
+            f"vehicle {vm.name}: goal is {dist:.0f} m away but the horizon reaches {reach:.0f} m "
+            f"({vm.N} steps x {vm.T_s:g} s at {vm.limits.v_max_mps:g} m/s); raise planner.horizon or planner.T_s")
+
+
+def traj_to_plan(name: str, tr: Traj, t0: float, T: float) -> Plan:
+    return Plan(vehicle=name, t0_s=t0, dt_s=T, positions_m=tr.xs[:, :2].copy(),
+                velocities_mps=tr.xs[:, 2:].copy(), accels_mps2=tr.us.copy(), arrival_step=tr.arrival)
+
+
+def plan_age(plan: Plan, t_s: float, T: float) -> int:
+    return int(round((t_s - plan.t0_s) / T))
+
+
+def plan_grid(plan: Plan, t_s: float, T: float, n: int) -> np.ndarray:
+    """Positions (n+1, 2) of a plan at t_s + j T, j = 0..n (exact ZOH, constant velocity past its end)."""
+    age = (t_s - plan.t0_s) / T
+    if abs(age - round(age)) < 1e-9 and round(age) >= 0 and abs(plan.dt_s - T) < 1e-12:
+        k = int(round(age))
+        avail = plan.positions_m[k:k + n + 1]
+        if avail.shape[0] == n + 1:
+            return avail.copy()
+    return plan.sample(t_s + T * np.arange(n + 1))
+
+
+def plan_remaining(plan: Plan, t_s: float, T: float) -> int:
+    """Steps of the plan left at time t_s (its arrival on the current grid)."""
+    n = plan.arrival_step if plan.arrival_step is not None else plan.n_steps
+    return n - plan_age(plan, t_s, T)
+
+
+def plan_to_traj(plan: Plan) -> Traj:
+    xs = np.hstack([plan.positions_m, plan.velocities_mps])
+    return Traj(xs=xs, us=plan.accels_mps2.copy())
+
+
+@dataclass
+class Other:
+    """Another vehicle as one sub-problem sees it: grid positions rq (0..T_q), its arrival T_q on the
+    grid, and Lb[j] = L' + b_pq(j)."""
+
+    name: str
+    rq: np.ndarray
+    T_q: int
+    Lb: np.ndarray
+
+
+def coast(x0: np.ndarray, n: int, T: float) -> Traj:
+    """Constant-velocity plan (the last resort when nothing else exists)."""
+    from planners.linear_model import simulate
+
+    us = np.zeros((n, 2))
+    return Traj(xs=simulate(x0, us, T), us=us)
+
+
+def check_all(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, others: list[Other],
+              tol: float) -> list[str]:
+    out = check_vehicle(vm, tr, goal, G_tol, tol)
+    for o in others:
+        out += [f"vs {o.name}: {m}" for m in check_pair(tr, o.rq, o.T_q, o.Lb, tol)]
+    return out
+
+
+def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, others: list[Other],
+                 cand: Traj | None, cand_ok: bool, setup: PlannerSetup, opts: MilpOptions, step: int,
+                 tol: float, time_limit_s: float | None = None, mip_rel_gap: float | None = None,
+                 fallback: Traj | None = None) -> tuple[Traj, SolveStats]:
+    """One vehicle's sub-problem: MILP with the candidate as MIP start; the candidate as anytime
+    fallback; a softened re-solve when neither exists. Never raises on a bad state or disturbance.
+
+    ``fallback`` is used as last resort when given (e.g. the old-goal candidate after a goal change).
+    """
+    t0 = time.perf_counter()
+    tl = setup.time_limit_s if time_limit_s is None else time_limit_s
+    gap = setup.mip_rel_gap if mip_rel_gap is None else mip_rel_gap
+    H = cand.arrival if (cand is not None and cand_ok) else vm.N
+    bd = Build()
+    extra: dict[str, Any] = {"horizon": H}
+    vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight)
+    res = None
+    tr = None
+    status = "not built"
+    if vv is not None:
+        for o in others:
+            Lb = np.array([o.Lb[min(j, len(o.Lb) - 1)] for j in range(H + 1)])
+            rq = o.rq if o.rq.shape[0] >= min(H, o.T_q) + 1 else None
+            if rq is None:
+                continue
+            if not opts.prune:
+                _add_unpruned(bd, vv, Lb, rq, o.T_q)
+            else:
+                add_avoidance(bd, vv, Lb, rq=rq, T_q=o.T_q)
+        start = start_vector(bd, [cand]) if (cand is not None and cand_ok and opts.mip_start) else None
+        remaining = max(tl - (time.perf_counter() - t0), 1e-3)
+        res = bd.milp.solve(remaining, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap)
+        status = res.status
+        extra.update(n_binaries=bd.n_bin_avoid + bd.n_bin_speed + len(vv.bcols),
+                     n_bin_avoid=bd.n_bin_avoid, n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols,
+                     start_accepted=res.start_accepted, objective=res.objective)
+        if res.x is not None:
+            tr = extract(bd, res.x)[0]
+            viol = check_all(vm, tr, goal, G_tol, others, tol)
+            if viol:
+                extra["solution_violations"] = viol[:3]
+                tr = None
+    else:
+        status = "unreachable"
+        extra["reason"] = bd.infeasible_reason
+    fb = False
+    infeasible = False
+    timed_out = bool(res is not None and res.timed_out)
+    if tr is None and cand is not None and cand_ok:
+        tr, fb = cand, True
+    if tr is None:
+        # neither a solution nor a feasible candidate: the assumptions broke. Soft re-solve.
+        infeasible = True
+        bd2 = Build()
+        vv2 = add_vehicle(bd2, vm, x0, goal, G_tol, vm.N, input_weight=opts.input_weight, soft=True)
+        if vv2 is not None:
+            for o in others:
+                Lb = np.array([o.Lb[min(j, len(o.Lb) - 1)] for j in range(vm.N + 1)])
+                if o.rq.shape[0] >= min(vm.N, o.T_q) + 1:
+                    add_avoidance(bd2, vv2, Lb, rq=o.rq, T_q=o.T_q)
+            res2 = bd2.milp.solve(max(tl, 0.05), gap, seed=setup.seed)
+            extra["soft_status"] = res2.status
+            if res2.x is not None:
+                tr = extract(bd2, res2.x)[0]
+                extra["soft_slack"] = float(res2.x[bd2.slack]) if bd2.slack is not None else 0.0
+        if tr is None:
+            if cand is not None:
+                tr, fb = cand, True
+            elif fallback is not None:
+                tr, fb = fallback, True
+            else:
+                tr = coast(x0, vm.N, vm.T_s)
+                extra["coast"] = True
+    stats = SolveStats(vehicle=vm.name, step=step, time_s=time.perf_counter() - t0, status=status,
+                       mip_gap=res.mip_gap if (res is not None and not fb) else float("nan"),
+                       fallback=fb, candidate_feasible=(cand_ok if cand is not None else None),
+                       infeasible=infeasible, extra=extra)
+    stats.extra["timed_out"] = timed_out
+    return tr, stats
+
+
+def _add_unpruned(bd: Build, vv, Lb: np.ndarray, rq: np.ndarray, T_q: int) -> None:
+    """Avoidance without reachability pruning (benchmark baseline): every face of every interval gets a
+    binary, big-M from the reach boxes."""
+    from planners import problem as pr
+
+    # Reuse add_avoidance with artificially huge Lb bounds disabled: simplest is to widen the reach
+    # boxes so no face is ever provably satisfied or impossible.
+    lo, hi = vv.lo.copy(), vv.hi.copy()
+    big = 1e3 * max(1.0, float(np.max(Lb)))
+    vv.lo = lo - big
+    vv.hi = hi + big
+    vv.lo[0], vv.hi[0] = lo[0], hi[0]
+    pr.add_avoidance(bd, vv, Lb, rq=rq, T_q=T_q)
+    vv.lo, vv.hi = lo, hi

@@ -1,0 +1,154 @@
+"""A small MILP container solved by HiGHS through highspy directly.
+
+Why highspy and not cvxpy + HiGHS (measured on this 2-core machine, ``python tools/bench_planner.py
+--solver-compare``, the same sub-problem matrices handed to both paths): the avoidance structure changes
+every step (binaries exist only for pairs and steps that can come within L', see planners/problem.py),
+so cvxpy's parameterised (DPP) re-solve does not apply and every step would pay cvxpy's canonicalisation
+(~10-20 ms for a 7-vehicle sub-problem, more than many of the MIP solves themselves). cvxpy also reports
+"optimal_inaccurate"/zero-filled values on a time-out without an incumbent; highspy gives the primal
+solution status directly and accepts a MIP start (setSolution). The figures are in the report of
+issue 2 and in the benchmark's JSON output (key ``solver_compare``).
+
+Rows are accumulated as COO triplets and passed once, column-wise, per solve.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import highspy
+import numpy as np
+from scipy import sparse
+
+INF = highspy.kHighsInf
+
+
+@dataclass
+class MilpResult:
+    """Result of one solve. x is None unless HiGHS holds a primal-feasible solution."""
+
+    status: str
+    x: np.ndarray | None
+    objective: float
+    mip_gap: float
+    time_s: float
+    timed_out: bool
+    start_accepted: bool | None = None
+
+
+@dataclass
+class Milp:
+    """Minimise c x subject to row_lo <= A x <= row_hi, col bounds, some columns integer."""
+
+    lb: list = field(default_factory=list)
+    ub: list = field(default_factory=list)
+    cost: list = field(default_factory=list)
+    integer: list = field(default_factory=list)
+    _rows: list = field(default_factory=list)  # (row_idx array, col array, val array)
+    _rlo: list = field(default_factory=list)
+    _rhi: list = field(default_factory=list)
+    n_rows: int = 0
+
+    @property
+    def n_cols(self) -> int:
+        return len(self.lb)
+
+    def add_vars(self, n: int, lb=-INF, ub=INF, cost=0.0, integer: bool = False) -> np.ndarray:
+        """Add n columns; returns their indices."""
+        start = len(self.lb)
+        self.lb.extend(np.broadcast_to(np.asarray(lb, float), (n,)).tolist())
+        self.ub.extend(np.broadcast_to(np.asarray(ub, float), (n,)).tolist())
+        self.cost.extend(np.broadcast_to(np.asarray(cost, float), (n,)).tolist())
+        self.integer.extend([integer] * n)
+        return np.arange(start, start + n)
+
+    def add_binaries(self, n: int, cost=0.0) -> np.ndarray:
+        return self.add_vars(n, 0.0, 1.0, cost, integer=True)
+
+    def add_row(self, cols, vals, lo: float = -INF, hi: float = INF) -> None:
+        """One row lo <= sum vals * x[cols] <= hi."""
+        cols = np.asarray(cols, dtype=np.int64).ravel()
+        vals = np.asarray(vals, dtype=float).ravel()
+        self._rows.append((np.full(cols.size, self.n_rows, dtype=np.int64), cols, vals))
+        self._rlo.append(float(lo))
+        self._rhi.append(float(hi))
+        self.n_rows += 1
+
+    def add_rows(self, rows_local, cols, vals, lo, hi) -> None:
+        """Several rows at once: COO with row indices local to this block (0 .. n-1)."""
+        rows_local = np.asarray(rows_local, dtype=np.int64).ravel()
+        lo = np.atleast_1d(np.asarray(lo, float))
+        hi = np.atleast_1d(np.asarray(hi, float))
+        n = max(lo.size, hi.size, int(rows_local.max()) + 1 if rows_local.size else 0)
+        self._rows.append((rows_local + self.n_rows, np.asarray(cols, np.int64).ravel(),
+                           np.asarray(vals, float).ravel()))
+        self._rlo.extend(np.broadcast_to(lo, (n,)).tolist())
+        self._rhi.extend(np.broadcast_to(hi, (n,)).tolist())
+        self.n_rows += n
+
+    def matrix(self) -> sparse.csc_matrix:
+        if self._rows:
+            r = np.concatenate([t[0] for t in self._rows])
+            c = np.concatenate([t[1] for t in self._rows])
+            v = np.concatenate([t[2] for t in self._rows])
+        else:
+            r = c = np.zeros(0, np.int64)
+            v = np.zeros(0)
+        return sparse.csc_matrix((v, (r, c)), shape=(self.n_rows, self.n_cols))
+
+    def row_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.array(self._rlo, float), np.array(self._rhi, float)
+
+    def violation(self, x: np.ndarray) -> float:
+        """Largest violation of rows, column bounds and integrality by x (for checks and tests)."""
+        A = self.matrix()
+        ax = A @ x
+        lo, hi = self.row_bounds()
+        v = max(float(np.max(lo - ax, initial=0.0)), float(np.max(ax - hi, initial=0.0)))
+        lb, ub = np.array(self.lb), np.array(self.ub)
+        v = max(v, float(np.max(lb - x, initial=0.0)), float(np.max(x - ub, initial=0.0)))
+        integ = np.array(self.integer, bool)
+        if integ.any():
+            v = max(v, float(np.max(np.abs(x[integ] - np.round(x[integ])))))
+        return v
+
+    def solve(self, time_limit_s: float, mip_rel_gap: float, start: np.ndarray | None = None,
+              seed: int = 0, mip_abs_gap: float | None = None) -> MilpResult:
+        """Solve with HiGHS (one thread, silent). ``start``: a full MIP start (column values)."""
+        t0 = time.perf_counter()
+        A = self.matrix()
+        lo, hi = self.row_bounds()
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("threads", 1)
+        h.setOptionValue("time_limit", float(max(time_limit_s, 1e-3)))
+        h.setOptionValue("mip_rel_gap", float(mip_rel_gap))
+        if mip_abs_gap is not None:
+            h.setOptionValue("mip_abs_gap", float(mip_abs_gap))
+        h.setOptionValue("random_seed", int(seed) % 2147483647)
+        integ = np.array(self.integer, bool)
+        integrality = integ.astype(np.int32)
+        h.passModel(
+            self.n_cols, self.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise),
+            int(highspy.ObjSense.kMinimize), 0.0,
+            np.array(self.cost, float), np.array(self.lb, float), np.array(self.ub, float), lo, hi,
+            A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float), integrality,
+        )
+        accepted = None
+        if start is not None:
+            st = np.asarray(start, float).copy()
+            st[integ] = np.round(st[integ])
+            status = h.setSolution(self.n_cols, np.arange(self.n_cols, dtype=np.int32), st)
+            accepted = status == highspy.HighsStatus.kOk
+        h.run()
+        ms = h.getModelStatus()
+        info = h.getInfo()
+        feasible = info.primal_solution_status == int(highspy.SolutionStatus.kSolutionStatusFeasible)
+        x = np.array(h.getSolution().col_value, float) if feasible else None
+        gap = float(info.mip_gap) if feasible and integ.any() else (0.0 if feasible else float("nan"))
+        obj = float(info.objective_function_value) if feasible else float("nan")
+        return MilpResult(
+            status=h.modelStatusToString(ms), x=x, objective=obj, mip_gap=gap,
+            time_s=time.perf_counter() - t0, timed_out=ms == highspy.HighsModelStatus.kTimeLimit,
+            start_accepted=accepted,
+        )
