@@ -164,8 +164,9 @@ def _arc_points(c: np.ndarray, R: float, a0: float, sweep: float, step_rad: floa
 
 
 def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray | None:
-    """Arc of radius R from p (unit heading u) turning towards w until heading at w; returns the arc's
-    points (the last is the tangent point), or None when no turn is needed or w lies inside the circle."""
+    """Arc of radius R from p (unit heading u) turning until the heading points at w; returns the arc's
+    points (the last is the tangent point), or None when no turn is needed. Turns towards w's side, or
+    the other way round when w lies inside that turn circle (the long way, as a fixed-wing must)."""
     d = w - p
     cross = u[0] * d[1] - u[1] * d[0]
     dist = float(np.linalg.norm(d))
@@ -173,7 +174,15 @@ def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray
         return None
     if abs(cross) / dist < 1e-4 and float(u @ d) > 0:
         return None  # already pointing at w
-    side = 1.0 if cross >= 0 else -1.0  # +1 = left (counter-clockwise)
+    pref = 1.0 if cross >= 0 else -1.0  # +1 = left (counter-clockwise)
+    for side in (pref, -pref):
+        arc = _turn_side(p, u, R, w, side)
+        if arc is not None:
+            return arc
+    return None
+
+
+def _turn_side(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray, side: float) -> np.ndarray | None:
     n_left = np.array([-u[1], u[0]])
     c = p + side * R * n_left
     cw = w - c
@@ -196,6 +205,14 @@ def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray
     if abs(sweep) < 1e-6:
         return None
     return _arc_points(c, R, a0, sweep)
+
+
+def _segment_point_dist(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+    """Distance (m) from point c to the segment a-b."""
+    ab = b - a
+    L2 = float(ab @ ab)
+    t = 0.0 if L2 < _EPS else float(np.clip((c - a) @ ab / L2, 0.0, 1.0))
+    return float(np.linalg.norm(a + t * ab - c))
 
 
 def _segment_hits_circle(a: np.ndarray, b: np.ndarray, c: np.ndarray, r: float) -> bool:
@@ -465,23 +482,42 @@ def speed_profile(v0: float, vc: float, times: np.ndarray, a_up: float, a_dn: fl
     return v, s
 
 
-def zoh_track(p0: np.ndarray, v0: np.ndarray, pr: np.ndarray, vr: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A ZOH double-integrator trajectory through the reference samples pr, vr (N+1, 2): each input
-    a_j minimises the squared miss of sample j+1 (position, and velocity weighted by dt), then the
-    state is integrated exactly, so positions, velocities and inputs are consistent (Plan.reference)."""
+def zoh_track(
+    p0: np.ndarray, v0: np.ndarray, pr: np.ndarray, vr: np.ndarray, dt: float,
+    wn_radps: float = 0.4, zeta: float = 0.9,
+    band_mps: tuple[float, float] = (0.0, np.inf), accel_mps2: tuple[float, float] = (np.inf, np.inf),
+    a_lat_max_mps2: float = np.inf,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A ZOH double-integrator trajectory from the vehicle's state (p0, v0) onto the reference samples
+    pr, vr (N+1, 2): input a_j = feed-forward (vr_{j+1} - vr_j)/dt plus a PD pull (natural frequency
+    wn_radps, damping zeta) towards sample j, then limited like the airframe: along-track part inside
+    [-accel_mps2[1], accel_mps2[0]] and so that the speed stays in band_mps, lateral part within
+    a_lat_max_mps2. The state is integrated exactly, so positions, velocities and inputs are consistent
+    (Plan.reference), and the plan starts where the vehicle is (no jump for the autopilot; in the linear
+    world the first input corrects the offset)."""
     n = len(pr) - 1
     P = np.zeros((n + 1, 2))
     V = np.zeros((n + 1, 2))
     A = np.zeros((n, 2))
     P[0], V[0] = p0, v0
-    h2 = 0.5 * dt * dt
-    den = h2 * h2 + dt * dt * dt * dt
+    kp, kd = wn_radps**2, 2 * zeta * wn_radps
+    a_up, a_dn = accel_mps2
+    vmin, vmax = band_mps
     for j in range(n):
-        ep = pr[j + 1] - P[j] - V[j] * dt
-        ev = vr[j + 1] - V[j]
-        a = (h2 * ep + dt * dt * dt * ev) / den
+        a = (vr[j + 1] - vr[j]) / dt + kp * (pr[j] - P[j]) + kd * (vr[j] - V[j])
+        sp = float(np.linalg.norm(V[j]))
+        if sp > 1e-6:
+            e = V[j] / sp
+            nrm = np.array([-e[1], e[0]])
+            a_al = float(a @ e)
+            a_la = float(a @ nrm)
+            lo_al = max(-a_dn, (vmin - sp) / dt) if sp >= vmin else -a_dn
+            hi_al = min(a_up, (vmax - sp) / dt) if sp <= vmax else a_up
+            a_al = float(np.clip(a_al, min(lo_al, hi_al), max(lo_al, hi_al)))
+            a_la = float(np.clip(a_la, -a_lat_max_mps2, a_lat_max_mps2))
+            a = a_al * e + a_la * nrm
         A[j] = a
-        P[j + 1] = P[j] + V[j] * dt + h2 * a
+        P[j + 1] = P[j] + V[j] * dt + 0.5 * dt * dt * a
         V[j + 1] = V[j] + dt * a
     return P, V, A
 
@@ -505,6 +541,7 @@ class _Agent:
     filt: InformationFilter | None = None
     own_filt: InformationFilter | None = None
     joined_s: float = 0.0
+    prev_pos: np.ndarray | None = None
 
 
 def _edge_map(spec: Any, vehicles: Sequence[str], what: str) -> dict[tuple[str, str], float]:
@@ -648,7 +685,7 @@ class ArrivalPlanner:
             extra = ramp_distance(v_now, float(v), T, a_up, a_dn) - D0
             if extra <= 1.0:
                 return  # the plain route at this speed is already long enough
-            R_v = float(v) ** 2 / self.a_lat[vid]
+            R_v = (1.1 * float(v)) ** 2 / self.a_lat[vid]  # flyable up to 10 % above the sizing speed
             path = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max)
             if path is not None:
                 ag.path = path
@@ -831,17 +868,23 @@ class ArrivalPlanner:
             info["disagreement_s"][vid] = disagreement
             info["status"][vid] = status
             info["goals"][vid] = [float(goal[0]), float(goal[1])]
-            plans[vid] = self._plan(ag, t, v_now, vc, a_up, a_dn)
-            if float(np.linalg.norm(x_meas[:2] - goal)) <= setup.goal_tolerance_m:
+            plans[vid] = self._plan(ag, t, pos, vel, v_now, vc, a_up, a_dn)
+            # Arrived: inside the tolerance circle now, or crossed it since the last step (at 200 m/s a
+            # 1 s step is longer than the circle's chord, so a vehicle can pass through between steps).
+            here = x_meas[:2]
+            prev = ag.prev_pos if ag.prev_pos is not None else here
+            if _segment_point_dist(prev, here, goal) <= setup.goal_tolerance_m:
                 arrived.append(vid)
+            ag.prev_pos = here.copy()
             stats.append(
                 SolveStats(vid, inp.step, time.perf_counter() - t_start, status, extra={"joined": joined})
             )
         self._last_t = t
         return PlannerOutput(plans=plans, stats=stats, arrived=tuple(arrived), info=info)
 
-    def _plan(self, ag: _Agent, t: float, v0: float, vc: float, a_up: float, a_dn: float) -> Plan:
-        """The speed profile along the path sampled at t + j dt, made ZOH-consistent."""
+    def _plan(self, ag: _Agent, t: float, pos: np.ndarray, vel: np.ndarray, v0: float, vc: float, a_up: float, a_dn: float) -> Plan:
+        """The speed profile along the path sampled at t + j dt, flown by a ZOH double integrator
+        from the vehicle's (estimated) state pos, vel."""
         assert ag.path is not None
         n = max(self.setup.horizon, 2)
         times = np.arange(n + 1) * self.dt
@@ -849,7 +892,10 @@ class ArrivalPlanner:
         sj = ag.s_m + s
         pr = ag.path.point(sj)
         vr = ag.path.tangent(sj) * v[:, None]
-        P, V, A = zoh_track(pr[0], vr[0], pr, vr, self.dt)
+        P, V, A = zoh_track(
+            pos, vel, pr, vr, self.dt, band_mps=self.band[ag.vid], accel_mps2=(a_up, a_dn),
+            a_lat_max_mps2=self.a_lat[ag.vid],
+        )
         dist_goal = np.linalg.norm(P - ag.goal, axis=1)
         inside = np.nonzero(dist_goal <= self.setup.goal_tolerance_m)[0]
         return Plan(

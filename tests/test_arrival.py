@@ -376,12 +376,8 @@ def test_plan_is_an_exact_zoh_double_integrator_and_starts_on_the_state():
         P, V, A, dt = plan.positions_m, plan.velocities_mps, plan.accels_mps2, plan.dt_s
         assert np.allclose(P[1:], P[:-1] + V[:-1] * dt + 0.5 * A * dt * dt)
         assert np.allclose(V[1:], V[:-1] + A * dt)
-        # The plan starts on the state: same place, same speed, heading within the path's sampling.
-        vm = states[v].velocity_mps
-        assert np.allclose(P[0], states[v].position_m)
-        assert np.linalg.norm(V[0]) == pytest.approx(np.linalg.norm(vm))
-        assert math.degrees(math.acos(np.clip(V[0] @ vm / np.linalg.norm(V[0]) / np.linalg.norm(vm), -1, 1))) < 0.6
-        assert len(out.info["messages"]) >= 0
+        # The plan starts on the state (no jump for the autopilot).
+        assert np.allclose(P[0], states[v].position_m) and np.allclose(V[0], states[v].velocity_mps)
     assert {m[1] for m in out.info["messages"]} == set(states)  # everyone sent its ETA on the ring
 
 
