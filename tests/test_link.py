@@ -411,6 +411,11 @@ def test_bad_configuration_is_a_clear_error(tmp_path):
         make(ids=("A1", "A2"), gcs_system_id=2)
     with pytest.raises(ValueError, match="duplicate"):
         make(ids=("A1", "A1"))
+    net = make(ids=("A1",))
+    with pytest.raises(ValueError, match="unknown aircraft 'X'; known: A1"):
+        net.vehicle_tick(0.0, "X", None)
+    with pytest.raises(ValueError, match="unknown aircraft 'Y'"):
+        net.note_planner_inputs(0.0, [], ["Y"])
 
 
 # ---- tlog -----------------------------------------------------------------------------------------
@@ -479,3 +484,35 @@ def test_geodesy_matches_pymap3d_round_trip():
                                            0, 0, 0, 0, 0)
         fix = codec.decode_global_position_int(msg, ORIGIN.lat_deg, ORIGIN.lon_deg, ORIGIN.alt_m)
         assert np.max(np.abs(fix.pos_m - [e, n])) < 0.012
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.data())
+def test_check_without_unpacking_agrees_with_pymavlink_decode(data):
+    """The ground checks messages it does not use without unpacking them: it must accept and reject
+    exactly what pymavlink's full decode does, for the same reason, for any damage to any byte."""
+    from harness.link.network import VERIFIED, _Endpoint
+
+    signed = data.draw(st.booleans(), label="signed")
+    key = bytes.fromhex(KEY) if signed else None
+    tx = _Endpoint(1, 1, 0, data.draw(st.sampled_from([key, bytes(32), None]), label="tx key"))
+    s0 = straight_states(ORIGIN, 0, np.array([0.0]))[0]
+    msg = data.draw(st.sampled_from([
+        lambda m: codec.attitude(m, 1.0, s0), lambda m: codec.vfr_hud(m, s0),
+        lambda m: codec.local_position_ned(m, 1.0, s0), lambda m: codec.sys_status(m, 5, 3)]), label="msg")
+    pkt = bytearray(tx.encode(1.0, msg(tx.mav)))
+    for _ in range(data.draw(st.integers(0, 3), label="n flips")):
+        i = data.draw(st.integers(0, len(pkt) - 1), label="byte")
+        pkt[i] ^= 1 << data.draw(st.integers(0, 7), label="bit")
+    if data.draw(st.booleans(), label="truncate"):
+        pkt = pkt[: data.draw(st.integers(0, len(pkt)), label="length")]
+    if len(pkt) < 10 or pkt[0] != 0xFD:
+        return  # not a MAVLink 2 start byte: the ground always fully decodes those
+    outcomes = []
+    for full in (True, False):
+        rx = _Endpoint(255, 190, 0, key)
+        got = rx.decode(2.0, bytes(pkt), full)
+        outcomes.append((got is not None, {k: v for k, v in rx.rx.as_dict().items() if v}))
+        if full and got is not None:
+            assert got is not VERIFIED
+    assert outcomes[0] == outcomes[1]

@@ -46,6 +46,10 @@ GCS_HEARTBEAT_PERIOD_US = 1_000_000  # a GCS sends HEARTBEAT at 1 Hz on every li
 # the plan's chunks again every PLAN_RETRY_S (s), as a stop-and-wait ARQ. One second is longer than a
 # round trip on a telemetry radio and short against a planner step of several seconds.
 PLAN_RETRY_S = 1.0
+# Messages the ground unpacks; it checks CRC and signature of every other one without unpacking it.
+_GROUND_DECODES = frozenset((mav2.MAVLINK_MSG_ID_HEARTBEAT, mav2.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+                             mav2.MAVLINK_MSG_ID_HARNESS_PLAN_CHUNK))
+VERIFIED = object()  # _Endpoint.decode: accepted, not unpacked
 _TELEMETRY = ("heartbeat", "sys_status", "global_position_int", "local_position_ned", "attitude", "vfr_hud")
 
 
@@ -79,7 +83,8 @@ class RxCounters:
     """What one receiver saw on one channel (as a real ground station or autopilot would count it)."""
 
     __slots__ = ("received", "crc_failures", "rejected_unsigned", "rejected_wrong_key", "rejected_replayed",
-                 "other_errors", "out_of_order", "seq_gaps", "duplicate_seq", "not_for_me", "_last_seq")
+                 "other_errors", "unknown_msgid", "out_of_order", "seq_gaps", "duplicate_seq", "not_for_me",
+                 "_last_seq")
 
     def __init__(self) -> None:
         self.received = 0
@@ -87,7 +92,8 @@ class RxCounters:
         self.rejected_unsigned = 0
         self.rejected_wrong_key = 0
         self.rejected_replayed = 0
-        self.other_errors = 0
+        self.other_errors = 0  # bad header, length or flags (not produced by the link model's bit errors)
+        self.unknown_msgid = 0
         self.out_of_order = 0
         self.seq_gaps = 0  # packets missing by sequence number, as MAVProxy's link stats infer loss
         self.duplicate_seq = 0
@@ -138,8 +144,13 @@ class _Endpoint:
                 s.timestamp = ts
         return codec.pack(self.mav, msg)
 
-    def decode(self, t_s: float, data: bytes):
-        """Decode one received packet; returns the accepted message or None (counted as rejected)."""
+    def decode(self, t_s: float, data: bytes, full: bool = True):
+        """Check one received packet and, if ``full``, decode it.
+
+        Returns the accepted message (full), :data:`VERIFIED` (accepted, not unpacked) or None
+        (rejected, counted by reason). Both ways apply the same checks in pymavlink's order: header
+        and length, the X.25 CRC with the message's CRC_EXTRA, then the MAVLink 2 signature.
+        """
         rx = self.rx
         stream_key = old_ts = None
         if self.key is not None:
@@ -150,24 +161,65 @@ class _Endpoint:
             if len(data) > 22 and data[0] == 0xFD and data[2] & 0x01:
                 stream_key = (data[-13], data[5], data[6])
                 old_ts = s.stream_timestamps.get(stream_key)
-        # One delivery is one whole packet (datagram semantics, as mavutil's UDP links parse each
-        # datagram), so the packet goes straight to pymavlink's decode: header, length, the X.25 CRC
-        # with the message's CRC_EXTRA, then the signature.
-        try:
-            m = self.mav.decode(bytearray(data))
-        except mav2.MAVError as exc:
-            reason = str(exc.message)
-            if reason.startswith("invalid MAVLink CRC"):
-                rx.crc_failures += 1
-            elif reason == "Invalid signature":
-                self._classify_signature_failure(data, stream_key, old_ts)
-            else:
-                rx.other_errors += 1
-            return None
+        if full:
+            # One delivery is one whole packet (datagram semantics, as mavutil's UDP links parse each
+            # datagram), so the packet goes straight to pymavlink's decode.
+            try:
+                m = self.mav.decode(bytearray(data))
+            except mav2.MAVError as exc:
+                self._count_error(str(exc.message), data, stream_key, old_ts)
+                return None
+            if m._type.startswith("UNKNOWN_"):
+                rx.unknown_msgid += 1  # pymavlink skips CRC and signature for ids it does not know
+                return None
+            h = m._header
+            src, seq = (h.srcSystem, h.srcComponent), h.seq
+            result = m
+        else:
+            reason = self._verify(data)
+            if reason is not None:
+                if reason == "unknown":
+                    rx.unknown_msgid += 1
+                else:
+                    self._count_error(reason, data, stream_key, old_ts)
+                return None
+            src, seq = (data[5], data[6]), data[4]
+            result = VERIFIED
         rx.received += 1
-        h = m._header
-        rx.seq((h.srcSystem, h.srcComponent), h.seq)
-        return m
+        rx.seq(src, seq)
+        return result
+
+    def _verify(self, data: bytes) -> str | None:
+        """pymavlink's acceptance checks for a MAVLink 2 packet without unpacking its payload (the
+        ground does not use every message it receives, but must still reject what a GCS would);
+        returns None if accepted, else the reason pymavlink would give."""
+        n = len(data)
+        if n < 12:
+            return "Unable to unpack MAVLink header"
+        signed = data[2] & 0x01
+        siglen = 13 if signed else 0
+        if data[1] != n - 12 - siglen:
+            return "invalid MAVLink message length"
+        cls = mav2.mavlink_map.get(data[7] | data[8] << 8 | data[9] << 16)
+        if cls is None:
+            return "unknown"
+        end = n - siglen - 2
+        crc = data[end] | data[end + 1] << 8
+        if crc != mav2.x25crc(data[1:end] + bytes((cls.crc_extra,))).crc:
+            return "invalid MAVLink CRC"
+        if self.key is not None:
+            if not signed or not self.mav.check_signature(bytearray(data), data[5], data[6]):
+                return "Invalid signature"
+        return None
+
+    def _count_error(self, reason: str, data: bytes, stream_key, old_ts) -> None:
+        rx = self.rx
+        if reason.startswith("invalid MAVLink CRC"):
+            rx.crc_failures += 1
+        elif reason == "Invalid signature":
+            self._classify_signature_failure(data, stream_key, old_ts)
+        else:
+            rx.other_errors += 1
 
     def _classify_signature_failure(self, data: bytes, stream_key, old_ts) -> None:
         rx = self.rx
@@ -310,7 +362,10 @@ class MavLinkNetwork:
         at the first tick at or after its due time, and the next due time advances by whole periods so
         the mean rate is exact whatever the autopilot rate.
         """
-        v = self._vehicles[aircraft_id]
+        try:
+            v = self._vehicles[aircraft_id]
+        except KeyError:
+            raise ValueError(f"vehicle_tick: unknown aircraft {aircraft_id!r}; known: {', '.join(self.ids)}") from None
         t_us = int(round(t_s * 1e6))
         if t_us < v.next_due_us:
             return
@@ -451,8 +506,9 @@ class MavLinkNetwork:
         g = self._ground[index]
         v = self._by_index[index]
         self._record(t_s, data)  # every byte the ground got, corrupt ones too (mavlogdump shows them as BAD_DATA)
-        m = g.ep.decode(t_s, data)
-        if m is None:
+        full = len(data) < 10 or data[0] != 0xFD or (data[7] | data[8] << 8 | data[9] << 16) in _GROUND_DECODES
+        m = g.ep.decode(t_s, data, full)
+        if m is None or m is VERIFIED:
             return
         if m._header.srcSystem != v.sysid:
             g.ep.rx.not_for_me += 1
@@ -506,6 +562,9 @@ class MavLinkNetwork:
     def note_planner_inputs(self, t_s: float, used_predicted: Sequence[str], stale_states: Sequence[str]) -> None:
         """Count, per planner step, the aircraft whose plan (or state) the planner took from an older
         message's prediction because the newest had not arrived."""
+        unknown = sorted((set(used_predicted) | set(stale_states)) - set(self.ids))
+        if unknown:
+            raise ValueError(f"note_planner_inputs: unknown aircraft {', '.join(map(repr, unknown))}; known: {', '.join(self.ids)}")
         self._planner_steps += 1
         for aid in used_predicted:
             self._used_predicted[aid] += 1
