@@ -65,7 +65,8 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
             add_avoidance(bd, vvs[p], _centralized_lb(setup, models, p, q, n), vq=vvs[q])
     start = start_vector(bd, [cands[p] for p in names]) if (cands and opts.mip_start) else None
     res = bd.milp.solve(max(time_limit_s - (time.perf_counter() - t0), 1e-3), mip_rel_gap, start=start,
-                        seed=setup.seed, mip_abs_gap=opts.mip_abs_gap)
+                        seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
+                        highs_options=opts.highs_options)
     extra: dict[str, Any] = dict(n_binaries=int(sum(bd.milp.integer)), n_bin_avoid=bd.n_bin_avoid,
                                  n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols, start_accepted=res.start_accepted,
                                  objective=res.objective, timed_out=res.timed_out, vehicles=list(names))

@@ -29,6 +29,7 @@ class MilpOptions:
     mip_start: give the candidate to HiGHS as MIP start. prune: reachability pruning of binaries.
     mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
     check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
+    highs_options: extra HiGHS options for every solve (e.g. {"mip_heuristic_run_rins": False}).
     """
 
     init: str = "sequential"
@@ -37,11 +38,12 @@ class MilpOptions:
     init_mip_rel_gap: float = 0.2
     polygon_sides: int = 8
     min_speed_sides: int = 8
-    input_weight: float = 0.5
+    input_weight: float = 0.0
     mip_start: bool = True
     prune: bool = True
     mip_abs_gap: float | None = None
     check_tol: float | None = None
+    highs_options: Mapping[str, Any] | None = None
 
     @classmethod
     def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
@@ -184,7 +186,8 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
                 add_avoidance(bd, vv, Lb, rq=rq, T_q=o.T_q)
         start = start_vector(bd, [cand]) if (cand is not None and cand_ok and opts.mip_start) else None
         remaining = max(tl - (time.perf_counter() - t0), 1e-3)
-        res = bd.milp.solve(remaining, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap)
+        res = bd.milp.solve(remaining, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
+                                highs_options=opts.highs_options)
         status = res.status
         extra.update(n_binaries=bd.n_bin_avoid + bd.n_bin_speed + len(vv.bcols),
                      n_bin_avoid=bd.n_bin_avoid, n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols,
@@ -236,15 +239,10 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
 
 def _add_unpruned(bd: Build, vv, Lb: np.ndarray, rq: np.ndarray, T_q: int) -> None:
     """Avoidance without reachability pruning (benchmark baseline): every face of every interval gets a
-    binary, big-M from the reach boxes."""
-    from planners import problem as pr
-
-    # Reuse add_avoidance with artificially huge Lb bounds disabled: simplest is to widen the reach
-    # boxes so no face is ever provably satisfied or impossible.
-    lo, hi = vv.lo.copy(), vv.hi.copy()
+    binary; big-M values stay the tight ones from the reach boxes."""
+    plo, phi = vv.plo, vv.phi
     big = 1e3 * max(1.0, float(np.max(Lb)))
-    vv.lo = lo - big
-    vv.hi = hi + big
-    vv.lo[0], vv.hi[0] = lo[0], hi[0]
-    pr.add_avoidance(bd, vv, Lb, rq=rq, T_q=T_q)
-    vv.lo, vv.hi = lo, hi
+    vv.plo, vv.phi = vv.lo - big, vv.hi + big
+    vv.plo[0], vv.phi[0] = vv.lo[0], vv.hi[0]
+    add_avoidance(bd, vv, Lb, rq=rq, T_q=T_q)
+    vv.plo, vv.phi = plo, phi

@@ -33,7 +33,9 @@ def polygon(n_sides: int) -> np.ndarray:
     if n_sides < 3:
         raise ValueError(f"a polygon needs >= 3 sides, got {n_sides}")
     ang = 2.0 * np.pi * np.arange(n_sides) / n_sides
-    return np.column_stack([np.cos(ang), np.sin(ang)])
+    G = np.column_stack([np.cos(ang), np.sin(ang)])
+    G[np.abs(G) < 1e-12] = 0.0  # exact zeros (cos 90 deg), no 1e-17 matrix entries
+    return G
 
 
 def polygon_vertices(G: np.ndarray, bound: float) -> np.ndarray:

@@ -21,6 +21,8 @@ import numpy as np
 from scipy import sparse
 
 INF = highspy.kHighsInf
+NO_HEURISTICS = ("mip_heuristic_run_rins", "mip_heuristic_run_rens", "mip_heuristic_run_feasibility_jump",
+                 "mip_heuristic_run_root_reduced_cost")
 
 
 @dataclass
@@ -113,7 +115,8 @@ class Milp:
         return v
 
     def solve(self, time_limit_s: float, mip_rel_gap: float, start: np.ndarray | None = None,
-              seed: int = 0, mip_abs_gap: float | None = None) -> MilpResult:
+              seed: int = 0, mip_abs_gap: float | None = None,
+              highs_options: dict | None = None) -> MilpResult:
         """Solve with HiGHS (one thread, silent). ``start``: a full MIP start (column values)."""
         t0 = time.perf_counter()
         A = self.matrix()
@@ -126,6 +129,15 @@ class Milp:
         if mip_abs_gap is not None:
             h.setOptionValue("mip_abs_gap", float(mip_abs_gap))
         h.setOptionValue("random_seed", int(seed) % 2147483647)
+        if start is not None:
+            # With the candidate as incumbent the primal heuristics (sub-MIPs above all) cost far more
+            # than they find: measured 0.27 s instead of 1.4 s on a 7-vehicle sub-problem.
+            for k in NO_HEURISTICS:
+                h.setOptionValue(k, False)
+            h.setOptionValue("mip_heuristic_effort", 0.0)
+        for k, v in (highs_options or {}).items():
+            if h.setOptionValue(k, v) != highspy.HighsStatus.kOk:
+                raise ValueError(f"HiGHS rejected option {k}={v!r}")
         integ = np.array(self.integer, bool)
         integrality = integ.astype(np.int32)
         h.passModel(

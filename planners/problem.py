@@ -135,6 +135,8 @@ class VehVars:
     bcols: dict  # arrival step j -> column
     lo: np.ndarray
     hi: np.ndarray
+    plo: np.ndarray | None = None  # pruning boxes: forward reach ∩ backward reach from the goal box
+    phi: np.ndarray | None = None
 
     def act(self, j: int) -> list[int]:
         """Arrival columns with index >= j+1 (their sum is 1 iff interval j -> j+1 is flown)."""
@@ -291,8 +293,15 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
                 cols = [xcols[j, ax], c] + ([s] if s is not None else [])
                 vals = [sign, M] + ([-G_tol] if s is not None else [])
                 m.add_row(cols, vals, hi=sign * goal[ax] + gt + M)
+    # While an interval j -> j+1 is flown the vehicle has not arrived, so it can still reach the goal box
+    # by step H: ||r_t - g||_inf <= G + (H - t) V_axis T. Valid for pruning decisions (skipping an interval,
+    # dropping a face), not for big-M values (those must hold for post-arrival tails too).
+    back = G_tol + (H - np.arange(H + 1))[:, None] * T * (vm.v_axis_mps * (2.0 if soft else 1.0))
+    plo = np.maximum(lo, goal[None, :] - back)
+    phi = np.minimum(hi, goal[None, :] + back)
+    phi = np.maximum(phi, plo)
     vv = VehVars(vm=vm, H=H, x0=x0, goal=goal, xcols=xcols, ucols=ucols, tcols=tcols, bcols=bcols,
-                 lo=lo, hi=hi)
+                 lo=lo, hi=hi, plo=plo, phi=phi)
     bd.vehicles.append(vv)
     return vv
 
@@ -319,16 +328,17 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
             ok_all, poss_all = True, True
             for t in pts:
                 if vq is None:
-                    dlo = vp.lo[t, ax] - rq[t, ax]
-                    dhi = vp.hi[t, ax] - rq[t, ax]
+                    dlo, dhi = vp.lo[t, ax] - rq[t, ax], vp.hi[t, ax] - rq[t, ax]
+                    plo, phi = vp.plo[t, ax] - rq[t, ax], vp.phi[t, ax] - rq[t, ax]
                 else:
-                    dlo = vp.lo[t, ax] - vq.hi[t, ax]
-                    dhi = vp.hi[t, ax] - vq.lo[t, ax]
-                mn, mx = (dlo, dhi) if sg > 0 else (-dhi, -dlo)
+                    dlo, dhi = vp.lo[t, ax] - vq.hi[t, ax], vp.hi[t, ax] - vq.lo[t, ax]
+                    plo, phi = vp.plo[t, ax] - vq.phi[t, ax], vp.phi[t, ax] - vq.plo[t, ax]
+                mn = dlo if sg > 0 else -dhi  # for big-M: every value the variables can take
+                pmn, pmx = (plo, phi) if sg > 0 else (-phi, -plo)  # while the interval is flown
                 mins[(f, t)] = mn
-                if mn < Lb[t]:
+                if pmn < Lb[t]:
                     ok_all = False
-                if mx < Lb[t]:
+                if pmx < Lb[t]:
                     poss_all = False
             if ok_all:
                 guaranteed = f

@@ -1,0 +1,301 @@
+"""Reproduce the robust DMPC paper's experiment (Richards & How, Table I and Fig. 5) on the linear world.
+
+    python tools/reproduce_paper.py --teams 2-7 --instances 50 --seed S --out results.json
+
+Protocol (DESIGN section 4): per team size P, random instances: vehicles start evenly spaced on the
+segment (-5, 5)-(-5, -5) flying +x, goals uniform on (5, 5)-(5, -5); disturbance uniform random with
+per-axis bound F_w = 10 % of F. DMPC for every size, centralized MPC for P <= --centralized-max, on the
+same instances, from the same initial solution (computed once per instance, centralized for P <= 3,
+sequential above; recorded as ``init``). Both run to the goals in harness.linear_world.
+
+The paper's lost parameters, chosen here (units are the paper's non-dimensional ones, treated as m, s):
+  T = 1 s, V = 0.8 m/s, F = 0.2 m/s^2 (so F_w = 0.02 m/s^2), L = 0.6 m, goal tolerance G = 0.3 m,
+  horizon 24 steps, 8-sided speed/force polygons, initial velocity (0.5, 0) m/s.
+  L' = L + (F + F_w + F + F_w) T^2 / 8 = 0.71 m is the sampled separation the MILP enforces.
+  Straight flights are 10-14 m at <= 0.74 m/s: about 15 steps per vehicle, as in the paper.
+
+Printed: Table I (min, mean, max, std of the second planner step's computation time per team size and
+planner: step k = 1, the first on-line step after the initialisation at k = 0; for DMPC the sum of the
+sequential sub-problems), the arrival-time differences DMPC - centralized per vehicle (Fig. 5), and the
+counts of goals reached, separation losses, infeasible sub-problems, fallbacks and time-outs.
+
+Output ``--out results.json``: {"parameters": {...}, "records": [...], "summary": {...}}. One record per
+instance and planner with keys: instance, team_size, planner, step2_time_s, step_times_s (every step),
+arrival_steps ({vehicle: step k of arrival or null}), min_separation (exact continuous-time minimum of
+||r_p - r_q||_inf over all pairs while both are active, m), reached_all, infeasible (count of infeasible
+sub-problems), fallbacks, timeouts, candidate_infeasible, init, trajectory_prefix.
+
+Trajectories: ``<out without .json>_trajectories.npz`` (numpy savez_compressed, no pickles). For every
+record, one array per vehicle under the key ``"<trajectory_prefix>/<vehicle>"``, shape (n, 7), one row
+per planner step while the vehicle is in the problem: columns t_s, x_m, y_m, vx_mps, vy_mps, ax_mps2,
+ay_mps2, where (ax, ay) is the total acceleration (plan input + disturbance) held over [t, t + T) (the
+last row, at arrival, has zeros). The motion between rows is the exact ZOH parabola
+r(t + tau) = r + v tau + a tau^2 / 2, so separation can be recomputed exactly by anyone (e.g. with
+harness.linear_world.min_separation_exact on each step of each pair).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from harness.linear_world import min_separation_exact, run_linear_world  # noqa: E402
+from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
+from planners.centralized import CentralizedPlanner, initial_solution  # noqa: E402
+from planners.dmpc import DMPCPlanner  # noqa: E402
+
+PARAMS = dict(T_s=1.0, V_mps=0.8, F_mps2=0.2, Fw_fraction=0.1, L_m=0.6, goal_tolerance_m=0.3, horizon=24,
+              v0_mps=0.5, polygon_sides=8, disturbance="random")
+
+
+def paper_instance(P: int, rng: np.random.Generator, params: dict = PARAMS) -> tuple[dict, dict]:
+    """x0 (4,) and goals (2,) per vehicle 'v1'..'vP' (planning order = start order, top to bottom)."""
+    ys = np.linspace(5.0, -5.0, P)
+    names = [f"v{i + 1}" for i in range(P)]
+    x0 = {n: np.array([-5.0, ys[i], params["v0_mps"], 0.0]) for i, n in enumerate(names)}
+    goals = {n: np.array([5.0, rng.uniform(-5.0, 5.0)]) for n in names}
+    return x0, goals
+
+
+def paper_setup(names, params: dict = PARAMS, time_limit_s: float = 30.0, mip_rel_gap: float = 0.05,
+                options: dict | None = None) -> PlannerSetup:
+    F = params["F_mps2"]
+    lim = VehicleLimits(v_max_mps=params["V_mps"], f_max_mps2=F, f_w_mps2=params["Fw_fraction"] * F)
+    return PlannerSetup(vehicles=tuple(names), limits={n: lim for n in names}, T_s=params["T_s"],
+                        horizon=params["horizon"], separation_L_m=params["L_m"],
+                        goal_tolerance_m=params["goal_tolerance_m"], time_limit_s=time_limit_s,
+                        mip_rel_gap=mip_rel_gap, options=dict(options or {}))
+
+
+def initial_plans(setup: PlannerSetup, x0: dict, goals: dict, method: str):
+    """The initial feasible solution, computed once and handed to both planners."""
+    pl = DMPCPlanner(replace(setup, options={"init": method, **setup.options}))
+    names = list(setup.vehicles)
+    inp = PlannerInput(0.0, 0, {n: VehicleState(x0[n][:2], x0[n][2:]) for n in names}, goals, {}, tuple(names))
+    t = time.perf_counter()
+    plans, stats, used = initial_solution(pl, inp, names, {n: x0[n] for n in names}, goals)
+    return plans, used, time.perf_counter() - t
+
+
+def trajectory_rows(res, setup: PlannerSetup, v: str) -> np.ndarray:
+    rows = []
+    steps = [s for s in res.steps if v in s.states]
+    for s0, s1 in zip(steps, steps[1:] + [None]):
+        x = s0.states[v]
+        if s1 is not None and v in s1.states:
+            a = (s1.states[v][2:] - x[2:]) / (s1.t_s - s0.t_s)
+        else:
+            a = np.zeros(2)
+        rows.append([s0.t_s, *x, *a])
+    return np.array(rows, float).reshape(-1, 7)
+
+
+def min_sep_from_rows(rows: dict[str, np.ndarray], T: float) -> float:
+    """Exact continuous-time minimum of ||r_p - r_q||_inf (m) over all pairs while both fly."""
+    names = list(rows)
+    best = float("inf")
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            ra, rb = rows[a], rows[b]
+            ib = {round(r[0], 9): k for k, r in enumerate(rb)}
+            for ka, q in enumerate(ra):
+                kb = ib.get(round(q[0], 9))
+                if kb is None:
+                    continue
+                r = rb[kb]
+                if ka == len(ra) - 1 or kb == len(rb) - 1:
+                    m = float(np.max(np.abs(q[1:3] - r[1:3])))  # arrival sample: that vehicle leaves here
+                else:
+                    m, _ = min_separation_exact(q[1:5], q[5:7], r[1:5], r[5:7], T)
+                best = min(best, m)
+    return best
+
+
+def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used: str, rng_seed: int,
+            duration_s: float):
+    opts = {"initial_plans": plans0, **setup.options}
+    s = replace(setup, options=opts)
+    pl = DMPCPlanner(s) if planner_name == "dmpc" else CentralizedPlanner(s)
+    names = list(setup.vehicles)
+    res = run_linear_world(s, pl, x0, goals, altitudes_m={n: 0.0 for n in names}, goal_changes={},
+                           disturbance=PARAMS["disturbance"], fraction=1.0,
+                           rng=np.random.default_rng(rng_seed), duration_s=duration_s, truth_hz=1.0 / setup.T_s)
+    rows = {v: trajectory_rows(res, setup, v) for v in names}
+    step_times = [float(st.info.get("solve_time_s", sum(x.time_s for x in st.stats))) for st in res.steps]
+    all_stats = [x for st in res.steps[1:] for x in st.stats]
+    rec = dict(
+        team_size=len(names), planner=planner_name,
+        step2_time_s=step_times[1] if len(step_times) > 1 else float("nan"),
+        step_times_s=step_times,
+        arrival_steps={v: (None if res.arrivals_s[v] is None else int(round(res.arrivals_s[v] / setup.T_s)))
+                       for v in names},
+        min_separation=min_sep_from_rows(rows, setup.T_s),
+        reached_all=all(res.arrivals_s[v] is not None for v in names),
+        infeasible=int(sum(x.infeasible for x in all_stats)),
+        fallbacks=int(sum(x.fallback for x in all_stats)),
+        timeouts=int(sum(bool(x.extra.get("timed_out")) for x in all_stats)),
+        candidate_infeasible=int(sum(x.candidate_feasible is False for x in all_stats)),
+        init=init_used, wall_time_s=res.wall_time_s,
+    )
+    return rec, rows
+
+
+def parse_teams(s: str) -> list[int]:
+    out = []
+    for part in s.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out += list(range(int(a), int(b) + 1))
+        else:
+            out.append(int(part))
+    if not out or min(out) < 1:
+        raise SystemExit(f"--teams: bad team sizes {s!r} (e.g. 2-7 or 2,3,5)")
+    return out
+
+
+def stats4(xs):
+    xs = np.array([x for x in xs if np.isfinite(x)], float)
+    if xs.size == 0:
+        return (float("nan"),) * 4
+    return float(xs.min()), float(xs.mean()), float(xs.max()), float(xs.std())
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--teams", default="2-7")
+    ap.add_argument("--instances", type=int, default=50)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="results.json")
+    ap.add_argument("--centralized-max", type=int, default=5, help="largest team also run centralized")
+    ap.add_argument("--time-limit", type=float, default=30.0, help="per DMPC sub-problem (s)")
+    ap.add_argument("--centralized-time-limit", type=float, default=60.0, help="per centralized solve (s)")
+    ap.add_argument("--gap", type=float, default=0.0, help="mip_rel_gap (0: solve to optimality, as the paper)")
+    ap.add_argument("--abs-gap", type=float, default=0.99,
+                    help="mip_abs_gap in arrival steps (< 1: optimal, the cost is a whole number of steps)")
+    ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run (upper bound)")
+    args = ap.parse_args(argv)
+    teams = parse_teams(args.teams)
+    rng = np.random.default_rng(args.seed)
+    records = []
+    traj = {}
+    t_start = time.perf_counter()
+    for P in teams:
+        for inst in range(args.instances):
+            x0, goals = paper_instance(P, rng)
+            run_seed = int(rng.integers(2**31))
+            names = list(x0)
+            setup = paper_setup(names, time_limit_s=args.time_limit, mip_rel_gap=args.gap,
+                                options={"mip_abs_gap": args.abs_gap})
+            method = "centralized" if P <= 3 else "sequential"
+            plans0, used, t_init = initial_plans(setup, x0, goals, method)
+            planners = ["dmpc"] + (["centralized"] if P <= args.centralized_max else [])
+            for pn in planners:
+                s = setup if pn == "dmpc" else replace(setup, time_limit_s=args.centralized_time_limit)
+                rec, rows = run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration)
+                prefix = f"P{P}/i{inst}/{pn}"
+                rec.update(instance=inst, trajectory_prefix=prefix, init_time_s=t_init,
+                           goals={v: goals[v].tolist() for v in names}, x0={v: x0[v].tolist() for v in names})
+                records.append(rec)
+                for v, r in rows.items():
+                    traj[f"{prefix}/{v}"] = r
+                print(f"P={P} inst={inst:2d} {pn:11s} step2={rec['step2_time_s']:.3f}s "
+                      f"arrive={list(rec['arrival_steps'].values())} minsep={rec['min_separation']:.3f} "
+                      f"reached={rec['reached_all']} infeas={rec['infeasible']} fb={rec['fallbacks']} "
+                      f"init={used}", flush=True)
+    summary = summarize(records, teams)
+    out = Path(args.out)
+    params = dict(PARAMS, F_w_mps2=PARAMS["Fw_fraction"] * PARAMS["F_mps2"], seed=args.seed,
+                  instances=args.instances, teams=teams, time_limit_s=args.time_limit,
+                  centralized_time_limit_s=args.centralized_time_limit, mip_rel_gap=args.gap,
+                  mip_abs_gap=args.abs_gap,
+                  centralized_max=args.centralized_max, wall_time_s=time.perf_counter() - t_start,
+                  machine=f"{os.cpu_count()} cores")
+    doc = {"parameters": params, "records": records, "summary": summary}
+    tmp = out.with_suffix(out.suffix + ".tmp")
+    tmp.write_text(json.dumps(doc, indent=1, default=float))
+    os.replace(tmp, out)
+    npz = out.with_name(out.stem + "_trajectories.npz")
+    np.savez_compressed(npz, **traj)
+    print_summary(summary)
+    print(f"wrote {out} and {npz}")
+    bad = summary["totals"]
+    return 0 if (bad["not_reached"] == 0 and bad["separation_losses"] == 0 and bad["infeasible"] == 0) else 1
+
+
+def summarize(records, teams):
+    L = PARAMS["L_m"]
+    table = {}
+    for P in teams:
+        for pn in ("dmpc", "centralized"):
+            rs = [r for r in records if r["team_size"] == P and r["planner"] == pn]
+            if rs:
+                mn, me, mx, sd = stats4([r["step2_time_s"] for r in rs])
+                allsteps = [t for r in rs for t in r["step_times_s"][1:]]
+                table[f"{P}/{pn}"] = dict(team_size=P, planner=pn, n=len(rs), min=mn, mean=me, max=mx, std=sd,
+                                          all_steps_mean=float(np.mean(allsteps)) if allsteps else float("nan"),
+                                          all_steps_max=float(np.max(allsteps)) if allsteps else float("nan"))
+    diffs = {}
+    for P in teams:
+        d = []
+        for r in records:
+            if r["team_size"] != P or r["planner"] != "dmpc":
+                continue
+            c = [x for x in records if x["planner"] == "centralized" and x["team_size"] == P
+                 and x["instance"] == r["instance"]]
+            if not c:
+                continue
+            for v, k in r["arrival_steps"].items():
+                kc = c[0]["arrival_steps"][v]
+                if k is not None and kc is not None:
+                    d.append(k - kc)
+        if d:
+            vals, counts = np.unique(d, return_counts=True)
+            diffs[str(P)] = dict(mean=float(np.mean(d)), histogram={str(int(a)): int(b) for a, b in zip(vals, counts)},
+                                 mean_total_per_instance=float(np.sum(d)) / max(1, len(d) / P))
+    totals = dict(
+        runs=len(records),
+        not_reached=sum(not r["reached_all"] for r in records),
+        separation_losses=sum(r["min_separation"] < L - 1e-9 for r in records),
+        infeasible=sum(r["infeasible"] for r in records),
+        fallbacks=sum(r["fallbacks"] for r in records),
+        timeouts=sum(r["timeouts"] for r in records),
+        candidate_infeasible=sum(r["candidate_infeasible"] for r in records),
+        min_separation=min((r["min_separation"] for r in records), default=float("nan")),
+    )
+    speedup = {}
+    for P in teams:
+        a, b = table.get(f"{P}/dmpc"), table.get(f"{P}/centralized")
+        if a and b and a["mean"] > 0:
+            speedup[str(P)] = b["mean"] / a["mean"]
+    return {"table1": table, "fig5_arrival_diff": diffs, "totals": totals, "speedup_centralized_over_dmpc": speedup}
+
+
+def print_summary(s):
+    print("\nTable I: computation time of the second planner step (s)")
+    print(f"{'P':>3} {'planner':12s} {'n':>3} {'min':>8} {'mean':>8} {'max':>8} {'std':>8} | all steps mean/max")
+    for row in s["table1"].values():
+        print(f"{row['team_size']:>3} {row['planner']:12s} {row['n']:>3} {row['min']:8.3f} {row['mean']:8.3f} "
+              f"{row['max']:8.3f} {row['std']:8.3f} | {row['all_steps_mean']:.3f} / {row['all_steps_max']:.3f}")
+    if s["speedup_centralized_over_dmpc"]:
+        print("centralized / DMPC mean step-2 time: " +
+              ", ".join(f"P={k}: {v:.1f}x" for k, v in s["speedup_centralized_over_dmpc"].items()))
+    print("\nFig. 5: arrival step DMPC - centralized per vehicle (value: count)")
+    for P, d in s["fig5_arrival_diff"].items():
+        print(f"  P={P}: mean {d['mean']:+.2f}  " + "  ".join(f"{k}:{v}" for k, v in d["histogram"].items()))
+    t = s["totals"]
+    print(f"\nruns {t['runs']}: goals not reached in {t['not_reached']}, separation losses {t['separation_losses']} "
+          f"(min separation {t['min_separation']:.4f} m vs L = {PARAMS['L_m']} m), infeasible sub-problems "
+          f"{t['infeasible']}, fallbacks {t['fallbacks']}, time-outs {t['timeouts']}, "
+          f"infeasible candidates {t['candidate_infeasible']}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
