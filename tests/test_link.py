@@ -201,6 +201,10 @@ def test_a_plan_too_long_for_the_link_is_a_clear_error():
         net.send_plans(0.0, {"A1": p})
     with pytest.raises(ValueError, match="unknown aircraft 'ZZ'"):
         net.send_plans(0.0, {"ZZ": p})
+    bad = straight_plan("A1", 0, 0.0)
+    bad.positions_m[3, 1] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        net.send_plans(0.0, {"A1": bad})
 
 
 def test_lost_plans_leave_the_vehicle_on_its_last_plan_and_are_counted():
@@ -472,7 +476,7 @@ def test_stats_are_json_and_have_the_report_keys():
                 assert k in s[direction][a]
             assert set(s[direction][a]["latency_s"]) == {"n", "mean", "p95", "max"}
     assert {"signing", "plans", "planner_inputs", "impairments", "system_ids"} <= set(s)
-    assert s["system_ids"] == {"A1": 1, "A2": 2, "gcs": 255}
+    assert s["system_ids"] == {"aircraft": {"A1": 1, "A2": 2}, "gcs": 255}
 
 
 def test_geodesy_matches_pymap3d_round_trip():

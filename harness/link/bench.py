@@ -55,11 +55,18 @@ def run(aircraft: int = 5, duration_s: float = 60.0, autopilot_hz: float = 40.0,
     net = MavLinkNetwork(cfg, ids, origin, np.random.default_rng(0), tlog)
     w0 = time.perf_counter()
     c0 = time.process_time()
+    pc = time.perf_counter
+    t_tick = t_adv = 0.0
     for k in range(n + 1):
         t = float(times[k])
+        a0 = pc()
         for i, a in enumerate(ids):
             net.vehicle_tick(t, a, states[i][k])
+        a1 = pc()
         net.advance(t)
+        a2 = pc()
+        t_tick += a1 - a0
+        t_adv += a2 - a1
         for a in ids:
             net.vehicle_plan(a)
         if k in plans:
@@ -74,7 +81,9 @@ def run(aircraft: int = 5, duration_s: float = 60.0, autopilot_hz: float = 40.0,
     return {"aircraft": aircraft, "duration_s": duration_s, "autopilot_hz": autopilot_hz, "signing": signing,
             "loss": loss, "latency_s": latency_s, "tlog": tlog is not None, "wall_s": wall, "cpu_s": cpu,
             "link_cpu_ms_per_sim_s": 1000.0 * cpu / duration_s, "packets": pk,
-            "cpu_us_per_packet": 1e6 * cpu / max(pk, 1), "x_real_time_link_alone_cpu": duration_s / cpu}
+            "cpu_us_per_packet": 1e6 * cpu / max(pk, 1), "x_real_time_link_alone_cpu": duration_s / cpu,
+            "vehicle_tick_ms_per_sim_s": 1000.0 * t_tick / duration_s,
+            "advance_ms_per_sim_s": 1000.0 * t_adv / duration_s}
 
 
 def main(argv: list[str] | None = None) -> None:

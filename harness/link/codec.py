@@ -192,6 +192,11 @@ def plan_chunks(mav: mav2.MAVLink, plan: Plan, plan_id: int, plan_system: int,
         raise ValueError(f"plan for {plan.vehicle!r} has {n} samples; the link carries at most {MAX_PLAN_SAMPLES}")
     if plan.accels_mps2.shape[0] != n - 1 or plan.velocities_mps.shape[0] != n:
         raise ValueError(f"plan for {plan.vehicle!r}: positions, velocities must be (N+1, 2) and accels (N, 2)")
+    if not (np.isfinite(plan.positions_m).all() and np.isfinite(plan.velocities_mps).all()
+            and np.isfinite(plan.accels_mps2).all()):
+        raise ValueError(f"plan for {plan.vehicle!r} has non-finite values: not sent")
+    if not 0.0 < plan.dt_s < 4294.0:
+        raise ValueError(f"plan for {plan.vehicle!r}: dt_s={plan.dt_s} outside (0, 4294) s (uint32 microseconds)")
     pos = plan.positions_m.tolist()
     vel = plan.velocities_mps.tolist()
     acc = plan.accels_mps2.tolist() + [[0.0, 0.0]]

@@ -663,7 +663,8 @@ class MavLinkNetwork:
                                  "stale_states": dict(self._stale_states)}
         imp = self.cfg.impairments
         out["impairments"] = {k: getattr(imp, k) for k in ("latency_s", "jitter_s", "loss", "reorder", "duplicate", "corrupt")}
-        out["system_ids"] = {aid: v.sysid for aid, v in self._vehicles.items()} | {"gcs": self.cfg.gcs_system_id}
+        out["system_ids"] = {"aircraft": {aid: v.sysid for aid, v in self._vehicles.items()},
+                             "gcs": self.cfg.gcs_system_id}
         out["injected"] = self._injected
         out["in_flight_at_close"] = self._in_flight_at_close
         if self._tlog is not None:
