@@ -459,7 +459,11 @@ class MavLinkNetwork:
     # ---- ground side -----------------------------------------------------------------------------
 
     def send_plans(self, t_s: float, plans: dict[str, Plan]) -> None:
-        """Send each aircraft its plan: a setpoint (the plan's reference at t_s) and the whole plan."""
+        """Send each aircraft its plan: a setpoint (the plan's reference at t_s) and the whole plan.
+
+        All plans are checked before any is sent, so a bad plan raises without a partial send.
+        """
+        batch = []
         for aid, plan in plans.items():
             v = self._vehicles.get(aid)
             if v is None:
@@ -468,6 +472,8 @@ class MavLinkNetwork:
             pid = 0 if g.plan_id_sent is None else (g.plan_id_sent + 1) & 0xFFFF
             msgs = [codec.setpoint(g.ep.mav, t_s, v.sysid, plan)]
             msgs += codec.plan_chunks(g.ep.mav, plan, pid, v.sysid, v.sysid)
+            batch.append((v, g, pid, plan, msgs))
+        for v, g, pid, plan, msgs in batch:
             g.plan_id_sent, g.plan_sent = pid, plan
             g.plans_sent += 1
             g.retry_at_s = t_s + PLAN_RETRY_S
