@@ -1,0 +1,19 @@
+name: c172p
+description: Cessna 172P Skyhawk (JSBSim c172p), the default light single.
+jsbsim_model: c172p
+cruise_mps: 50.0
+stall_mps: 24.0
+v_min_mps: 44.0
+v_max_mps: 56.0
+f_lat_max_mps2: 4.57
+f_along_max_mps2: 0.9
+f_max_mps2: 0.5
+f_max_rationale: TBD
+f_w_mps2: 0.1
+f_w_rationale: TBD
+max_bank_deg: 25.0
+max_pitch_deg: 15.0
+stall_alpha_deg: 16.0
+min_agl_m: 5.0
+default_altitude_m: 1000.0
+gains: {}

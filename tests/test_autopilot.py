@@ -1,0 +1,190 @@
+"""The inner autopilot flying real JSBSim aircraft: altitude hold in turns, speed and heading changes,
+bounded errors in MIL-SPEC turbulence, determinism. Short simulated times to stay fast."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from aircraft.autopilot import Autopilot
+from aircraft.calibration import calibrate, equivalent_disturbance
+from aircraft.jsbsim_aircraft import JSBSimAircraft
+from aircraft.profile import load_profile
+from aircraft.state import Reference
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+FDM_HZ, AP_HZ = 120, 40
+
+
+def zoh_reference(r0, v0, accs, T):
+    """A ZOH double-integrator plan (the planner's model) as a function t -> (r, v, a), 2-D."""
+    accs = [np.asarray(a, float) for a in accs]
+    rs, vs = [np.asarray(r0, float)], [np.asarray(v0, float)]
+    for a in accs:
+        rs.append(rs[-1] + vs[-1] * T + 0.5 * a * T * T)
+        vs.append(vs[-1] + a * T)
+
+    def ref(t):
+        j = min(int(t // T), len(accs))
+        tau = t - j * T
+        a = accs[j] if j < len(accs) else np.zeros(2)
+        return rs[j] + vs[j] * tau + 0.5 * a * tau * tau, vs[j] + a * tau, a
+
+    return ref, vs
+
+
+def turn_inputs(v0, a_lat, turn_deg, T):
+    """ZOH inputs for a constant-speed turn (right if a_lat > 0) of turn_deg, then straight."""
+    v = np.asarray(v0, float)
+    speed = float(np.hypot(*v))
+    step = 2 * math.asin(min(1.0, abs(a_lat) * T / (2 * speed)))  # chord |dv| = a T
+    accs, left = [], math.radians(turn_deg)
+    while left > 1e-9:
+        d = min(step, left)
+        s = -math.copysign(1.0, a_lat)  # right turn = clockwise in ENU
+        c, sn = math.cos(s * d), math.sin(s * d)
+        vn = np.array([c * v[0] - sn * v[1], sn * v[0] + c * v[1]])
+        accs.append((vn - v) / T)
+        v, left = vn, left - d
+    return accs, v
+
+
+def fly(profile, ref, t_end, alt, **kw):
+    """Fly ref for t_end seconds; return per-tick arrays and the aircraft."""
+    args = dict(origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
+                alt_msl_m=alt, heading_deg=0.0, speed_mps=profile.cruise_mps, fdm_hz=FDM_HZ, seed=3)
+    args.update(kw)
+    ac = JSBSimAircraft(profile, **args)
+    ap = Autopilot(profile, 1.0 / AP_HZ)
+    rows = []
+    while ac.t_s < t_end - 1e-9:
+        s = ac.state()
+        p, v, a = ref(s.t_s)
+        cmd = ap.step(s, Reference(np.array([p[0], p[1], alt]), np.array([v[0], v[1], 0.0]), np.array([a[0], a[1], 0.0])))
+        ac.apply(cmd)
+        ac.advance(FDM_HZ // AP_HZ)
+        assert ac.divergence() is None, ac.divergence_detail
+        rows.append((s.t_s, s.alt_msl_m - alt, float(np.hypot(*(s.pos_enu_m[:2] - p))), s.airspeed_mps,
+                     math.degrees(s.yaw_rad), math.degrees(s.roll_rad), float(np.hypot(*(s.vel_enu_mps[:2] - v)))))
+    return np.array(rows), ac
+
+
+@pytest.mark.parametrize("a_lat", [2.5, -2.5])
+def test_c172p_holds_altitude_through_90_degree_turns(a_lat):
+    prof = load_profile("c172p")
+    T = 5.0
+    v0 = np.array([0.0, prof.cruise_mps])
+    accs, v_end = turn_inputs(v0, a_lat, 90.0, T)
+    ref, _ = zoh_reference((0.0, 0.0), v0, [np.zeros(2)] + accs, T)
+    t_end = (len(accs) + 3) * T
+    rows, ac = fly(prof, ref, t_end, 1000.0)
+    assert np.abs(rows[:, 1]).max() < 3.0, "altitude within a few metres"
+    assert rows[:, 2].max() < 40.0, "position tracking"
+    assert rows[-1, 2] < 10.0
+    heading_target = 90.0 if a_lat > 0 else 270.0
+    assert abs((rows[-1, 4] - heading_target + 180) % 360 - 180) < 3.0, "new heading reached"
+    assert np.abs(rows[:, 5]).max() <= prof.max_bank_deg + 3.0, "bank limit"
+
+
+def test_c172p_speed_step_is_tracked():
+    prof = load_profile("c172p")
+    T = 5.0
+    v0 = np.array([0.0, prof.cruise_mps])
+    a = prof.f_max_mps2
+    n = int(round(5.0 / (a * T)))  # +5 m/s
+    ref, vs = zoh_reference((0.0, 0.0), v0, [np.zeros(2)] + [np.array([0.0, a])] * n + [np.zeros(2)] * 4, T)
+    rows, _ = fly(prof, ref, (n + 5) * T, 1000.0)
+    target = prof.cruise_mps + n * a * T
+    assert abs(rows[-1, 3] - target) < 1.0, "airspeed reached the new speed"
+    assert rows[:, 2].max() < 20.0 and rows[-1, 2] < 5.0
+    assert np.abs(rows[:, 1]).max() < 3.0
+
+
+def test_c172p_heading_change_from_an_offset_start_is_tracked():
+    # The plan starts 60 m to the east of the aircraft heading east while the aircraft heads north:
+    # feedback must turn it onto the plan.
+    prof = load_profile("c172p")
+    V = prof.cruise_mps
+    ref, _ = zoh_reference((60.0, 0.0), (V * math.sin(math.radians(30)), V * math.cos(math.radians(30))), [], 5.0)
+    rows, _ = fly(prof, ref, 60.0, 1000.0)
+    assert rows[-1, 2] < 10.0, "converged onto the plan"
+    assert abs((rows[-1, 4] - 30.0 + 180) % 360 - 180) < 3.0
+    assert np.abs(rows[:, 1]).max() < 5.0
+
+
+def test_bounded_errors_in_milspec_turbulence():
+    prof = load_profile("c172p")
+    T = 5.0
+    v0 = np.array([0.0, prof.cruise_mps])
+    accs, _ = turn_inputs(v0, 2.0, 90.0, T)
+    ref, _ = zoh_reference((0.0, 0.0), v0, [np.zeros(2)] + accs + [np.zeros(2)] * 2, T)
+    rows, _ = fly(prof, ref, (len(accs) + 3) * T, 1000.0, turbulence_severity=3,
+                  turbulence_windspeed_20ft_mps=7.7, wind_ned_mps=(3.0, -4.0, 0.0))
+    assert np.abs(rows[:, 1]).max() < 20.0
+    assert rows[:, 2].max() < 60.0
+    assert rows[:, 3].min() > prof.stall_mps * 1.3
+
+
+def test_f16_holds_altitude_in_a_turn():
+    prof = load_profile("f16")
+    T = 5.0
+    v0 = np.array([0.0, prof.cruise_mps])
+    accs, _ = turn_inputs(v0, 5.0, 90.0, T)
+    ref, _ = zoh_reference((0.0, 0.0), v0, [np.zeros(2)] + accs + [np.zeros(2)], T)
+    rows, _ = fly(prof, ref, (len(accs) + 2) * T, prof.default_altitude_m)
+    assert np.abs(rows[:, 1]).max() < 10.0
+    assert rows[:, 2].max() < 60.0
+
+
+def test_deterministic_and_reset_is_bumpless():
+    prof = load_profile("c172p")
+    V = prof.cruise_mps
+    ref, _ = zoh_reference((0.0, 0.0), (0.0, V), [np.array([1.0, 0.0])] * 2, 5.0)
+    a, _ = fly(prof, ref, 10.0, 1000.0, turbulence_severity=2, turbulence_windspeed_20ft_mps=5.0)
+    b, _ = fly(prof, ref, 10.0, 1000.0, turbulence_severity=2, turbulence_windspeed_20ft_mps=5.0)
+    assert np.array_equal(a, b)
+    ac = JSBSimAircraft(prof, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
+                        alt_msl_m=1000.0, heading_deg=0.0, speed_mps=V, fdm_hz=FDM_HZ, seed=1)
+    ap = Autopilot(prof, 1.0 / AP_HZ)
+    s = ac.state()
+    hold = Reference(np.array([*s.pos_enu_m[:2], 1000.0]), np.array([*s.vel_enu_mps[:2], 0.0]), np.zeros(3))
+    for _ in range(2):
+        cmd = ap.step(s, hold)
+        # On the trimmed aircraft with its own state as the reference, the commands are the trim.
+        assert cmd.throttle == pytest.approx(s.throttle_norm, abs=0.02)
+        assert abs(cmd.aileron) < 0.02 and abs(cmd.elevator) < 0.05 and abs(cmd.rudder) < 0.05
+        assert set(ap.last_debug) >= {"bank_cmd_rad", "pitch_cmd_rad", "alt_err_m"}
+        ap.reset()
+        assert ap.last_debug == {}
+
+
+def test_bad_dt_rejected():
+    with pytest.raises(ValueError, match="dt_s"):
+        Autopilot(load_profile("c172p"), 0.0)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    x0=st.lists(st.floats(-1e4, 1e4), min_size=4, max_size=4),
+    u=st.lists(st.floats(-5, 5), min_size=2, max_size=2),
+    w=st.lists(st.floats(-1, 1), min_size=2, max_size=2),
+    T=st.floats(0.5, 10.0),
+)
+def test_equivalent_disturbance_inverts_the_double_integrator(x0, u, w, T):
+    x0, u, w = np.array(x0), np.array(u), np.array(w)
+    A = np.block([[np.eye(2), T * np.eye(2)], [np.zeros((2, 2)), np.eye(2)]])
+    B = np.vstack([T * T / 2 * np.eye(2), T * np.eye(2)])
+    x1 = A @ x0 + B @ (u + w)
+    got = equivalent_disturbance(np.vstack([x0, x1]), u[None, :], T)
+    assert np.allclose(got[0], w, atol=1e-6 * (1 + np.abs(x0).max() / T**2))
+
+
+def test_calibration_short_run_is_sane():
+    prof = load_profile("c172p")
+    res = calibrate(prof, T_s=5.0, seed=0, max_steps=4)
+    assert res["n_steps"] == 4 and res["diverged"] is None
+    # Straight and level in calm air: the aircraft is the double integrator to well within f_w.
+    assert res["w_axis_max_mps2"] < prof.f_w_mps2
+    assert res["max_alt_dev_m"] < 2.0
