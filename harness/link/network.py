@@ -125,7 +125,6 @@ class _Endpoint:
 
     def __init__(self, system_id: int, component_id: int, link_id: int, key: bytes | None) -> None:
         self.mav = mav2.MAVLink(None, system_id, component_id)
-        self.mav.robust_parsing = True  # bad bytes come back as BAD_DATA (counted), not as exceptions
         self.rx = RxCounters()
         self.key = key
         if key is not None:
@@ -588,8 +587,19 @@ class MavLinkNetwork:
                 hb = g.ep.mav.heartbeat_encode(mav2.MAV_TYPE_GCS, mav2.MAV_AUTOPILOT_INVALID, 0, 0, mav2.MAV_STATE_ACTIVE)
                 self._ground_send(t_s, v.index, g.ep.encode(t_s, hb))
             self._next_gcs_hb_us += GCS_HEARTBEAT_PERIOD_US * (1 + (t_us - self._next_gcs_hb_us) // GCS_HEARTBEAT_PERIOD_US)
-        if t_s >= self._retry_at_s:
+        self._deliver(t_s)
+        if t_s >= self._retry_at_s:  # after the deliveries: an echo arriving now cancels the retry
             self._retransmit_plans(t_s)
+            self._deliver(t_s)  # on a zero-latency link the retry lands in this tick
+        self._flush_records(codec.tlog_usec(t_s))
+        if second and self._tlog is not None:
+            self._tlog.flush()  # once per simulated second: `mavlogdump.py -f link.tlog.partial` can follow
+        self._t_last_s = t_s
+        if self._pacer is not None:
+            self._pacer.pace(t_s)
+
+    def _deliver(self, t_s: float) -> None:
+        """Run both ends' receive logic on every packet due by t_s (replies sent meanwhile included)."""
         tr = self._transport
         while (d := tr.deliver_due(t_s)) is not None:
             i, up = divmod(d[3], 2)
@@ -597,12 +607,6 @@ class MavLinkNetwork:
                 self._vehicle_receive(d[0], self._by_index[i], d[4])
             else:
                 self._ground_receive(d[0], i, d[4])
-        self._flush_records(codec.tlog_usec(t_s))
-        if second and self._tlog is not None:
-            self._tlog.flush()  # once per simulated second: `mavlogdump.py -f link.tlog.partial` can follow
-        self._t_last_s = t_s
-        if self._pacer is not None:
-            self._pacer.pace(t_s)
 
     def _record(self, t_s: float, data: bytes) -> None:
         if self._tlog is None and self._mirror is None:
