@@ -62,7 +62,8 @@ def time_boot_ms(t_s: float) -> int:
 
 
 def _i16(v: float) -> int:
-    return max(-32768, min(32767, int(round(v))))
+    i = int(round(v))
+    return i if -32768 <= i <= 32767 else (32767 if i > 0 else -32768)
 
 
 def _wrap_pi(a: float) -> float:
@@ -70,7 +71,7 @@ def _wrap_pi(a: float) -> float:
 
 
 def _deg360(a_rad: float) -> float:
-    return math.degrees(a_rad) % 360.0
+    return math.degrees(float(a_rad)) % 360.0
 
 
 def pack(mav: mav2.MAVLink, msg: mav2.MAVLink_message) -> bytes:
@@ -108,20 +109,19 @@ def sys_status(mav: mav2.MAVLink, drop_rate_comm: int, errors_comm: int) -> mav2
 
 
 def global_position_int(mav: mav2.MAVLink, t_s: float, s) -> mav2.MAVLink_message:
-    v = s.vel_enu_mps
+    ve, vn, vu = s.vel_enu_mps.tolist()  # Python floats: numpy scalar arithmetic is several times slower
     return mav.global_position_int_encode(
         time_boot_ms(t_s), int(round(s.lat_deg * 1e7)), int(round(s.lon_deg * 1e7)),
         int(round(s.alt_msl_m * 1000.0)), int(round(s.agl_m * 1000.0)),
-        _i16(v[1] * 100.0), _i16(v[0] * 100.0), _i16(-v[2] * 100.0),
+        _i16(vn * 100.0), _i16(ve * 100.0), _i16(-vu * 100.0),
         int(round(_deg360(s.yaw_rad) * 100.0)) % 36000,
     )
 
 
 def local_position_ned(mav: mav2.MAVLink, t_s: float, s) -> mav2.MAVLink_message:
-    p, v = s.pos_enu_m, s.vel_enu_mps
-    return mav.local_position_ned_encode(
-        time_boot_ms(t_s), float(p[1]), float(p[0]), float(-p[2]), float(v[1]), float(v[0]), float(-v[2])
-    )
+    e, n, u = s.pos_enu_m.tolist()
+    ve, vn, vu = s.vel_enu_mps.tolist()
+    return mav.local_position_ned_encode(time_boot_ms(t_s), n, e, -u, vn, ve, -vu)
 
 
 def attitude(mav: mav2.MAVLink, t_s: float, s) -> mav2.MAVLink_message:
@@ -132,10 +132,10 @@ def attitude(mav: mav2.MAVLink, t_s: float, s) -> mav2.MAVLink_message:
 
 
 def vfr_hud(mav: mav2.MAVLink, s) -> mav2.MAVLink_message:
-    v = s.vel_enu_mps
+    ve, vn, vu = s.vel_enu_mps.tolist()
     return mav.vfr_hud_encode(
-        float(s.airspeed_mps), float(math.hypot(v[0], v[1])), int(_deg360(s.yaw_rad)) % 360,
-        max(0, min(100, int(round(s.throttle_norm * 100.0)))), float(s.alt_msl_m), float(v[2]),
+        float(s.airspeed_mps), math.hypot(ve, vn), int(_deg360(s.yaw_rad)) % 360,
+        max(0, min(100, int(round(s.throttle_norm * 100.0)))), float(s.alt_msl_m), vu,
     )
 
 
