@@ -520,3 +520,19 @@ def test_check_without_unpacking_agrees_with_pymavlink_decode(data):
         if full and got is not None:
             assert got is not VERIFIED
     assert outcomes[0] == outcomes[1]
+
+
+def test_committed_dialect_matches_its_xml():
+    """mavlink_dialect.py is generated from harness_link.xml (python -m harness.link.gen_dialect): the
+    plan chunk's fields and CRC_EXTRA (what the wire format depends on) must match the XML."""
+    from pathlib import Path
+
+    from pymavlink.generator import mavparse
+
+    xml = Path(codec.__file__).with_name("harness_link.xml")
+    parsed = mavparse.MAVXML(str(xml), "2.0")
+    (msg,) = [m for m in parsed.message if m.name == "HARNESS_PLAN_CHUNK"]
+    cls = mav2.MAVLink_harness_plan_chunk_message
+    assert cls.id == msg.id == 42950
+    assert cls.crc_extra == msg.crc_extra
+    assert list(cls.fieldnames) == [f.name for f in msg.fields]
