@@ -204,6 +204,9 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     fb = False
     infeasible = False
     timed_out = bool(res is not None and res.timed_out)
+    if (tr is not None and timed_out and cand is not None and cand_ok and tr.arrival == cand.arrival
+            and np.allclose(tr.us, cand.us, atol=1e-7)):
+        tr = None  # the time limit left only the MIP start: that is the candidate (counted as fallback)
     if tr is None and cand is not None and cand_ok:
         tr, fb = cand, True
     if tr is None:

@@ -1,0 +1,100 @@
+"""The robust-feasibility guarantee, property-tested on short random instances in the linear world.
+
+With the disturbance inside its bound (random or worst-case vertices), DMPC's explicitly built candidate
+must be feasible at every step (if it is not, the margins are wrong), no sub-problem may be infeasible,
+and the exact continuous-time separation must stay >= L. Also: the time-out path (a tiny time limit:
+the run completes on candidates and stays safe) and a disturbance far outside the bound (the planner
+must not raise; it reports infeasibility).
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from harness.linear_world import exact_min_separation, run_linear_world
+from planners.base import PlannerSetup, VehicleLimits
+from planners.centralized import CentralizedPlanner
+from planners.dmpc import DMPCPlanner
+
+L = 0.6
+
+
+def small_instance(n: int, goal_ys, start_speed: float, f_w_frac: float = 0.1, horizon: int = 14,
+                   time_limit_s: float = 20.0, options=None):
+    """A shrunken version of the paper's geometry: starts on x = -2.5, goals on x = +2.5."""
+    names = tuple(f"v{i + 1}" for i in range(n))
+    lim = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=f_w_frac * 0.2)
+    setup = PlannerSetup(vehicles=names, limits={v: lim for v in names}, T_s=1.0, horizon=horizon,
+                         separation_L_m=L, goal_tolerance_m=0.3, time_limit_s=time_limit_s, mip_rel_gap=0.05,
+                         options=dict(options or {}))
+    ys = np.linspace(2.5, -2.5, n)
+    x0 = {v: np.array([-2.5, ys[i], start_speed, 0.0]) for i, v in enumerate(names)}
+    goals = {v: np.array([2.5, goal_ys[i]]) for i, v in enumerate(names)}
+    return setup, x0, goals
+
+
+def fly(setup, planner, x0, goals, disturbance, seed, fraction=1.0, duration_s=40.0, goal_changes=None):
+    return run_linear_world(setup, planner, x0, goals, altitudes_m={v: 100.0 for v in setup.vehicles},
+                            goal_changes=goal_changes or {}, disturbance=disturbance, fraction=fraction,
+                            rng=np.random.default_rng(seed), duration_s=duration_s, truth_hz=4.0)
+
+
+@settings(max_examples=110, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(n=st.integers(2, 3), goal_ys=st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3),
+       speed=st.floats(0.2, 0.6), disturbance=st.sampled_from(["random", "worst_case"]),
+       seed=st.integers(0, 2**31 - 1))
+def test_candidate_feasible_every_step_and_separation_held(n, goal_ys, speed, disturbance, seed):
+    setup, x0, goals = small_instance(n, goal_ys, speed)
+    res = fly(setup, DMPCPlanner(setup), x0, goals, disturbance, seed)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    bad = [(s.step, s.vehicle, s.extra.get("candidate_violations")) for s in stats if s.candidate_feasible is False]
+    assert not bad, f"candidate infeasible with the disturbance in bounds (margins wrong?): {bad[:3]}"
+    assert not [s for s in stats if s.infeasible], "infeasible sub-problem"
+    assert all(s.candidate_feasible is not None for s in stats), "a vehicle had no candidate"
+    assert all(t is not None for t in res.arrivals_s.values()), f"goal not reached: {res.arrivals_s}"
+    seps = exact_min_separation(res, setup)
+    worst = min(v[0] for v in seps.values())
+    assert worst >= L - 1e-9, f"separation lost: {worst} < {L}"
+    # the sampled separation L' > L is what the MILP enforced at the samples
+    for step in res.steps:
+        xs = list(step.states.values())
+        for i in range(len(xs)):
+            for j in range(i + 1, len(xs)):
+                assert np.max(np.abs(xs[i][:2] - xs[j][:2])) >= L - 1e-9
+
+
+def test_time_out_path_completes_on_candidates_and_stays_safe():
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4)
+    setup = dataclasses.replace(setup, time_limit_s=1e-4)
+    planner = DMPCPlanner(setup)
+    res = fly(setup, planner, x0, goals, "worst_case", 3)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    assert any(s.extra.get("timed_out") for s in stats), "a 0.1 ms limit should time out"
+    # every sub-problem either flew the candidate or was solved before the limit (presolve alone)
+    assert all(s.fallback or s.status == "Optimal" for s in stats)
+    assert all(s.fallback for s in stats if s.extra.get("timed_out"))
+    assert not any(s.infeasible for s in stats)
+    assert all(s.candidate_feasible for s in stats)
+    assert any(e.kind == "fallback" for e in res.events)
+    assert all(t is not None for t in res.arrivals_s.values())
+    assert min(v[0] for v in exact_min_separation(res, setup).values()) >= L - 1e-9
+
+
+def test_disturbance_outside_the_bound_does_not_raise_and_is_reported():
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4, time_limit_s=0.5)
+    res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 5, fraction=25.0, duration_s=25.0)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    assert any(s.candidate_feasible is False for s in stats), "a 25x disturbance should break the candidate"
+    assert len(res.steps) >= 2
+
+
+def test_centralized_candidate_feasible_and_safe():
+    setup, x0, goals = small_instance(3, [1.5, -1.5, 0.3], 0.4)
+    res = fly(setup, CentralizedPlanner(setup), x0, goals, "worst_case", 11)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    assert stats and all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
+    assert all(t is not None for t in res.arrivals_s.values())
+    assert min(v[0] for v in exact_min_separation(res, setup).values()) >= L - 1e-9
