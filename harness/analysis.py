@@ -261,9 +261,10 @@ def verdict(min_sep: float | None, L_m: float, audit: Mapping[str, Any] | None, 
     if health.get("infeasible", 0):
         broken.append({"assumption": "sub-problem feasibility", "first_t_s": None, "vehicle": None,
                        "by": f"{health['infeasible']} infeasible sub-problems"})
-    if link and link.get("predicted_plan_uses", 0):
+    pred = sum((link or {}).get("planner_inputs", {}).get("used_predicted_plans", {}).values())
+    if pred:
         broken.append({"assumption": "plans exchanged every step", "first_t_s": None, "vehicle": None,
-                       "by": f"{link['predicted_plan_uses']} uses of a predicted (older) plan"})
+                       "by": f"{pred} uses of a predicted (older) plan"})
     if diverged:
         return {"verdict": "diverged", "explanation": "; ".join(f"{k}: {v}" for k, v in diverged.items()),
                 "broken_assumptions": broken}

@@ -171,7 +171,10 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
         if w["diverged"]:
             lines += ["Diverged: " + "; ".join(f"{k}: {v}" for k, v in w["diverged"].items()), ""]
         if "link" in w:
-            lines += [f"Link: {json.dumps(w['link'].get('summary', {}))}", ""]
+            lines += ["Link totals: " + "; ".join(
+                f"{d}: " + ", ".join(f"{k} {v}" for k, v in w["link"].get(d, {}).get("total", {}).items()
+                                     if isinstance(v, (int, float)))
+                for d in ("vehicle_to_ground", "ground_to_vehicle")), ""]
     for p in plots:
         lines += [f"![{p}]({p})", ""]
     return "\n".join(lines)

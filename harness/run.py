@@ -20,6 +20,10 @@ from harness.scenario import AircraftSpec, Scenario
 from planners.base import Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
 
 
+# A decoded state older than this at a planner step counts as stale (GLOBAL_POSITION_INT comes at 5 Hz).
+STALE_STATE_S = 1.0
+
+
 @dataclass(frozen=True)
 class Seeds:
     """Independent streams derived from the scenario's one seed (numpy SeedSequence spawning)."""
@@ -257,6 +261,11 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
                 pstates = {vid: heard[vid] for vid in active if vid in heard}
                 heard_plans = link.heard_plans()
                 plans_in = {vid: heard_plans.get(vid, own_plans[vid]) for vid in ids}
+                # A plan older than the newest one sent means the planner works on its predicted continuation.
+                predicted = [v for v in active if plans_in[v].t0_s < own_plans[v].t0_s - 1e-9]
+                fix_t = link.ground_fix_times()
+                stale = [v for v in active if v in fix_t and t - fix_t[v] > STALE_STATE_S]
+                link.note_planner_inputs(t, predicted, stale)
             else:
                 pstates = {vid: VehicleState(states[vid].pos_enu_m[:2].copy(), states[vid].vel_enu_mps[:2].copy(), t)
                            for vid in active}
@@ -277,6 +286,7 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
                 own_plans.update(out.plans)
                 if link is not None:
                     link.send_plans(t, out.plans)
+                    link.advance(t)  # a zero-latency link delivers the new plan on this tick
                 for vid in out.arrived:
                     if vid in active:
                         active.remove(vid)
@@ -299,8 +309,8 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
 
     link_stats = None
     if link is not None:
+        link.close()  # first: in-flight and tlog counts are final only after close
         link_stats = link.stats()
-        link.close()
     tracks = {vid: logs[vid].track() for vid in ids if logs[vid].rows}
     return WorldResult(
         world="jsbsim", tracks=tracks, steps=steps, events=sorted(events, key=lambda e: e.t_s),
