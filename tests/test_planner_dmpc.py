@@ -1,0 +1,124 @@
+"""DMPC / centralized behaviour: minimum speed, the paper's goal change (IV-C), options and errors,
+and the purity of planners/ (importable with jsbsim, pymavlink, rerun and harness blocked)."""
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from harness.linear_world import exact_min_separation, run_linear_world
+from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
+from planners.centralized import CentralizedPlanner
+from planners.dmpc import DMPCPlanner
+
+
+def run(setup, planner, x0, goals, disturbance="random", seed=0, goal_changes=None, duration_s=40.0):
+    return run_linear_world(setup, planner, x0, goals, altitudes_m={v: 50.0 for v in setup.vehicles},
+                            goal_changes=goal_changes or {}, disturbance=disturbance, fraction=1.0,
+                            rng=np.random.default_rng(seed), duration_s=duration_s, truth_hz=2.0)
+
+
+def test_minimum_speed_respected_in_every_plan_and_at_every_step():
+    names = ("a", "b")
+    lim = VehicleLimits(v_max_mps=1.0, f_max_mps2=0.25, f_w_mps2=0.01, v_min_mps=0.6)
+    setup = PlannerSetup(vehicles=names, limits={v: lim for v in names}, T_s=1.0, horizon=16,
+                         separation_L_m=0.8, goal_tolerance_m=0.3, time_limit_s=10.0)
+    # two vehicles crossing at right angles near the same point
+    x0 = {"a": np.array([-4.0, 0.0, 0.8, 0.0]), "b": np.array([0.0, -4.0, 0.0, 0.8])}
+    goals = {"a": np.array([4.0, 0.5]), "b": np.array([0.5, 4.0])}
+    res = run(setup, DMPCPlanner(setup), x0, goals, "worst_case", 1)
+    assert all(t is not None for t in res.arrivals_s.values())
+    for step in res.steps:
+        for v, plan in step.plans.items():
+            speeds = np.linalg.norm(plan.velocities_mps[1:], axis=1)
+            assert np.all(speeds >= 0.6 - 1e-9), f"plan of {v} at step {step.k} below V_min: {speeds.min()}"
+        for v, x in step.states.items():
+            assert np.linalg.norm(x[2:]) >= 0.6 - 1e-9
+    assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.8 - 1e-9
+    # without the minimum speed the same problem would slow down (sanity: the constraint is active)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    assert all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
+
+
+def _three_far_apart():
+    names = ("v1", "v2", "v3")
+    lim = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)
+    setup = PlannerSetup(vehicles=names, limits={v: lim for v in names}, T_s=1.0, horizon=20,
+                         separation_L_m=0.6, goal_tolerance_m=0.3, time_limit_s=10.0)
+    x0 = {v: np.array([-5.0, y, 0.5, 0.0]) for v, y in zip(names, (6.0, 0.0, -6.0))}
+    goals = {v: np.array([5.0, y]) for v, y in zip(names, (6.0, 0.0, -6.0))}
+    return setup, x0, goals
+
+
+def test_goal_change_replans_only_that_vehicle():
+    """Paper IV-C: a goal moved at step 3 re-plans only that vehicle; the others keep their paths."""
+    setup, x0, goals = _three_far_apart()
+    base = run(setup, DMPCPlanner(setup), x0, goals, "none")
+    change = {"v2": [(3.0, np.array([4.0, 2.0]))]}
+    moved = run(setup, DMPCPlanner(setup), x0, goals, "none", goal_changes=change)
+    for v in ("v1", "v3"):
+        assert np.array_equal(base.tracks[v].pos_m, moved.tracks[v].pos_m), f"{v} changed its path"
+    assert not np.allclose(base.tracks["v2"].pos_m[-1], moved.tracks["v2"].pos_m[-1])
+    step3 = next(s for s in moved.steps if s.k == 3)
+    assert step3.info.get("goal_changed") == ["v2"]
+    st = {s.vehicle: s for s in step3.stats}
+    assert st["v2"].extra.get("replan_from_scratch") and not st["v1"].extra.get("replan_from_scratch")
+    assert any(e.kind == "goal_change" and e.vehicle == "v2" for e in moved.events)
+    last = moved.tracks["v2"]
+    k = np.nonzero(last.active)[0][-1]
+    assert np.max(np.abs(last.pos_m[k, :2] - [4.0, 2.0])) <= 0.3 + 0.8  # arrived near the new goal
+
+
+def test_goal_change_with_interaction_stays_safe():
+    setup, x0, goals = _three_far_apart()
+    x0 = {v: np.array([-5.0, y, 0.5, 0.0]) for v, y in zip(setup.vehicles, (2.0, 0.0, -2.0))}
+    goals = {v: np.array([5.0, y]) for v, y in zip(setup.vehicles, (2.0, 0.0, -2.0))}
+    res = run(setup, DMPCPlanner(setup), x0, goals, "random", 4, goal_changes={"v1": [(3.0, np.array([5.0, -2.5]))]})
+    assert all(t is not None for t in res.arrivals_s.values())
+    assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.6 - 1e-9
+    assert not any(s.infeasible for step in res.steps for s in step.stats)
+
+
+@pytest.mark.parametrize("cls", [DMPCPlanner, CentralizedPlanner])
+def test_unknown_option_is_a_clear_error(cls):
+    setup, _, _ = _three_far_apart()
+    with pytest.raises(ValueError, match="unknown option.*bogus.*allowed"):
+        cls(dataclasses.replace(setup, options={"bogus": 1}))
+
+
+def test_unreachable_goal_names_vehicle_distance_and_reach():
+    setup, x0, goals = _three_far_apart()
+    setup = dataclasses.replace(setup, horizon=5)
+    pl = DMPCPlanner(setup)
+    inp = PlannerInput(0.0, 0, {v: VehicleState(x0[v][:2], x0[v][2:]) for v in setup.vehicles}, goals, {},
+                       setup.vehicles)
+    with pytest.raises(ValueError, match=r"vehicle v1: goal is 10 m away.*reaches.*raise planner.horizon or planner.T_s"):
+        pl.step(inp)
+
+
+def test_sequential_and_centralized_initialisers_recorded():
+    setup, x0, goals = _three_far_apart()
+    inp = PlannerInput(0.0, 0, {v: VehicleState(x0[v][:2], x0[v][2:]) for v in setup.vehicles}, goals, {},
+                       setup.vehicles)
+    for init in ("sequential", "centralized"):
+        out = DMPCPlanner(dataclasses.replace(setup, options={"init": init})).step(inp)
+        assert out.info["init"] == init and set(out.plans) == set(setup.vehicles)
+    out = CentralizedPlanner(setup).step(inp)
+    assert out.info["init"] == "sequential"
+
+
+def test_planners_import_without_simulator_link_or_recorder():
+    code = (
+        "import sys\n"
+        "for m in ('jsbsim', 'pymavlink', 'rerun', 'harness'):\n"
+        "    sys.modules[m] = None\n"
+        "import planners, planners.base, planners.dmpc, planners.centralized, planners.problem\n"
+        "import planners.milp, planners.margins, planners.linear_model, planners.common\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().endswith("ok")
