@@ -1,0 +1,57 @@
+"""tools/reproduce_paper.py end to end on a tiny run: the records, the summary and the trajectory file."""
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+
+from harness.linear_world import min_separation_exact
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_tool():
+    spec = importlib.util.spec_from_file_location("reproduce_paper", ROOT / "tools" / "reproduce_paper.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_reproduce_paper_small_run(tmp_path):
+    tool = load_tool()
+    out = tmp_path / "results.json"
+    rc = tool.main(["--teams", "2-3", "--instances", "1", "--seed", "7", "--out", str(out)])
+    assert rc == 0
+    doc = json.loads(out.read_text())
+    for k in ("T_s", "V_mps", "F_mps2", "L_m", "seed", "horizon"):
+        assert k in doc["parameters"]
+    recs = doc["records"]
+    assert {(r["team_size"], r["planner"]) for r in recs} == {(2, "dmpc"), (2, "centralized"), (3, "dmpc"),
+                                                              (3, "centralized")}
+    keys = {"instance", "team_size", "planner", "step2_time_s", "arrival_steps", "min_separation", "reached_all",
+            "infeasible", "fallbacks"}
+    for r in recs:
+        assert keys <= set(r)
+        assert r["reached_all"] and r["infeasible"] == 0 and r["min_separation"] >= doc["parameters"]["L_m"]
+    # the trajectory file lets anyone recompute the separation exactly
+    npz = np.load(tmp_path / "results_trajectories.npz", allow_pickle=False)
+    r = next(x for x in recs if x["team_size"] == 3 and x["planner"] == "dmpc")
+    rows = {v: npz[f"{r['trajectory_prefix']}/{v}"] for v in r["arrival_steps"]}
+    assert all(a.shape[1] == 7 for a in rows.values())
+    T = doc["parameters"]["T_s"]
+    best = np.inf
+    names = list(rows)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            n = min(len(rows[a]), len(rows[b]))
+            for k in range(n - 1):
+                m, _ = min_separation_exact(rows[a][k, 1:5], rows[a][k, 5:7], rows[b][k, 1:5], rows[b][k, 5:7], T)
+                best = min(best, m)
+            best = min(best, float(np.max(np.abs(rows[a][n - 1, 1:3] - rows[b][n - 1, 1:3]))))
+    assert np.isclose(best, r["min_separation"])
+    # consecutive rows follow the exact ZOH motion
+    x = rows["v1"]
+    pred = x[:-1, 1:3] + x[:-1, 3:5] * T + 0.5 * x[:-1, 5:7] * T**2
+    assert np.allclose(pred, x[1:, 1:3])
