@@ -16,9 +16,11 @@ Structure (every call of :meth:`Autopilot.step`, at the autopilot rate):
   coordinated-turn pitch rate removed from the damping term.
 * Turn coordination: rudder drives the body yaw rate to the coordinated value (g / V_a) sin(phi).
 
-Altitude: ``ref.pos_m[2]`` is the assigned altitude in m MSL and is compared with ``state.alt_msl_m``
-(not ENU z, which departs from altitude with range by the Earth's curvature); ``ref.vel_mps[2]`` is the
-commanded climb rate (m/s). Sign conventions are JSBSim's: positive elevator = nose down, positive aileron
+Altitude: ``ref.pos_m[2]`` is the assigned height above the local frame's origin level, i.e. altitude MSL
+minus the origin's ground elevation (ENU z of the assigned altitude at the origin). It is compared with
+``state.agl_m``, the height above the flat terrain, which is that same datum everywhere; ENU z itself
+departs from it with range by the Earth's curvature (d^2 / 2R, ~8 m at 10 km). ``ref.vel_mps[2]`` is the
+commanded climb rate (m/s), compared with the ENU vertical velocity. Sign conventions are JSBSim's: positive elevator = nose down, positive aileron
 = right roll, positive rudder = nose left.
 
 Pure Python floats on purpose: the loop runs 5 aircraft x 40 Hz and numpy's per-call overhead on 2-vectors
@@ -90,6 +92,7 @@ class Autopilot:
         self._i_roll = 0.0
         self._i_hdot = 0.0
         self._i_thr = 0.0
+        self._rudder0 = 0.0
         self._bank_cmd = 0.0
         self.last_debug = {}
 
@@ -111,7 +114,9 @@ class Autopilot:
             self._i_thr = state.throttle_norm
             self._i_hdot = theta - math.asin(_clip(vz / va, -1.0, 1.0))
             self._bank_cmd = phi
-            self._i_roll = 0.0
+            # The trim leaves aileron and rudder offsets (propeller torque and slipstream): keep them.
+            self._i_roll = _clip(state.aileron_norm, -0.3, 0.3)
+            self._rudder0 = state.rudder_norm
             self._init = True
 
         # -- horizontal tracking: feed-forward + PD on the tracking error ----------------------------------
@@ -141,15 +146,15 @@ class Autopilot:
         self._bank_cmd += _clip(bank_target - self._bank_cmd, -slew, slew)
         bank_cmd = self._bank_cmd
         e_phi = bank_cmd - phi
-        self._i_roll = _clip(self._i_roll + e_phi * dt, -0.5, 0.5)
-        aileron = g["roll_kp"] * e_phi - g["roll_kd"] * state.p_radps + g["roll_ki"] * self._i_roll
+        self._i_roll = _clip(self._i_roll + g["roll_ki"] * e_phi * dt, -0.3, 0.3)  # aileron units
+        aileron = g["roll_kp"] * e_phi - g["roll_kd"] * state.p_radps + self._i_roll
 
         # -- turn coordination: yaw rate to the coordinated value -------------------------------------------
         r_coord = G0_MPS2 / va * math.sin(phi)
-        rudder = g["yaw_kr"] * (state.r_radps - r_coord)
+        rudder = self._rudder0 + g["yaw_kr"] * (state.r_radps - r_coord)
 
         # -- vertical: altitude -> climb rate -> pitch -> elevator -----------------------------------------
-        e_h = float(rp[2]) - state.alt_msl_m
+        e_h = float(rp[2]) - state.agl_m
         cmax = g["climb_max_mps"]
         hdot_cmd = _clip(float(rv[2]) + g["alt_kp"] * e_h, -cmax, cmax)
         e_hdot = (hdot_cmd - vz) / va

@@ -253,3 +253,40 @@ def calibrate(
         "max_bank_deg": math.degrees(max_bank),
         "diverged": diverged,
     }
+
+
+def along_track_capability(profile: Profile, *, fdm_hz: float = 120.0, autopilot_hz: float = 40.0,
+                           window_s: tuple[float, float] = (1.0, 4.0)) -> dict[str, float]:
+    """Measured along-track acceleration (m/s^2) at the default altitude, altitude and track held by the
+    autopilot, throttle forced: full throttle from cruise and from v_max, idle from cruise and from v_min.
+
+    The mean of d(airspeed)/dt over ``window_s`` (s) after the throttle step (the first second is the
+    engine's spool-up/down). Also the lateral acceleration max bank gives at cruise (g tan(bank)).
+    """
+    from aircraft.profile import G0_MPS2
+    from aircraft.state import ControlCommands
+
+    alt = profile.default_altitude_m
+    n_ap = int(round(fdm_hz / autopilot_hz))
+    out: dict[str, float] = {}
+    for key, speed, thr in (("full_throttle_at_cruise", profile.cruise_mps, 1.0),
+                            ("full_throttle_at_v_max", profile.v_max_mps, 1.0),
+                            ("idle_at_cruise", profile.cruise_mps, 0.0),
+                            ("idle_at_v_min", profile.v_min_mps, 0.0)):
+        ac = JSBSimAircraft(profile, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0,
+                            start_enu_m=(0.0, 0.0), alt_msl_m=alt, heading_deg=0.0, speed_mps=speed,
+                            fdm_hz=fdm_hz, seed=0)
+        ap = Autopilot(profile, 1.0 / autopilot_hz)
+        v_at: dict[float, float] = {}
+        while ac.t_s < window_s[1] + 1e-9:
+            s = ac.state()
+            for tw in window_s:
+                if tw not in v_at and s.t_s >= tw - 1e-9:
+                    v_at[tw] = s.airspeed_mps
+            ref = Reference(np.array([0.0, s.pos_enu_m[1], alt]), np.array([0.0, s.vel_enu_mps[1], 0.0]), np.zeros(3))
+            c = ap.step(s, ref)
+            ac.apply(ControlCommands(c.aileron, c.elevator, c.rudder, thr))
+            ac.advance(n_ap)
+        out[key + "_mps2"] = (v_at[window_s[1]] - v_at[window_s[0]]) / (window_s[1] - window_s[0])
+    out["lateral_at_max_bank_mps2"] = G0_MPS2 * math.tan(profile.max_bank_rad)
+    return out

@@ -1,13 +1,15 @@
 """One JSBSim 6-DOF aircraft behind a small SI interface: apply commands, advance ticks, read state.
 
 Frames and units: the local frame is ENU (x east, y north, z up) in metres with its origin at the
-scenario origin's latitude/longitude *at 0 m* ellipsoid height, so ENU z is close to the altitude MSL near
-the origin (it falls below it by d^2 / 2R with range d: ~8 m at 10 km). The autopilot therefore holds
-``alt_msl_m``, not ENU z. Heights are WGS-84 ellipsoidal, taken as MSL (no geoid model; JSBSim's own
-planet is the same ellipsoid). Geodesy is pymap3d's: the ENU origin and the ECEF->ENU rotation come from
-pymap3d at construction and are applied to JSBSim's ECEF position and velocity each read (ECEF->ENU is an
-exact affine map, so this is the pymap3d result at a fraction of the per-call cost; JSBSim's ECEF agrees
-with pymap3d's geodetic2ecef to a few millimetres).
+scenario origin's latitude/longitude at the ground elevation ``ground_alt_m`` (the scenario's
+``origin.alt_m``), the same frame the link decodes telemetry into (pymap3d.geodetic2enu about
+(lat0, lon0, h0 = ground_alt_m)). ENU z falls below the height above ground by d^2 / 2R with range d
+(~8 m at 10 km) because the tangent plane leaves the curved Earth; the autopilot therefore holds the
+height above the (flat) terrain, ``agl_m`` = alt_msl_m - ground_alt_m, against the reference's z. Heights are
+WGS-84 ellipsoidal, taken as MSL (no geoid model; JSBSim's own planet is the same ellipsoid). Geodesy is
+pymap3d's: the ENU origin and the ECEF->ENU rotation come from pymap3d at construction and are applied to
+JSBSim's ECEF position and velocity on each read (ECEF->ENU is an exact affine map, so this is the pymap3d
+result at a fraction of the per-call cost; JSBSim's ECEF agrees with pymap3d's geodetic2ecef to mm).
 
 Speed: property-node handles are cached at construction (``FGPropertyManager.get_node``), so a read is
 a C++ call with no string lookup; :meth:`advance` is a bare loop over ``FGFDMExec.run``.
@@ -123,7 +125,7 @@ class JSBSimAircraft:
             raise ValueError(f"JSBSimAircraft({name}): turbulence_severity must be an integer 0..7, got {turbulence_severity!r}")
 
         self._dt = 1.0 / float(fdm_hz)
-        self._origin = (float(origin_lat_deg), float(origin_lon_deg), 0.0)
+        self._origin = (float(origin_lat_deg), float(origin_lon_deg), float(ground_alt_m))
         self.turbulence_seed = turbulence_seed(seed)
 
         # Quiet: the logger must be set before the FDM is built (it is per thread); debug level 0 stops
@@ -141,7 +143,7 @@ class JSBSimAircraft:
         # Start point: the geodetic point at ENU (x, y, z) whose ellipsoidal height is alt_msl_m
         # (z found by a few fixed-point steps, since the ENU vertical is not the local vertical off-origin).
         lat0, lon0, h0 = self._origin
-        z = float(alt_msl_m)
+        z = float(alt_msl_m) - float(ground_alt_m)
         for _ in range(4):
             lat, lon, h = pymap3d.enu2geodetic(start[0], start[1], z, lat0, lon0, h0)
             z -= float(h) - float(alt_msl_m)
@@ -191,6 +193,7 @@ class JSBSimAircraft:
         self._wow_node = pm.get_node("gear/wow")
         self._run = fdm.run
         self.divergence_detail = ""
+        self._last_vals: list[float] | None = None
 
     # -- construction helpers -------------------------------------------------------------------------
     def _trim(self, speed_mps: float, alt_msl_m: float) -> None:
@@ -251,6 +254,7 @@ class JSBSimAircraft:
     @property
     def fdm(self) -> "jsbsim.FGFDMExec":
         """The underlying FGFDMExec (for tests and tools that need a property not exposed here)."""
+        self._last_vals = None  # the caller may change the state behind our back
         return self._fdm
 
     def apply(self, cmd: ControlCommands) -> None:
@@ -271,12 +275,15 @@ class JSBSimAircraft:
         run = self._run
         for _ in range(int(n_ticks)):
             run()
+        self._last_vals = None
 
     # -- reading --------------------------------------------------------------------------------------
     def state(self) -> AircraftState:
         """The current truth state in SI and local ENU."""
+        vals = [n.get_double_value() for n in self._nodes]
+        self._last_vals = vals  # divergence() at the same instant reuses them
         (t, lat, lon, h, agl_ft, xf, yf, zf, vxf, vyf, vzf, phi, theta, psi, p, q, r, vt_fps, alpha,
-         thr, ail, ele, rud) = [n.get_double_value() for n in self._nodes]
+         thr, ail, ele, rud) = vals
         dx, dy, dz = xf * FT_M - self._ecef0[0], yf * FT_M - self._ecef0[1], zf * FT_M - self._ecef0[2]
         vx, vy, vz = vxf * FT_M, vyf * FT_M, vzf * FT_M
         (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._R
@@ -298,7 +305,9 @@ class JSBSimAircraft:
         60 deg) or pitch beyond 2 x max_pitch_deg. The numbers are in ``divergence_detail``. Not latched:
         the caller decides whether one bad tick ends the run.
         """
-        vals = [n.get_double_value() for n in self._nodes]
+        vals = self._last_vals
+        if vals is None or vals[0] != self._nodes[0].get_double_value():
+            vals = [n.get_double_value() for n in self._nodes]
         prof = self.profile
         if not all(map(math.isfinite, vals)):
             bad = [p for p, v in zip(_READ, vals) if not math.isfinite(v)]

@@ -29,6 +29,7 @@ def test_starts_at_requested_point_heading_speed_altitude_and_is_trimmed():
     assert np.allclose(s.pos_enu_m[:2], (3000.0, -2000.0), atol=0.05)
     assert s.alt_msl_m == pytest.approx(1000.0, abs=0.01)
     assert s.agl_m == pytest.approx(700.0, abs=0.1)
+    assert s.pos_enu_m[2] == pytest.approx(700.0, abs=1.5)  # ENU z: 700 m less the curvature drop at 3.6 km
     assert math.degrees(s.yaw_rad) == pytest.approx(45.0, abs=0.1)
     assert s.airspeed_mps == pytest.approx(50.0, abs=0.05)
     # Ground track north-east, level, at the airspeed (calm air); the horizontal ENU speed matches.
@@ -50,10 +51,10 @@ def test_geodesy_matches_pymap3d():
     ac.advance(240)
     s = ac.state()
     # ENU from the wrapper's affine map against pymap3d's own conversion of the geodetic state (frame
-    # origin: origin lat/lon at 0 m).
-    e, n, u = pymap3d.geodetic2enu(s.lat_deg, s.lon_deg, s.alt_msl_m, 47.0, 8.0, 0.0)
+    # origin: origin lat/lon at the ground elevation, as the link decodes telemetry).
+    e, n, u = pymap3d.geodetic2enu(s.lat_deg, s.lon_deg, s.alt_msl_m, 47.0, 8.0, 300.0)
     assert np.allclose(s.pos_enu_m, (e, n, u), atol=0.02)
-    lat, lon, _ = pymap3d.enu2geodetic(3000.0, -2000.0, 1000.0, 47.0, 8.0, 0.0)
+    lat, lon, _ = pymap3d.enu2geodetic(3000.0, -2000.0, 700.0, 47.0, 8.0, 300.0)
     assert s.lat_deg == pytest.approx(lat, abs=1e-3) and s.lon_deg == pytest.approx(lon, abs=1e-3)
 
 

@@ -120,3 +120,16 @@ def test_speed_ordering_is_enforced(stall, vmin, vmax, cruise):
     else:
         with pytest.raises(ProfileError, match="x.yaml"):
             profile_from_dict(d, "x.yaml")
+
+
+def test_aircraft_never_imports_harness_or_planners():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "for m in ('harness', 'planners'): sys.modules[m] = None\n"
+        "import aircraft, aircraft.jsbsim_aircraft, aircraft.autopilot, aircraft.calibration, aircraft.profile\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr

@@ -154,7 +154,9 @@ def test_deterministic_and_reset_is_bumpless():
         cmd = ap.step(s, hold)
         # On the trimmed aircraft with its own state as the reference, the commands are the trim.
         assert cmd.throttle == pytest.approx(s.throttle_norm, abs=0.02)
-        assert abs(cmd.aileron) < 0.02 and abs(cmd.elevator) < 0.05 and abs(cmd.rudder) < 0.05
+        assert cmd.aileron == pytest.approx(s.aileron_norm, abs=0.01)
+        assert cmd.rudder == pytest.approx(s.rudder_norm, abs=0.01)
+        assert abs(cmd.elevator) < 0.05  # the pitch trim sits in its own JSBSim channel
         assert set(ap.last_debug) >= {"bank_cmd_rad", "pitch_cmd_rad", "alt_err_m"}
         ap.reset()
         assert ap.last_debug == {}
@@ -185,6 +187,9 @@ def test_calibration_short_run_is_sane():
     prof = load_profile("c172p")
     res = calibrate(prof, T_s=5.0, seed=0, max_steps=4)
     assert res["n_steps"] == 4 and res["diverged"] is None
+    assert list(res["w_max_by_segment"]) == ["straight", "turn left 90"]
     # Straight and level in calm air: the aircraft is the double integrator to well within f_w.
-    assert res["w_axis_max_mps2"] < prof.f_w_mps2
+    assert res["w_max_by_segment"]["straight"] < prof.f_w_mps2
+    # Entering a turn at f_max costs a bank lag, but stays well inside f_max.
+    assert res["w_axis_max_mps2"] < 0.5 * prof.f_max_mps2
     assert res["max_alt_dev_m"] < 2.0
