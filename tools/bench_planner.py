@@ -1,0 +1,231 @@
+"""Planner benchmark: per-step DMPC time against team size, centralized for comparison, same instances.
+
+    python tools/bench_planner.py [--sizes 2-7,10,15,20] [--centralized 2-5] [--instances 3] [--seed 0]
+                                  [--gap 0] [--abs-gap 0.99] [--time-limit 0.4] [--out bench_planner.json] [--no-fixed-wing]
+                                  [--solver-compare]
+
+Instances: the paper's geometry (tools/reproduce_paper.py) for P <= 7; for larger teams the start segment is
+stretched to keep the paper's 7-vehicle spacing (10/6 m) and each goal is drawn within +-5 m in y of its
+start, so the local traffic density and flight length (~15 steps) stay those of the paper. Each instance's
+initial solution is computed once (sequential) and given to both planners. A step's time is the sum of the
+sequential sub-problems (DMPC) or the one solve (centralized), wall clock, including model building.
+
+Fixed-wing case (the harness scale, what scenario cross5 runs): 5 vehicles, speed band 42..58 m/s with the
+minimum speed on, F = 2 m/s^2, F_w = 0.3 m/s^2, T = 5 s, horizon 30, L = 500 m, G = 300 m; starts on
+radii 3.0, 3.4, 3.8, 4.2, 4.6 km flying at 50 m/s towards the origin, goals 3.5 km beyond it (routes
+6.5-8.1 km) so every route crosses the origin, the nominal crossings 8 s apart.
+
+--solver-compare: the same 7-vehicle sub-problem MILP solved through highspy directly and through
+cvxpy + HiGHS (the measurement behind the choice documented in planners/milp.py).
+
+Figures are printed and written to --out (JSON). Targets on a 2-core machine: DMPC mean <= 0.3 s and max
+<= 3 s per step at 7 vehicles, mean <= 2 s at 20, DMPC >= 20x faster than centralized at 5.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from reproduce_paper import PARAMS, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
+
+from harness.linear_world import exact_min_separation, run_linear_world  # noqa: E402
+from planners.base import PlannerSetup, VehicleLimits  # noqa: E402
+from planners.centralized import CentralizedPlanner  # noqa: E402
+from planners.dmpc import DMPCPlanner  # noqa: E402
+
+
+def scaled_instance(P: int, rng: np.random.Generator):
+    if P <= 7:
+        return paper_instance(P, rng)
+    half = 10.0 / 6.0 * (P - 1) / 2.0
+    ys = np.linspace(half, -half, P)
+    names = [f"v{i + 1}" for i in range(P)]
+    x0 = {n: np.array([-5.0, ys[i], PARAMS["v0_mps"], 0.0]) for i, n in enumerate(names)}
+    goals = {n: np.array([5.0, float(np.clip(ys[i] + rng.uniform(-5, 5), -half, half))]) for i, n in enumerate(names)}
+    return x0, goals
+
+
+def fly(planner_cls, setup, x0, goals, plans0, seed, duration_s=80.0, disturbance="random", init=None):
+    opts = dict(setup.options)
+    if plans0 is not None:
+        opts["initial_plans"] = plans0
+    if init:
+        opts["init"] = init
+    s = replace(setup, options=opts)
+    pl = planner_cls(s)
+    res = run_linear_world(s, pl, x0, goals, altitudes_m={v: 0.0 for v in s.vehicles}, goal_changes={},
+                           disturbance=disturbance, fraction=1.0, rng=np.random.default_rng(seed),
+                           duration_s=duration_s, truth_hz=1.0 / s.T_s)
+    times = [float(st.info.get("solve_time_s", sum(x.time_s for x in st.stats))) for st in res.steps[1:]]
+    stats = [x for st in res.steps[1:] for x in st.stats]
+    seps = exact_min_separation(res, s)
+    return dict(step_times_s=times, init_time_s=float(res.steps[0].info.get("step_time_s", 0.0)),
+                init=res.steps[0].info.get("init"),
+                reached_all=all(t is not None for t in res.arrivals_s.values()),
+                min_separation=min((m for m, _ in seps.values()), default=float("inf")),
+                infeasible=sum(x.infeasible for x in stats), fallbacks=sum(x.fallback for x in stats),
+                timeouts=sum(bool(x.extra.get("timed_out")) for x in stats),
+                candidate_infeasible=sum(x.candidate_feasible is False for x in stats))
+
+
+def summarize(runs):
+    t = [x for r in runs for x in r["step_times_s"]]
+    return dict(n_runs=len(runs), n_steps=len(t), mean_s=float(np.mean(t)) if t else float("nan"),
+                max_s=float(np.max(t)) if t else float("nan"),
+                step2_mean_s=float(np.mean([r["step_times_s"][0] for r in runs if r["step_times_s"]])),
+                reached_all=all(r["reached_all"] for r in runs),
+                min_separation=min(r["min_separation"] for r in runs),
+                infeasible=sum(r["infeasible"] for r in runs), fallbacks=sum(r["fallbacks"] for r in runs),
+                timeouts=sum(r["timeouts"] for r in runs),
+                candidate_infeasible=sum(r["candidate_infeasible"] for r in runs))
+
+
+def fixed_wing_case(radii_km=(3.0, 3.4, 3.8, 4.2, 4.6), horizon=30, time_limit_s=1.0, gap=0.05, seed=0):
+    names = tuple(f"c{i + 1}" for i in range(len(radii_km)))
+    lim = VehicleLimits(v_max_mps=58.0, f_max_mps2=2.0, f_w_mps2=0.3, v_min_mps=42.0)
+    setup = PlannerSetup(vehicles=names, limits={n: lim for n in names}, T_s=5.0, horizon=horizon,
+                         separation_L_m=500.0, goal_tolerance_m=300.0, time_limit_s=time_limit_s, mip_rel_gap=gap)
+    ang = np.deg2rad(np.arange(len(names)) * 360.0 / len(names)) + 0.1
+    x0, goals = {}, {}
+    for i, n in enumerate(names):
+        u = np.array([np.cos(ang[i]), np.sin(ang[i])])
+        x0[n] = np.r_[1000.0 * radii_km[i] * u, -50.0 * u]
+        goals[n] = -3500.0 * u
+    r = fly(DMPCPlanner, setup, x0, goals, None, seed, duration_s=400.0, init="sequential")
+    r.update(summarize([r]))
+    r["routes_km"] = [float(np.linalg.norm(goals[n] - x0[n][:2]) / 1000.0) for n in names]
+    return r
+
+
+def solver_compare(seed=0):
+    """The same sub-problem through highspy directly and through cvxpy + HiGHS."""
+    import cvxpy as cp
+
+    import planners.milp as pm
+
+    captured = []
+    orig = pm.Milp.solve
+
+    def grab(self, *a, **k):
+        captured.append((self, k.get("start")))
+        return orig(self, *a, **k)
+
+    rng = np.random.default_rng(seed)
+    x0, goals = paper_instance(7, rng)
+    setup = paper_setup(list(x0), time_limit_s=30.0, mip_rel_gap=0.05)
+    plans0, _, _ = initial_plans(setup, x0, goals, "sequential")
+    pm.Milp.solve = grab
+    try:
+        fly(DMPCPlanner, replace(setup), x0, goals, plans0, 1, duration_s=2.0)
+    finally:
+        pm.Milp.solve = orig
+    out = []
+    for m, start in captured[-7:]:
+        t = time.perf_counter()
+        r1 = m.solve(30.0, 0.05, start=start)
+        t_highspy = time.perf_counter() - t
+        t = time.perf_counter()
+        A = m.matrix().tocsr()
+        lo, hi = m.row_bounds()
+        integ = np.array(m.integer, bool)
+        x = cp.Variable(m.n_cols, integer=False)
+        zb = cp.Variable(int(integ.sum()), boolean=True)
+        P = np.zeros((m.n_cols, int(integ.sum())))
+        P[np.nonzero(integ)[0], np.arange(int(integ.sum()))] = 1.0
+        lb, ub = np.array(m.lb), np.array(m.ub)
+        cons = [A @ x <= np.where(np.isfinite(hi), hi, 1e30), A @ x >= np.where(np.isfinite(lo), lo, -1e30),
+                x[integ] == zb]
+        fin_l, fin_u = np.isfinite(lb), np.isfinite(ub)
+        cons += [x[fin_l] >= lb[fin_l], x[fin_u] <= ub[fin_u]]
+        prob = cp.Problem(cp.Minimize(np.array(m.cost) @ x), cons)
+        prob.solve(solver=cp.HIGHS, mip_rel_gap=0.05, time_limit=30.0)
+        t_cvx = time.perf_counter() - t
+        out.append(dict(n_cols=m.n_cols, n_rows=m.n_rows, n_int=int(integ.sum()), highspy_s=t_highspy,
+                        cvxpy_s=t_cvx, objective_highspy=r1.objective, objective_cvxpy=float(prob.value),
+                        cvxpy_status=prob.status))
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sizes", default="2-7,10,15,20")
+    ap.add_argument("--centralized", default="2-5")
+    ap.add_argument("--instances", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--gap", type=float, default=0.0, help="mip_rel_gap (0 with --abs-gap 0.99: optimal arrival)")
+    ap.add_argument("--abs-gap", type=float, default=0.99, help="mip_abs_gap in arrival steps")
+    ap.add_argument("--time-limit", type=float, default=0.4, help="per DMPC sub-problem (s)")
+    ap.add_argument("--centralized-time-limit", type=float, default=60.0)
+    ap.add_argument("--out", default="bench_planner.json")
+    ap.add_argument("--no-fixed-wing", action="store_true")
+    ap.add_argument("--solver-compare", action="store_true")
+    args = ap.parse_args(argv)
+    sizes = parse_teams(args.sizes)
+    csizes = parse_teams(args.centralized) if args.centralized else []
+    rng = np.random.default_rng(args.seed)
+    result = {"machine": dict(cpus=os.cpu_count(), platform=platform.platform(), python=platform.python_version()),
+              "settings": vars(args), "dmpc": {}, "centralized": {}}
+    for P in sorted(set(sizes) | set(csizes)):
+        druns, cruns = [], []
+        for inst in range(args.instances):
+            x0, goals = scaled_instance(P, rng)
+            seed = int(rng.integers(2**31))
+            setup = paper_setup(list(x0), time_limit_s=args.time_limit, mip_rel_gap=args.gap,
+                                options={"mip_abs_gap": args.abs_gap})
+            plans0, used, t_init = initial_plans(setup, x0, goals, "sequential")
+            if P in sizes:
+                r = fly(DMPCPlanner, setup, x0, goals, plans0, seed)
+                r["init_time_s"] = t_init
+                druns.append(r)
+            if P in csizes:
+                cs = replace(setup, time_limit_s=args.centralized_time_limit)
+                cruns.append(fly(CentralizedPlanner, cs, x0, goals, plans0, seed))
+        if druns:
+            result["dmpc"][str(P)] = dict(summarize(druns), runs=druns)
+            s = result["dmpc"][str(P)]
+            print(f"DMPC        P={P:2d}: mean {s['mean_s']:.3f} s  max {s['max_s']:.3f} s  step-2 mean "
+                  f"{s['step2_mean_s']:.3f} s  ({s['n_steps']} steps; reached {s['reached_all']}, min sep "
+                  f"{s['min_separation']:.3f}, infeasible {s['infeasible']}, time-outs {s['timeouts']})", flush=True)
+        if cruns:
+            result["centralized"][str(P)] = dict(summarize(cruns), runs=cruns)
+            s = result["centralized"][str(P)]
+            print(f"centralized P={P:2d}: mean {s['mean_s']:.3f} s  max {s['max_s']:.3f} s  step-2 mean "
+                  f"{s['step2_mean_s']:.3f} s  ({s['n_steps']} steps; reached {s['reached_all']})", flush=True)
+    ratio = {}
+    for P in csizes:
+        d, c = result["dmpc"].get(str(P)), result["centralized"].get(str(P))
+        if d and c:
+            ratio[str(P)] = dict(mean_ratio=c["mean_s"] / d["mean_s"], step2_ratio=c["step2_mean_s"] / d["step2_mean_s"])
+    result["centralized_over_dmpc"] = ratio
+    for P, r in ratio.items():
+        print(f"centralized / DMPC at P={P}: mean per step {r['mean_ratio']:.1f}x, step 2 {r['step2_ratio']:.1f}x")
+    if not args.no_fixed_wing:
+        fw = fixed_wing_case(time_limit_s=args.time_limit, gap=args.gap, seed=args.seed)
+        result["fixed_wing_cross5"] = fw
+        print(f"fixed-wing cross5-like (5 x 42..58 m/s, T=5 s, N=30, L=500 m): mean {fw['mean_s']:.3f} s  max "
+              f"{fw['max_s']:.3f} s  init {fw['init_time_s']:.2f} s ({fw['init']})  reached {fw['reached_all']}  "
+              f"min sep {fw['min_separation']:.0f} m  infeasible {fw['infeasible']}", flush=True)
+    if args.solver_compare:
+        sc = solver_compare(args.seed)
+        result["solver_compare"] = sc
+        for r in sc:
+            print(f"sub-problem {r['n_cols']} cols {r['n_int']} binaries: highspy {r['highspy_s']:.3f} s, "
+                  f"cvxpy+HiGHS {r['cvxpy_s']:.3f} s (objectives {r['objective_highspy']:.2f} / {r['objective_cvxpy']:.2f})")
+    Path(args.out).write_text(json.dumps(result, indent=1, default=float))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
