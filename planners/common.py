@@ -223,7 +223,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
             extra["soft_status"] = res2.status
             if res2.x is not None:
                 tr = extract(bd2, res2.x)[0]
-                extra["soft_slack"] = float(res2.x[bd2.slack]) if bd2.slack is not None else 0.0
+                extra["soft_slack"] = {k: float(res2.x[c]) for k, c in bd2.slacks.items() if res2.x[c] > 1e-9}
         if tr is None:
             if cand is not None:
                 tr, fb = cand, True

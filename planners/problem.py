@@ -152,12 +152,24 @@ class Build:
     row_bin: dict = field(default_factory=dict)  # big-M row -> its binary column
     groups: list = field(default_factory=list)  # lists of binary columns, one of which is set
     fixed_bins: list = field(default_factory=list)  # avoidance/min-speed binary columns
-    slack: int | None = None
+    soft: bool = False
+    slacks: dict = field(default_factory=dict)  # family -> slack column (softened re-solve only)
     infeasible_reason: str | None = None
     n_bin_avoid: int = 0
     n_bin_speed: int = 0
     n_pairs_pruned: int = 0
     n_intervals: int = 0
+
+    # cost per unit of slack (a fraction of the row's own scale: V, F, V_min, G or L' + b); all far above
+    # the arrival cost, ordered so that physics (force) is given up last and the goal box first
+    SLACK_COST = {"force": 1e5, "avoid": 1e4, "speed": 1e3, "min_speed": 1e3, "terminal": 1e2}
+
+    def slack(self, family: str) -> int | None:
+        if not self.soft:
+            return None
+        if family not in self.slacks:
+            self.slacks[family] = int(self.milp.add_vars(1, 0.0, INF, cost=self.SLACK_COST[family])[0])
+        return self.slacks[family]
 
     def add_bigm_rows(self, cols_list, vals_list, lo_list, bin_cols) -> None:
         m = self.milp
@@ -195,9 +207,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     xlb[1:, :2], xub[1:, :2] = lo[1:], hi[1:]
     xcols = m.add_vars(4 * (H + 1), xlb.ravel(), xub.ravel()).reshape(H + 1, 4)
     ucols = m.add_vars(2 * H).reshape(H, 2)
-    if soft and bd.slack is None:
-        bd.slack = int(m.add_vars(1, 0.0, INF, cost=1e4)[0])
-    s = bd.slack if soft else None
+    if soft:
+        bd.soft = True
 
     # dynamics: x_{j+1} - A x_j - B u_j = 0, written per axis
     J = np.arange(H)
@@ -226,6 +237,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
         cols = np.concatenate([np.tile(cols_of(j), n) for j in jl])
         vals = np.tile(G.ravel(), len(jl))
         hi_r = np.concatenate([np.full(n, bound - marg(j)) for j in jl])
+        s = bd.slack("speed" if kind == "v" else "force")
         if s is not None:
             rows = np.concatenate([rows, np.arange(nr)])
             cols = np.concatenate([cols, np.full(nr, s)])
@@ -244,6 +256,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             m.add_rows(rows, cols, vals, -INF, 0.0)
 
     # minimum speed: outside the inner polygon at every step, only reachable faces get binaries
+    s = bd.slack("min_speed")
     if vm.G_in is not None:
         vmin = lim.v_min_mps
         v0 = x0[2:]
@@ -256,6 +269,11 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             ctr, hw = (vlo + vhi) / 2, (vhi - vlo) / 2
             gmin = vm.G_in @ ctr - np.abs(vm.G_in) @ hw
             gmax = vm.G_in @ ctr + np.abs(vm.G_in) @ hw
+            # tighter: |v_j - v_0|_2 <= T sum_i F_rad(i), F_rad the vertex radius of the force polygon
+            f_rad = (lim.f_max_mps2 - np.array([mg.d_at(i) for i in range(j)])) / np.cos(np.pi / n)
+            rj = T * float(np.sum(f_rad)) * (3.0 if soft else 1.0)
+            gmin = np.maximum(gmin, vm.G_in @ v0 - rj)
+            gmax = np.minimum(gmax, vm.G_in @ v0 + rj)
             if np.any(gmin >= thr):
                 continue  # some face holds for every reachable velocity: no binary needed
             faces = [i for i in range(vm.G_in.shape[0]) if gmax[i] >= thr]
@@ -276,6 +294,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             bd.fixed_bins.extend(int(c) for c in ycols)
 
     # arrival binaries and the tightened terminal box
+    s = bd.slack("terminal")
     bcols = {}
     bc = m.add_vars(len(js), 0.0, 1.0, cost=np.array(js, float), integer=True)
     for j, c in zip(js, bc):
@@ -311,7 +330,7 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
     """Avoidance of vehicle p against a fixed trajectory rq (grid positions, arrival T_q) or against
     another vehicle's variables vq. Lb[j] = L' + b_pq(j) (m). Returns False if provably infeasible."""
     m = bd.milp
-    s = bd.slack
+    s = bd.slack("avoid")
     if vq is None:
         n_int = min(vp.H, T_q)
     else:
@@ -410,8 +429,8 @@ def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:
             x[vv.tcols.ravel()] = np.abs(us).ravel()
         for j, c in vv.bcols.items():
             x[c] = 1.0 if j == n else 0.0
-    if bd.slack is not None:
-        x[bd.slack] = 0.0
+    for c in bd.slacks.values():
+        x[c] = 0.0
     # set every avoidance / min-speed binary to 1, find the big-M rows that then fail
     fb = np.array(bd.fixed_bins, dtype=np.int64)
     if fb.size:
