@@ -37,7 +37,7 @@ run; ``<id>`` an aircraft id; ``<a>-<b>`` a pair in scenario order). Timeline ``
     /plots/<w>/disturbance/bound       Scalars, the reference line 1.0
     /plots/<w>/<id>/speed_mps          Scalars [ground_speed (horizontal, the planner's |v|), then the
                                        track's *_mps channels, e.g. airspeed]
-    /plots/<w>/<id>/altitude_m         Scalars, ENU z (m)
+    /plots/<w>/<id>/altitude_m         Scalars [altitude (ENU z, m), then the track's *_m channels, e.g. agl]
     /plots/<w>/<id>/attitude_deg       Scalars [bank, pitch, then *_rad / *_deg channels in degrees,
                                        e.g. bank_cmd]
     /plots/<w>/<id>/controls_norm      Scalars, the *_norm channels [aileron, elevator, rudder, throttle]
@@ -58,6 +58,7 @@ import os
 import time
 import uuid
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -69,12 +70,12 @@ from harness.result import Event, RunResult, Track, WorldResult
 from planners.base import VehicleLimits
 
 WORLDS = ("linear", "jsbsim")
-WORLD_LABELS = {"linear": "linear twin", "jsbsim": "6-DOF"}
+WORLD_LABELS = MappingProxyType({"linear": "linear twin", "jsbsim": "6-DOF"})
 TIMELINE = "sim_time"
 APPLICATION_ID = "flight-harness"
 RECORDING_NAME = "recording.rrd"
 
-_LEVELS = {
+_LEVELS = MappingProxyType({
     "separation_lost": "ERROR",
     "divergence": "ERROR",
     "infeasible": "ERROR",
@@ -84,7 +85,7 @@ _LEVELS = {
     "separation_regained": "INFO",
     "goal_change": "INFO",
     "arrival": "INFO",
-}
+})
 
 
 # Names used beside aircraft ids under /plots/<w>/.
@@ -115,7 +116,7 @@ def attitude_quaternions(att_rad: np.ndarray) -> np.ndarray:
 
     att_rad: (n, 3) roll, pitch, heading (rad; heading clockwise from north, positive roll = right
     wing down, positive pitch = nose up): the aerospace R_ned<-frd = Rz(heading) Ry(pitch) Rx(roll),
-    re-expressed between ENU and FLU. Closed form, because scipy's from_euler costs ~25 us a sample.
+    re-expressed between ENU and FLU. Closed form: scipy's from_euler was the largest single cost of a write.
     """
     att = np.asarray(att_rad, dtype=float).reshape(-1, 3)
     h = 0.5 * att
@@ -224,10 +225,14 @@ def _span(result: RunResult) -> tuple[float, float]:
 
 
 def _scene_box(result: RunResult) -> tuple[np.ndarray, float] | None:
+    """Centre (ENU m) and horizontal size (m) of everything drawn: tracks and goals."""
     pts = [tr.pos_m[np.all(np.isfinite(tr.pos_m), axis=1)] for w in result.worlds.values() for tr in w.tracks.values()]
     pts = [p for p in pts if p.size]
     if not pts:
         return None
+    z = float(np.median(np.concatenate([p[:, 2] for p in pts])))
+    for a in result.scenario.aircraft:
+        pts.append(np.array([[a.goal.x_m, a.goal.y_m, z]] + [[c.x_m, c.y_m, z] for c in a.goal_changes]))
     allp = np.vstack(pts)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     return (lo + hi) / 2.0, float(max(np.max(hi[:2] - lo[:2]), 1.0))
@@ -323,6 +328,8 @@ def _channel_group(name: str) -> tuple[str, str, float]:
         return "attitude_deg", name[: -len("_deg")], 1.0
     if name.endswith("_mps"):
         return "speed_mps", name[: -len("_mps")], 1.0
+    if name.endswith("_m"):
+        return "altitude_m", name[: -len("_m")], 1.0
     return f"channels/{name}", name, 1.0
 
 
@@ -550,7 +557,10 @@ def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleL
         bp = blueprint(ids_all, worlds=[w for w in WORLDS if w in result.worlds] + [w for w in result.worlds if w not in WORLDS],
                        grid_spacing_m=L, scene_center_m=None if box is None else box[0],
                        scene_size_m=None if box is None else box[1])
-        rec.save(tmp, default_blueprint=bp)
+        rec.save(tmp)
+        # Active as well as default: a layout the user kept from another run (other aircraft ids)
+        # must not hide this run's.
+        rec.send_blueprint(bp, make_active=True, make_default=True)
         rec.send_recording_name(f"{scn.name} (seed {scn.seed})")
         rec.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         metrics = {}
