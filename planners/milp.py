@@ -1,13 +1,15 @@
 """A small MILP container solved by HiGHS through highspy directly.
 
-Why highspy and not cvxpy + HiGHS (measured on this 2-core machine, ``python tools/bench_planner.py
---solver-compare``, the same sub-problem matrices handed to both paths): the avoidance structure changes
-every step (binaries exist only for pairs and steps that can come within L', see planners/problem.py),
-so cvxpy's parameterised (DPP) re-solve does not apply and every step would pay cvxpy's canonicalisation
-(~10-20 ms for a 7-vehicle sub-problem, more than many of the MIP solves themselves). cvxpy also reports
-"optimal_inaccurate"/zero-filled values on a time-out without an incumbent; highspy gives the primal
-solution status directly and accepts a MIP start (setSolution). The figures are in the report of
-issue 2 and in the benchmark's JSON output (key ``solver_compare``).
+Why highspy and not cvxpy + HiGHS, by measurement (this 2-core machine, ``python tools/bench_planner.py
+--solver-compare``: the seven sub-problems of one DMPC step at 7 vehicles, the same matrices handed to
+both paths): highspy 0.010 / 0.030 / 0.034 / 0.028 / 0.051 / 0.83 / 0.30 s against cvxpy + HiGHS
+0.070 / 0.094 / 0.215 / 0.132 / 0.228 / 2.17 / 0.65 s, the same optima. The gap has three causes:
+(1) the avoidance structure changes every step (binaries exist only for pairs and steps that can come
+within L', planners/problem.py), so cvxpy's parameterised (DPP) re-solve does not apply and every step
+pays its canonicalisation (~30-60 ms here, more than most of the solves); (2) cvxpy does not hand our
+candidate to HiGHS as a MIP start, and with the start plus primal heuristics off a hard sub-problem went
+from 1.4 s to 0.27 s; (3) on a time-out without an incumbent cvxpy fills the variables with zeros, while
+highspy gives the primal solution status directly (checked below: no feasible status, no solution).
 
 Rows are accumulated as COO triplets and passed once, column-wise, per solve.
 """
