@@ -135,6 +135,11 @@ def _e(part: str) -> str:
     return rr.escape_entity_path_part(part)
 
 
+def _tag(world: str) -> str:
+    """Short world prefix for series names, where both worlds share a plot."""
+    return {"linear": "lin", "jsbsim": "6dof"}.get(world, world)
+
+
 def _palette(i: int, world: str) -> list[int]:
     """A colour per aircraft; the linear twin is a paler shade of the same hue so overlays pair up."""
     h = (0.08 + 0.618034 * i) % 1.0
@@ -347,7 +352,7 @@ def _log_series(rec: rr.RecordingStream, w: str, vid: str, i: int, tr: Track) ->
     t = np.asarray(tr.t_s, dtype=float)
     if t.size == 0:
         return
-    tag = "lin" if w == "linear" else "6dof"
+    tag = _tag(w)
     vel = np.asarray(tr.vel_mps, dtype=float)
     groups: dict[str, list[tuple[str, np.ndarray]]] = {
         "speed_mps": [("ground_speed", np.hypot(vel[:, 0], vel[:, 1]))],
@@ -380,9 +385,9 @@ def _log_disturbance(rec: rr.RecordingStream, w: str, dist: Mapping, ids: Mappin
         if d is None:
             continue
         ratio = np.where(np.isfinite(d["ratio"]), d["ratio"], np.nan)
-        _scalars(rec, f"{root}/{_e(vid)}", d["t_s"], ratio, f"{vid} |w|inf/F_w", _palette(i, w))
+        _scalars(rec, f"{root}/{_e(vid)}", d["t_s"], ratio, f"{_tag(w)} {vid} |w|inf/F_w", _palette(i, w))
     if dist:
-        _reference(rec, f"{root}/bound", t0, t1, 1.0, "bound F_w")
+        _reference(rec, f"{root}/bound", t0, t1, 1.0, f"{_tag(w)} bound F_w")
 
 
 def _log_solve_times(rec: rr.RecordingStream, w: str, world: WorldResult, ids: Mapping[str, int]) -> None:
@@ -391,11 +396,11 @@ def _log_solve_times(rec: rr.RecordingStream, w: str, world: WorldResult, ids: M
         return
     root = f"/plots/{w}/solve_time_s"
     _scalars(rec, f"{root}/step", [s.t_s for s in steps], [sum(x.time_s for x in s.stats) for s in steps],
-             "step (sum of sub-problems) s", [230, 230, 230])
+             f"{_tag(w)} step (sum of sub-problems) s", [230, 230, 230] if w == "jsbsim" else [150, 150, 150])
     for vid, i in ids.items():
         t = [s.t_s for s in steps if any(x.vehicle == vid for x in s.stats)]
         y = [sum(x.time_s for x in s.stats if x.vehicle == vid) for s in steps if any(x.vehicle == vid for x in s.stats)]
-        _scalars(rec, f"{root}/{_e(vid)}", t, y, f"{vid} s", _palette(i, w))
+        _scalars(rec, f"{root}/{_e(vid)}", t, y, f"{_tag(w)} {vid} s", _palette(i, w))
 
 
 def _is_timeout(status: str) -> bool:
@@ -500,8 +505,9 @@ def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, t
         return rrb.Spatial3DView(origin=origin, name=name, eye_controls=eye, line_grid=grid,
                                  overrides={f"/world/{w}/{_e(vid)}/trail": trail for w in ws for vid in aircraft} or None)
 
-    # Plots show the whole run and pan/zoom together.
-    whole = rrb.TimeAxis(link="LinkToGlobal", view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+    # Plots open on the whole run. (Linking the axes, LinkToGlobal, makes the viewer ignore this
+    # range and open on +-30 s about the cursor, in rerun 0.41.)
+    whole = rrb.TimeAxis(link="Independent", view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
                                                                         end=rrb.TimeRangeBoundary.infinite()))
 
     def plot(**kw) -> rrb.TimeSeriesView:
