@@ -42,7 +42,8 @@ def fly(setup, planner, x0, goals, disturbance, seed, fraction=1.0, duration_s=4
                             rng=np.random.default_rng(seed), duration_s=duration_s, truth_hz=4.0)
 
 
-@settings(max_examples=110, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: CI runs the same 110 instances every time (a failure is reproducible from the log)
+@settings(max_examples=110, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(n=st.integers(2, 3), goal_ys=st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3),
        speed=st.floats(0.2, 0.6), disturbance=st.sampled_from(["random", "worst_case"]),
        seed=st.integers(0, 2**31 - 1))

@@ -122,3 +122,20 @@ def test_planners_import_without_simulator_link_or_recorder():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().endswith("ok")
+
+
+def test_candidate_removes_any_state_error_in_two_steps():
+    """On 6-DOF the measured error e is any 4-vector, not only B w: the deadbeat correction absorbs it."""
+    from planners.problem import candidate_from, make_vehicle_model
+    from planners.linear_model import simulate
+
+    vm = make_vehicle_model("a", VehicleLimits(v_max_mps=60.0, f_max_mps2=2.0, f_w_mps2=0.3), 5.0, 10)
+    rng = np.random.default_rng(2)
+    us = rng.uniform(-1, 1, (8, 2))
+    xs = simulate(np.array([0.0, 0.0, 50.0, 0.0]), us, 5.0)
+    for _ in range(20):
+        e = rng.normal(size=4) * [30.0, 30.0, 3.0, 3.0]
+        c = candidate_from(vm, xs, us, 1, xs[1] + e)
+        assert c.arrival == 7
+        assert np.allclose(c.xs[2:], xs[3:], atol=1e-9)  # back on the old plan after two steps
+        assert np.allclose(c.us[2:], us[3:])
