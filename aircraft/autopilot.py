@@ -34,11 +34,14 @@ from aircraft.profile import G0_MPS2, GAIN_NAMES, Profile
 from aircraft.state import AircraftState, ControlCommands, Reference
 
 # Defaults tuned on c172p; a profile's ``gains`` override any of them (names: aircraft.profile.GAIN_NAMES).
+# The along-track gains are low on purpose: the propeller's rpm lags the throttle by ~1.5 s, and a
+# throttle loop with a crossover above ~1/1.5 rad/s settles into a 6-s bang-bang limit cycle (idle <->
+# full throttle, +-1 m/s) even in straight flight at constant speed.
 DEFAULT_GAINS: dict[str, float] = {
     "pos_wn_radps": 0.5,
     "pos_zeta": 0.9,
-    "along_wn_radps": 0.5,
-    "along_zeta": 0.9,
+    "along_wn_radps": 0.3,
+    "along_zeta": 1.0,
     "acc_cmd_max_mps2": 8.0,
     "roll_kp": 1.2,
     "roll_kd": 0.25,
@@ -53,8 +56,8 @@ DEFAULT_GAINS: dict[str, float] = {
     "pitch_kp": 2.0,
     "pitch_kd": 0.6,
     "speed_tau_s": 1.0,
-    "thr_kp": 0.8,
-    "thr_ki": 0.3,
+    "thr_kp": 0.3,
+    "thr_ki": 0.03,
     "thr_turn_ff": 0.3,
     "throttle_min": 0.0,
     "throttle_max": 1.0,
@@ -100,9 +103,12 @@ class Autopilot:
         """One autopilot period: commands to hold until the next call."""
         g = self.gains
         dt = self.dt_s
-        rp, rv, ra = ref.pos_m, ref.vel_mps, ref.acc_mps2
-        pos, vel = state.pos_enu_m, state.vel_enu_mps
-        px, py, vx, vy, vz = float(pos[0]), float(pos[1]), float(vel[0]), float(vel[1]), float(vel[2])
+        # tolist(): one call to get Python floats (indexing numpy arrays element by element costs more).
+        rpx, rpy, rpz = ref.pos_m.tolist()
+        rvx, rvy, rvz = ref.vel_mps.tolist()
+        rax, ray, _ = ref.acc_mps2.tolist()
+        px, py, _ = state.pos_enu_m.tolist()
+        vx, vy, vz = state.vel_enu_mps.tolist()
         phi, theta = state.roll_rad, state.pitch_rad
         va = max(state.airspeed_mps, 1.0)
         vg = math.hypot(vx, vy)
@@ -125,12 +131,11 @@ class Autopilot:
             tx, ty = vx / vg, vy / vg
         else:  # no usable ground track: use the heading
             tx, ty = math.sin(state.yaw_rad), math.cos(state.yaw_rad)
-        ex, ey = float(rp[0]) - px, float(rp[1]) - py
-        evx, evy = float(rv[0]) - vx, float(rv[1]) - vy
+        ex, ey = rpx - px, rpy - py
+        evx, evy = rvx - vx, rvy - vy
         wl, wa = g["pos_wn_radps"], g["along_wn_radps"]
         kpl, kdl = wl * wl, 2.0 * g["pos_zeta"] * wl
         kpa, kda = wa * wa, 2.0 * g["along_zeta"] * wa
-        rax, ray = float(ra[0]), float(ra[1])
         a_along = rax * tx + ray * ty + kpa * (ex * tx + ey * ty) + kda * (evx * tx + evy * ty)
         a_lat = rax * ty - ray * tx + kpl * (ex * ty - ey * tx) + kdl * (evx * ty - evy * tx)  # + right
         amag = math.hypot(a_along, a_lat)
@@ -154,9 +159,9 @@ class Autopilot:
         rudder = self._rudder0 + g["yaw_kr"] * (state.r_radps - r_coord)
 
         # -- vertical: altitude -> climb rate -> pitch -> elevator -----------------------------------------
-        e_h = float(rp[2]) - state.agl_m
+        e_h = rpz - state.agl_m
         cmax = g["climb_max_mps"]
-        hdot_cmd = _clip(float(rv[2]) + g["alt_kp"] * e_h, -cmax, cmax)
+        hdot_cmd = _clip(rvz + g["alt_kp"] * e_h, -cmax, cmax)
         e_hdot = (hdot_cmd - vz) / va
         gamma_cmd = math.asin(_clip(hdot_cmd / va, -0.5, 0.5))
         self._i_hdot = _clip(self._i_hdot + g["hdot_ki"] * e_hdot * dt, -self._max_pitch, self._max_pitch)

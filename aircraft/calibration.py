@@ -255,6 +255,26 @@ def calibrate(
     }
 
 
+def summary_lines(res: dict[str, Any]) -> list[str]:
+    """Human-readable lines for a :func:`calibrate` result (for the CLI tools and ``harness calibrate``)."""
+    w = res["wind_ned_mps"]
+    lines = [
+        f"{res['profile']}: T={res['T_s']:g} s, mode={res['mode']}, turbulence severity {res['turbulence_severity']} "
+        f"(20 ft wind {res['turbulence_windspeed_20ft_mps']:g} m/s), wind N/E {w[0]:g}/{w[1]:g} m/s, seed {res['seed']}: "
+        f"{res['n_steps']} steps, {res['sim_time_s']:.0f} s simulated",
+        f"  f_max = {res['f_max_mps2']:g} m/s^2, profile f_w = {res['f_w_profile_mps2']:g} m/s^2",
+    ]
+    for key in ("w_x", "w_y", "w_along", "w_lateral"):
+        st = res[key]
+        lines.append(f"  |{key}| m/s^2: max {st['max']:.3f}  p50 {st['p50']:.3f}  p90 {st['p90']:.3f}  "
+                     f"p95 {st['p95']:.3f}  p99 {st['p99']:.3f}")
+    lines.append("  max |w| by manoeuvre: " + ", ".join(f"{k} {v:.3f}" for k, v in res["w_max_by_segment"].items()))
+    lines.append(f"  steps exceeding profile f_w: {res['steps_exceeding_profile_f_w']}/{res['n_steps']}; "
+                 f"max altitude deviation {res['max_alt_dev_m']:.1f} m; min airspeed {res['min_airspeed_mps']:.1f} m/s; "
+                 f"max bank {res['max_bank_deg']:.1f} deg; diverged: {res['diverged']}")
+    return lines
+
+
 def along_track_capability(profile: Profile, *, fdm_hz: float = 120.0, autopilot_hz: float = 40.0,
                            window_s: tuple[float, float] = (1.0, 4.0)) -> dict[str, float]:
     """Measured along-track acceleration (m/s^2) at the default altitude, altitude and track held by the

@@ -175,6 +175,8 @@ class JSBSimAircraft:
         rows = [pymap3d.ecef2enuv(*unit, lat0, lon0) for unit in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
         # rows[j] is the ENU image of ECEF unit j: the matrix is its transpose.
         self._R = tuple(tuple(float(rows[j][i]) for j in range(3)) for i in range(3))
+        self._R_ft = tuple(self._R[i][j] * FT_M for i in range(3) for j in range(3))
+        self._ecef0_ft = tuple(c / FT_M for c in self._ecef0)
 
         pm = fdm.get_property_manager()
         self._nodes = tuple(pm.get_node(p) for p in _READ)
@@ -194,6 +196,11 @@ class JSBSimAircraft:
         self._run = fdm.run
         self.divergence_detail = ""
         self._last_vals: list[float] | None = None
+        # divergence() thresholds in the units JSBSim reports: agl ft, vc kt, alpha/bank/pitch rad.
+        self._limits = (
+            profile.min_agl_m / FT_M, profile.stall_mps / KT_MPS, math.radians(profile.stall_alpha_deg),
+            math.radians(max(60.0, 2 * profile.max_bank_deg)), math.radians(2 * profile.max_pitch_deg),
+        )
 
     # -- construction helpers -------------------------------------------------------------------------
     def _trim(self, speed_mps: float, alt_msl_m: float) -> None:
@@ -284,11 +291,13 @@ class JSBSimAircraft:
         self._last_vals = vals  # divergence() at the same instant reuses them
         (t, lat, lon, h, agl_ft, xf, yf, zf, vxf, vyf, vzf, phi, theta, psi, p, q, r, vt_fps, alpha,
          thr, ail, ele, rud) = vals
-        dx, dy, dz = xf * FT_M - self._ecef0[0], yf * FT_M - self._ecef0[1], zf * FT_M - self._ecef0[2]
-        vx, vy, vz = vxf * FT_M, vyf * FT_M, vzf * FT_M
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._R
+        # ECEF (ft) -> ENU (m): R_ft = R * 0.3048 and the origin in feet, both fixed at construction.
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_ft
+        ox, oy, oz = self._ecef0_ft
+        dx, dy, dz = xf - ox, yf - oy, zf - oz
         pos = np.array((r00 * dx + r01 * dy + r02 * dz, r10 * dx + r11 * dy + r12 * dz, r20 * dx + r21 * dy + r22 * dz))
-        vel = np.array((r00 * vx + r01 * vy + r02 * vz, r10 * vx + r11 * vy + r12 * vz, r20 * vx + r21 * vy + r22 * vz))
+        vel = np.array((r00 * vxf + r01 * vyf + r02 * vzf, r10 * vxf + r11 * vyf + r12 * vzf,
+                        r20 * vxf + r21 * vyf + r22 * vzf))
         return AircraftState(
             t_s=t, lat_deg=lat, lon_deg=lon, alt_msl_m=h, agl_m=agl_ft * FT_M, pos_enu_m=pos, vel_enu_mps=vel,
             roll_rad=phi, pitch_rad=theta, yaw_rad=psi, p_radps=p, q_radps=q, r_radps=r,
@@ -308,6 +317,15 @@ class JSBSimAircraft:
         vals = self._last_vals
         if vals is None or vals[0] != self._nodes[0].get_double_value():
             vals = [n.get_double_value() for n in self._nodes]
+        # Fast path (every tick of every aircraft): thresholds pre-converted to JSBSim units; a NaN or
+        # inf anywhere makes the sum non-finite.
+        lim = self._limits
+        vc_kts = self._vc_node.get_double_value()
+        if (math.isfinite(sum(vals)) and vals[4] >= lim[0] and vc_kts >= lim[1] and vals[18] <= lim[2]
+                and -lim[3] <= vals[11] <= lim[3] and -lim[4] <= vals[12] <= lim[4]
+                and self._wow_node.get_double_value() <= 0.5):
+            self.divergence_detail = ""
+            return None
         prof = self.profile
         if not all(map(math.isfinite, vals)):
             bad = [p for p, v in zip(_READ, vals) if not math.isfinite(v)]

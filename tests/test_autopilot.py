@@ -193,3 +193,46 @@ def test_calibration_short_run_is_sane():
     # Entering a turn at f_max costs a bank lag, but stays well inside f_max.
     assert res["w_axis_max_mps2"] < 0.5 * prof.f_max_mps2
     assert res["max_alt_dev_m"] < 2.0
+
+
+def _tool():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "calibrate_airframe.py"
+    spec = importlib.util.spec_from_file_location("calibrate_airframe", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_calibrate_tool_envelope_and_errors(tmp_path, capsys):
+    import json
+
+    tool = _tool()
+    out = tmp_path / "env.json"
+    assert tool.main(["c172p", "--envelope", "--out", str(out)]) == 0
+    cap = json.loads(out.read_text())
+    prof = load_profile("c172p")
+    # The profile's along-track bound is what the airframe measurably does (within 10 %).
+    weakest = min(cap["full_throttle_at_v_max_mps2"], -cap["idle_at_v_min_mps2"])
+    assert prof.f_along_max_mps2 == pytest.approx(weakest, rel=0.1)
+    assert prof.f_max_mps2 <= weakest
+    assert tool.main(["no_such_profile"]) == 2
+    assert "unknown profile" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["c172p", "c182", "f16"])
+def test_no_throttle_limit_cycle_in_steady_flight(name):
+    # Regression: a throttle loop faster than the propeller/engine lag rang idle <-> full every ~6 s
+    # with +-1 m/s of speed, even at constant speed on a straight line.
+    prof = load_profile(name)
+    V = prof.cruise_mps
+
+    def ref(t):
+        return np.array([0.0, V * t]), np.array([0.0, V]), np.zeros(2)
+
+    rows, _ = fly(prof, ref, 60.0, prof.default_altitude_m, speed_mps=0.96 * V)
+    late = rows[rows[:, 0] > 40.0]
+    assert np.ptp(late[:, 3]) < 0.3, "airspeed settles"
+    assert late[:, 2].max() < 2.0 and np.abs(late[:, 1]).max() < 2.0

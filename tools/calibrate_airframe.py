@@ -18,7 +18,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a source tree without install
 
-from aircraft.calibration import MODES, along_track_capability, calibrate  # noqa: E402
+from aircraft.calibration import MODES, along_track_capability, calibrate, summary_lines  # noqa: E402
 from aircraft.profile import ProfileError, load_profile  # noqa: E402
 
 
@@ -29,18 +29,9 @@ def run(profile: str, turbulence: int = 0, windspeed: float = 0.0, T: float = 5.
     res = calibrate(prof, T_s=T, turbulence_severity=turbulence, turbulence_windspeed_20ft_mps=windspeed,
                     wind_ned_mps=(wind_north, wind_east, 0.0), seed=seed, mode=mode)
     res["wall_s"] = time.perf_counter() - t0
-    print(f"{prof.name}: T={T:g} s, mode={mode}, turbulence severity {turbulence} (20 ft wind {windspeed:g} m/s), "
-          f"wind N/E {wind_north:g}/{wind_east:g} m/s, seed {seed}: {res['n_steps']} steps, "
-          f"{res['sim_time_s']:.0f} s simulated in {res['wall_s']:.1f} s")
-    print(f"  f_max = {prof.f_max_mps2:g} m/s^2, profile f_w = {prof.f_w_mps2:g} m/s^2")
-    for key in ("w_x", "w_y", "w_along", "w_lateral"):
-        st = res[key]
-        print(f"  |{key}| m/s^2: max {st['max']:.3f}  p50 {st['p50']:.3f}  p90 {st['p90']:.3f}  "
-              f"p95 {st['p95']:.3f}  p99 {st['p99']:.3f}")
-    print("  max |w| by manoeuvre: " + ", ".join(f"{k} {v:.3f}" for k, v in res["w_max_by_segment"].items()))
-    print(f"  steps exceeding profile f_w: {res['steps_exceeding_profile_f_w']}/{res['n_steps']}; "
-          f"max altitude deviation {res['max_alt_dev_m']:.1f} m; min airspeed {res['min_airspeed_mps']:.1f} m/s; "
-          f"max bank {res['max_bank_deg']:.1f} deg; diverged: {res['diverged']}")
+    for line in summary_lines(res):
+        print(line)
+    print(f"  wall time {res['wall_s']:.1f} s")
     if out:
         Path(out).write_text(json.dumps(res, indent=2) + "\n")
         print(f"  wrote {out}")

@@ -6,17 +6,18 @@ stall_mps: 27.0
 v_min_mps: 46.0
 v_max_mps: 56.0
 f_lat_max_mps2: 4.57
-f_along_max_mps2: 0.36
+f_along_max_mps2: 0.39
 f_max_mps2: 0.3
-f_max_rationale: "Along-track limits. Measured at 1500 m (tools/calibrate_airframe.py style level flight, altitude held): full throttle gives +0.43 m/s^2 at v_max 56 m/s, idle -0.72 m/s^2 at v_min 46 m/s; 25 deg bank gives 4.57 m/s^2 laterally. f_max = 0.4 (93 % of the full-throttle gain at v_max; the planner force polygon is isotropic so the weakest direction sets it)."
-f_w_mps2: 0.05
-f_w_rationale: "tools/calibrate_airframe.py c182 --T 5 (replan mode, 134 steps of turns, speed changes, S-turns and random inputs at f_max): calm air |w| per axis x/y p95 0.053/0.080, p99 0.087/0.091, max 0.153 m/s^2; MIL-SPEC severity 1 (20-ft wind 2.6 m/s) p95 0.059/0.083, max 0.126; severity 3 (7.7 m/s) p95 0.33/0.26, max 0.64. The robust margins need 3 sqrt2 F_w < f_max (F_w < 0.094); 0.05 leaves the planner 0.19 m/s^2 after tightening. Steps beyond 0.05 are expected in aggressive manoeuvres even in calm air and on most steps in severity-3 turbulence: the disturbance audit reports them."
+f_max_rationale: "Along-track limits. tools/calibrate_airframe.py c182 --envelope (1500 m, altitude held): full throttle +0.47 m/s^2 at cruise and +0.39 at v_max 56 m/s, idle -0.75 at cruise and -0.67 at v_min 46 m/s; 25 deg bank gives 4.57 m/s^2 laterally. f_max = 0.3 (77 % of the full-throttle gain at v_max, the weakest direction; the planner force polygon is isotropic)."
+f_w_mps2: 0.04
+f_w_rationale: "tools/calibrate_airframe.py c182 --T 5 (replan mode, 164 steps of turns, speed changes, S-turns and random inputs at f_max): |w| per axis x/y calm air p95 0.042/0.035, p99 0.060/0.047, max 0.085 m/s^2 (speed changes); MIL-SPEC severity 1 (--windspeed 2.6) p95 0.042/0.039, max 0.074; severity 3 (--windspeed 7.7) p95 0.28/0.24, max 0.65. The robust margins need 3 sqrt2 F_w < f_max (F_w < 0.071); 0.04 (calm p90-p95) leaves 0.13 m/s^2 after tightening; steps beyond it are reported by the disturbance audit."
 max_bank_deg: 25.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 16.0
 min_agl_m: 5.0
 default_altitude_m: 1500.0
 gains:
+  along_wn_radps: 0.5
   roll_kp: 3.0
   roll_kd: 0.6
   along_zeta: 1.2

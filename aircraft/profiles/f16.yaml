@@ -8,15 +8,16 @@ v_max_mps: 240.0
 f_lat_max_mps2: 9.8
 f_along_max_mps2: 1.6
 f_max_mps2: 1.5
-f_max_rationale: "Along-track deceleration limits (no speed brake in the command set). Measured at 6000 m, altitude held: idle gives -2.5 m/s^2 at 200 m/s and -1.75 m/s^2 at v_min 160 m/s; full throttle (afterburner) +6.5 m/s^2 at 200 m/s; 45 deg bank gives 9.8 m/s^2 laterally. f_max = 1.5 (86 % of the idle deceleration at v_min)."
+f_max_rationale: "Along-track deceleration limits (no speed brake in the command set). tools/calibrate_airframe.py f16 --envelope (6000 m, altitude held): idle -2.43 m/s^2 at cruise 200 m/s and -1.60 at v_min 160 m/s; full throttle (afterburner) +6.4 at cruise, +5.8 at v_max 240 m/s; 45 deg bank gives 9.8 m/s^2 laterally. f_max = 1.5 (94 % of the idle deceleration at v_min)."
 f_w_mps2: 0.2
-f_w_rationale: "tools/calibrate_airframe.py f16 --T 5 (replan mode, 154 steps): calm air |w| per axis x/y p95 0.258/0.173, p99 0.281/0.251, max 0.282 m/s^2; the largest are speed changes (turbine spool-up/down lag: 0.28), turns stay below 0.08. MIL-SPEC severity 3: p95 0.26/0.16, max 0.46 (S-turns). The robust margins need 3 sqrt2 F_w < f_max (F_w < 0.35); 0.2 leaves 0.65 m/s^2 after tightening and is exceeded on speed-change steps, which the disturbance audit reports."
+f_w_rationale: "tools/calibrate_airframe.py f16 --T 5 (replan mode, 154 steps): |w| per axis x/y calm air p95 0.258/0.173, p99 0.281/0.251, max 0.282 m/s^2, the largest on speed changes (turbine spool-up/down lag), turns below 0.08; MIL-SPEC severity 3 p95 0.260/0.160, max 0.464 (S-turns). The robust margins need 3 sqrt2 F_w < f_max (F_w < 0.35); 0.2 leaves 0.65 m/s^2 after tightening and is exceeded on speed-change steps (29/154 calm), which the disturbance audit reports."
 max_bank_deg: 45.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 25.0
 min_agl_m: 30.0
 default_altitude_m: 6000.0
 gains:
+  along_wn_radps: 0.5
   alt_kp: 0.6
   pitch_kp: 6.0
   pitch_kd: 1.5
