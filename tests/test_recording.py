@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import io
 import math
-import os
 import shutil
 import subprocess
 from collections import defaultdict
@@ -54,7 +53,6 @@ def _scenario():
 
 def _fly_jsbsim() -> dict[str, Track]:
     """Three trimmed c172p flying straight and level, sampled at TRUTH_HZ (ENU about ORIGIN)."""
-    os.environ.setdefault("JSBSIM_DEBUG", "0")
     import jsbsim
 
     jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.ERROR))
@@ -62,6 +60,7 @@ def _fly_jsbsim() -> dict[str, Track]:
     for vid, (x, y), hdg in FLEET:
         lat, lon, _ = pymap3d.enu2geodetic(x, y, ALT_M - ORIGIN[2], *ORIGIN)
         f = jsbsim.FGFDMExec(None)
+        f.set_debug_level(0)  # with the logger above: no banner, no mass and trim reports
         f.load_model("c172p")
         f.set_dt(1.0 / FDM_HZ)
         # Position first, speed last: setting the position after vc-kts changes the airspeed.

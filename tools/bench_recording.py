@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import platform
 import statistics
 import sys
@@ -100,13 +99,13 @@ def synthetic_result(rng: np.random.Generator, n_aircraft: int = 5, duration_s: 
 
 def bare_jsbsim_s(n_aircraft: int, duration_s: float, fdm_hz: float = 120.0) -> float:
     """Wall time (s) of stepping n c172p for duration_s at fdm_hz, nothing else in the loop."""
-    os.environ.setdefault("JSBSIM_DEBUG", "0")
     import jsbsim
 
     jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.ERROR))
     fdms = []
     for _ in range(n_aircraft):
         f = jsbsim.FGFDMExec(None)
+        f.set_debug_level(0)
         f.load_model("c172p")
         f.set_dt(1.0 / fdm_hz)
         f["ic/h-sl-ft"] = 3300.0
