@@ -16,6 +16,7 @@ a C++ call with no string lookup; :meth:`advance` is a bare loop over ``FGFDMExe
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Sequence
 
@@ -59,6 +60,19 @@ _READ = (
     "fcs/left-aileron-pos-norm",
     "fcs/elevator-pos-norm",
     "fcs/rudder-pos-norm",
+)
+
+
+# state() builds AircraftState without its generated __init__ (19 frozen-field setattrs cost ~10 us, half
+# of a state read) when the dataclass is exactly the one this module fills; otherwise the normal way.
+_STATE_FIELDS = (
+    "t_s", "lat_deg", "lon_deg", "alt_msl_m", "agl_m", "pos_enu_m", "vel_enu_mps", "roll_rad", "pitch_rad",
+    "yaw_rad", "p_radps", "q_radps", "r_radps", "airspeed_mps", "alpha_rad", "throttle_norm", "aileron_norm",
+    "elevator_norm", "rudder_norm",
+)
+_FAST_STATE = (
+    tuple(f.name for f in dataclasses.fields(AircraftState)) == _STATE_FIELDS
+    and not hasattr(AircraftState, "__post_init__") and "__slots__" not in vars(AircraftState)
 )
 
 
@@ -298,12 +312,13 @@ class JSBSimAircraft:
         pos = np.array((r00 * dx + r01 * dy + r02 * dz, r10 * dx + r11 * dy + r12 * dz, r20 * dx + r21 * dy + r22 * dz))
         vel = np.array((r00 * vxf + r01 * vyf + r02 * vzf, r10 * vxf + r11 * vyf + r12 * vzf,
                         r20 * vxf + r21 * vyf + r22 * vzf))
-        return AircraftState(
-            t_s=t, lat_deg=lat, lon_deg=lon, alt_msl_m=h, agl_m=agl_ft * FT_M, pos_enu_m=pos, vel_enu_mps=vel,
-            roll_rad=phi, pitch_rad=theta, yaw_rad=psi, p_radps=p, q_radps=q, r_radps=r,
-            airspeed_mps=vt_fps * FT_M, alpha_rad=alpha, throttle_norm=thr, aileron_norm=ail,
-            elevator_norm=ele, rudder_norm=rud,
-        )
+        values = (t, lat, lon, h, agl_ft * FT_M, pos, vel, phi, theta, psi, p, q, r, vt_fps * FT_M, alpha, thr, ail,
+                  ele, rud)
+        if _FAST_STATE:
+            st = object.__new__(AircraftState)
+            st.__dict__.update(zip(_STATE_FIELDS, values))
+            return st
+        return AircraftState(**dict(zip(_STATE_FIELDS, values)))
 
     def divergence(self) -> str | None:
         """Why the aircraft's state can no longer be trusted, or None.

@@ -151,3 +151,18 @@ def test_f16_trims_fast_and_high():
     assert s.airspeed_mps == pytest.approx(200.0, abs=0.2) and s.alt_msl_m == pytest.approx(6000.0, abs=0.1)
     ac.advance(240)
     assert abs(ac.state().alt_msl_m - 6000.0) < 2.0 and ac.divergence() is None
+
+
+def test_state_is_a_proper_aircraft_state():
+    import dataclasses
+
+    from aircraft.state import AircraftState
+
+    s = make().state()
+    assert type(s) is AircraftState
+    rebuilt = AircraftState(**{f.name: getattr(s, f.name) for f in dataclasses.fields(AircraftState)})
+    for f in dataclasses.fields(AircraftState):
+        assert np.array_equal(getattr(s, f.name), getattr(rebuilt, f.name)), f.name
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.t_s = 1.0  # type: ignore[misc]
+    assert isinstance(s.pos_enu_m, np.ndarray) and s.pos_enu_m.shape == (3,) and s.vel_enu_mps.shape == (3,)
