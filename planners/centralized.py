@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast,
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast, plan_tolerance,
                              pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
 
@@ -30,10 +30,11 @@ def _centralized_lb(setup: PlannerSetup, models, p: str, q: str, n: int) -> np.n
     return np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j) for j in range(n + 1)])
 
 
-def check_joint(setup: PlannerSetup, models, names, trajs: dict[str, Traj], goals, tol: float) -> list[str]:
+def check_joint(setup: PlannerSetup, models, names, trajs: dict[str, Traj], goals, tol: float,
+                G_tol: float | None = None) -> list[str]:
     """Every constraint of the centralized problem checked numerically on a joint solution."""
     out = []
-    G_tol = setup.goal_tolerance_m
+    G_tol = setup.goal_tolerance_m if G_tol is None else G_tol
     for i, p in enumerate(names):
         others = []
         for q in names[i + 1:]:
@@ -48,7 +49,7 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
                       mip_rel_gap: float) -> tuple[dict[str, Traj] | None, SolveStats]:
     """One MILP over all vehicles in ``names``; returns (trajectories or None, stats)."""
     t0 = time.perf_counter()
-    G_tol = setup.goal_tolerance_m
+    G_tol = plan_tolerance(setup, opts)
     bd = Build()
     vvs = {}
     for p in names:
@@ -73,7 +74,7 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
     trajs = None
     if res.x is not None:
         trajs = dict(zip(names, extract(bd, res.x)))
-        viol = check_joint(setup, models, names, trajs, goals, tol)
+        viol = check_joint(setup, models, names, trajs, goals, tol, G_tol)
         if viol:
             extra["solution_violations"] = viol[:3]
             trajs = None
@@ -116,7 +117,7 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
         for q in done:
             n = models[p].N + 1
             others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
-        tr, st = solve_single(models[p], x[p], goals[p], setup.goal_tolerance_m, others, None, False, setup,
+        tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False, setup,
                               opts, inp.step, planner.tol, time_limit_s=opts.init_time_limit_s,
                               mip_rel_gap=opts.init_mip_rel_gap)
         st.extra["init"] = "sequential"
@@ -192,7 +193,7 @@ class CentralizedPlanner:
                     c = candidate_from(self.models[v], pt.xs, pt.us, shift, x[v])
             cands[v] = c if c is not None else coast(x[v], self.models[v].N, T)
         cand_goals = {v: old_goals.get(v, goals[v]) for v in active}
-        viol = check_joint(setup, self.models, active, cands, cand_goals, self.tol)
+        viol = check_joint(setup, self.models, active, cands, cand_goals, self.tol, plan_tolerance(setup, self.opts))
         cand_ok = not viol and not changed and all(self._plans.get(v) is not None for v in active)
         trajs, st = solve_centralized(setup, self.opts, self.models, active, x, goals,
                                       cands if cand_ok else None, inp.step, self.tol, setup.time_limit_s,

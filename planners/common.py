@@ -30,6 +30,9 @@ class MilpOptions:
     mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
     check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
     highs_options: extra HiGHS options for every solve (e.g. {"mip_heuristic_run_rins": False}).
+    terminal_margin_m: plan to a goal box this much smaller than G (m), so that a vehicle pushed beyond
+      the disturbance bound (6-DOF tracking errors) still ends inside G; arrival is judged against G.
+      Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
     """
 
     init: str = "sequential"
@@ -44,6 +47,7 @@ class MilpOptions:
     mip_abs_gap: float | None = None
     check_tol: float | None = None
     highs_options: Mapping[str, Any] | None = None
+    terminal_margin_m: float = 0.0
 
     @classmethod
     def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
@@ -56,6 +60,8 @@ class MilpOptions:
             raise ValueError(f"{planner}: option init must be 'sequential' or 'centralized', got {o.init!r}")
         if not 0 <= o.input_weight < 1:
             raise ValueError(f"{planner}: option input_weight must be in [0, 1), got {o.input_weight}")
+        if o.terminal_margin_m < 0:
+            raise ValueError(f"{planner}: option terminal_margin_m must be >= 0, got {o.terminal_margin_m}")
         if o.polygon_sides < 4 or o.min_speed_sides < 3:
             raise ValueError(f"{planner}: polygon_sides must be >= 4 and min_speed_sides >= 3")
         return o
@@ -74,11 +80,16 @@ def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleMod
     models = {v: make_vehicle_model(v, setup.limits[v], setup.T_s, setup.horizon, opts.polygon_sides,
                                     opts.min_speed_sides) for v in setup.vehicles}
     for v, vm in models.items():
-        if setup.goal_tolerance_m <= vm.margins.a_at(2):
+        if plan_tolerance(setup, opts) <= vm.margins.a_at(2):
             raise ValueError(
-                f"vehicle {v}: goal tolerance G={setup.goal_tolerance_m} m must exceed the margin a(2)="
-                f"{vm.margins.a_at(2):.3g} m (T_s^2 F_w)")
+                f"vehicle {v}: goal tolerance G={setup.goal_tolerance_m} m (less terminal_margin_m="
+                f"{opts.terminal_margin_m} m) must exceed the margin a(2)={vm.margins.a_at(2):.3g} m (T_s^2 F_w)")
     return models
+
+
+def plan_tolerance(setup: PlannerSetup, opts: MilpOptions) -> float:
+    """Half-width of the goal box the plans aim for (m): G less the terminal margin."""
+    return setup.goal_tolerance_m - opts.terminal_margin_m
 
 
 def pair_separation(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel) -> float:
@@ -174,6 +185,18 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     res = None
     tr = None
     status = "not built"
+    repaired = None
+    cand_given, cand_ok_given = cand is not None, cand_ok
+    if cand is not None and not cand_ok:
+        repaired = _lp_repair(vm, x0, goal, G_tol, others, cand, setup, opts, tol, extra)
+        if repaired is not None and repaired[1]:
+            # the candidate's combinatorial choices still work once the continuous part is re-optimised
+            H = repaired[0].arrival
+            bd = Build()
+            vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight)
+            cand, cand_ok = repaired[0], True
+            extra["horizon"] = H
+            extra["repaired"] = True
     if vv is not None:
         for o in others:
             Lb = np.array([o.Lb[min(j, len(o.Lb) - 1)] for j in range(H + 1)])
@@ -186,8 +209,11 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
                 add_avoidance(bd, vv, Lb, rq=rq, T_q=o.T_q)
         start = start_vector(bd, [cand]) if (cand is not None and cand_ok and opts.mip_start) else None
         remaining = max(tl - (time.perf_counter() - t0), 1e-3)
+        if start is None:
+            remaining *= 0.5  # keep half of the budget for the softened re-solve
         res = bd.milp.solve(remaining, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
                                 highs_options=opts.highs_options)
+        extra["hard_time_s"] = res.time_s
         status = res.status
         extra.update(n_binaries=bd.n_bin_avoid + bd.n_bin_speed + len(vv.bcols),
                      n_bin_avoid=bd.n_bin_avoid, n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols,
@@ -210,7 +236,9 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     if tr is None and cand is not None and cand_ok:
         tr, fb = cand, True
     if tr is None:
-        # neither a solution nor a feasible candidate: the assumptions broke. Soft re-solve.
+        # neither a solution nor a feasible candidate: the assumptions broke. Softened re-solve (slack on
+        # every tightened constraint, priced so physics is given up last), started from the candidate (or
+        # a constant-velocity plan) with just enough slack to be feasible, so it always has an incumbent.
         infeasible = True
         bd2 = Build()
         vv2 = add_vehicle(bd2, vm, x0, goal, G_tol, vm.N, input_weight=opts.input_weight, soft=True)
@@ -219,11 +247,21 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
                 Lb = np.array([o.Lb[min(j, len(o.Lb) - 1)] for j in range(vm.N + 1)])
                 if o.rq.shape[0] >= min(vm.N, o.T_q) + 1:
                     add_avoidance(bd2, vv2, Lb, rq=o.rq, T_q=o.T_q)
-            res2 = bd2.milp.solve(max(tl, 0.05), gap, seed=setup.seed)
+            seed_tr = (repaired[0] if repaired is not None else cand) if cand is not None else (
+                fallback if fallback is not None else coast(x0, vm.N, vm.T_s))
+            start2 = start_vector(bd2, [seed_tr]) if seed_tr.arrival <= vm.N else None
+            budget = max(tl - (time.perf_counter() - t0), 0.5 * tl, 0.05)
+            res2 = bd2.milp.solve(budget, max(gap, 0.05), start=start2, seed=setup.seed,
+                                  highs_options=opts.highs_options)
             extra["soft_status"] = res2.status
+            extra["soft_time_s"] = res2.time_s
+            extra["soft_start_accepted"] = res2.start_accepted
             if res2.x is not None:
                 tr = extract(bd2, res2.x)[0]
-                extra["soft_slack"] = {k: float(res2.x[c]) for k, c in bd2.slacks.items() if res2.x[c] > 1e-9}
+                slack = {k: float(res2.x[c]) for k, c in bd2.slacks.items() if res2.x[c] > 1e-9}
+                extra["soft_slack"] = slack
+                if not slack and not check_all(vm, tr, goal, G_tol, others, tol):
+                    infeasible = False  # the softened problem found a plan that meets every constraint
         if tr is None:
             if cand is not None:
                 tr, fb = cand, True
@@ -234,10 +272,46 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
                 extra["coast"] = True
     stats = SolveStats(vehicle=vm.name, step=step, time_s=time.perf_counter() - t0, status=status,
                        mip_gap=res.mip_gap if (res is not None and not fb) else float("nan"),
-                       fallback=fb, candidate_feasible=(cand_ok if cand is not None else None),
+                       fallback=fb, candidate_feasible=(cand_ok_given if cand_given else None),
                        infeasible=infeasible, extra=extra)
     stats.extra["timed_out"] = timed_out
     return tr, stats
+
+
+def _lp_repair(vm: VehicleModel, x0, goal, G_tol, others: list[Other], cand: Traj, setup: PlannerSetup,
+               opts: MilpOptions, tol: float, extra: dict) -> tuple[Traj, bool] | None:
+    """Keep the infeasible candidate's binaries (arrival step, faces, speed sectors), re-optimise the
+    continuous part with slack (an LP): (trajectory, meets every constraint) or None.
+
+    Cheap (one LP); when the state error is beyond the disturbance bound (6-DOF) it usually finds a plan
+    close to the old one that satisfies every constraint again, so DMPC stays on its guarantee path."""
+    H = cand.arrival
+    bd = Build()
+    vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight, soft=True)
+    if vv is None:
+        return None
+    for o in others:
+        Lb = np.array([o.Lb[min(j, len(o.Lb) - 1)] for j in range(H + 1)])
+        if o.rq.shape[0] >= min(H, o.T_q) + 1:
+            add_avoidance(bd, vv, Lb, rq=o.rq, T_q=o.T_q)
+    start = start_vector(bd, [cand])
+    if start is None:
+        return None
+    m = bd.milp
+    for c in np.nonzero(np.array(m.integer, bool))[0]:
+        m.lb[c] = m.ub[c] = float(round(start[c]))
+        m.integer[c] = False
+    res = m.solve(max(setup.time_limit_s, 0.05), 0.0, seed=setup.seed)
+    extra["repair_status"] = res.status
+    if res.x is None:
+        return None
+    tr = extract(bd, res.x)[0]
+    slack = {k: float(res.x[c]) for k, c in bd.slacks.items() if res.x[c] > 1e-9}
+    ok = not slack and not check_all(vm, tr, goal, G_tol, others, tol)
+    extra["repair_ok"] = ok
+    if slack:
+        extra["repair_slack"] = slack
+    return tr, ok
 
 
 def _add_unpruned(bd: Build, vv, Lb: np.ndarray, rq: np.ndarray, T_q: int) -> None:

@@ -28,6 +28,7 @@ import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, pair_separation,
+                             plan_tolerance,
                              plan_age, plan_grid, plan_remaining, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import Traj, candidate_from
 
@@ -87,7 +88,8 @@ class DMPCPlanner:
         t0 = time.perf_counter()
         setup = self.setup
         T = setup.T_s
-        G_tol = setup.goal_tolerance_m
+        G_tol = setup.goal_tolerance_m  # arrival is judged against G
+        G_plan = plan_tolerance(setup, self.opts)  # plans aim for the (possibly smaller) box
         active = [v for v in self.order if v in inp.active and v not in self._arrived]
         for v in active:
             if v not in inp.states or v not in inp.goals:
@@ -133,11 +135,11 @@ class DMPCPlanner:
                 if 0 <= shift <= pt.arrival:
                     cand = candidate_from(vm, pt.xs, pt.us, shift, x[p])
             scratch = p in self._replan
-            cand_viol = check_all(vm, cand, goals[p] if not scratch else self._plan_goal(p), G_tol, others,
+            cand_viol = check_all(vm, cand, goals[p] if not scratch else self._plan_goal(p), G_plan, others,
                                   self.tol) if cand is not None else None
             cand_ok = cand is not None and not cand_viol
             if scratch:
-                tr, st = solve_single(vm, x[p], goals[p], G_tol, others, None, False, setup, self.opts,
+                tr, st = solve_single(vm, x[p], goals[p], G_plan, others, None, False, setup, self.opts,
                                       inp.step, self.tol, fallback=cand if cand_ok else cand)
                 st.candidate_feasible = cand_ok if cand is not None else None
                 st.extra["replan_from_scratch"] = True
@@ -148,7 +150,7 @@ class DMPCPlanner:
                     # kept flying towards the old goal: that is not an infeasibility of the theorem
                     st.infeasible = not cand_ok
             else:
-                tr, st = solve_single(vm, x[p], goals[p], G_tol, others, cand, cand_ok, setup, self.opts,
+                tr, st = solve_single(vm, x[p], goals[p], G_plan, others, cand, cand_ok, setup, self.opts,
                                       inp.step, self.tol)
                 self._plan_goals[p] = goals[p].copy()
             if cand_viol:

@@ -198,13 +198,16 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             continue
         if np.all(lo[j] <= goal + gt) and np.all(hi[j] >= goal - gt):
             js.append(j)
+    if not js and soft:
+        js = list(range(1, jmax + 1))  # the terminal box is softened: any arrival step, at a price
     if not js:
         bd.infeasible_reason = f"{vm.name}: goal box not reachable within {jmax} steps"
         return None
     xlb = np.full((H + 1, 4), -INF)
     xub = np.full((H + 1, 4), INF)
     xlb[0] = xub[0] = x0
-    xlb[1:, :2], xub[1:, :2] = lo[1:], hi[1:]
+    if not soft:  # (soft: a MIP start off the envelope must not clash with column bounds)
+        xlb[1:, :2], xub[1:, :2] = lo[1:], hi[1:]
     xcols = m.add_vars(4 * (H + 1), xlb.ravel(), xub.ravel()).reshape(H + 1, 4)
     ucols = m.add_vars(2 * H).reshape(H, 2)
     if soft:
@@ -443,12 +446,35 @@ def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:
             c = bd.row_bin.get(int(r))
             if c is not None:
                 x[c] = 0.0
+        viol = {}
+        if bd.soft:
+            for r in bad:
+                c = bd.row_bin.get(int(r))
+                if c is not None:
+                    viol[c] = max(viol.get(c, 0.0), float(lo[r] - ax[r]))
         for g in bd.groups:
             on = [c for c in g if x[c] > 0.5]
             for c in g:
                 x[c] = 0.0
             if on:
                 x[on[0]] = 1.0
+            elif bd.soft and g:
+                x[min(g, key=lambda c: viol.get(c, 0.0))] = 1.0
+    if bd.soft and bd.slacks:
+        # the smallest slack per family that makes every row hold
+        A = m.matrix().tocsr()
+        lo, hi = m.row_bounds()
+        ax = A @ x
+        need = {c: 0.0 for c in bd.slacks.values()}
+        for r in np.nonzero((ax < lo - 1e-9) | (ax > hi + 1e-9))[0]:
+            row = A.getrow(int(r))
+            for c, a in zip(row.indices, row.data):
+                if c in need and a != 0.0:
+                    v = (lo[r] - ax[r]) / a if ax[r] < lo[r] else (ax[r] - hi[r]) / -a
+                    if v > 0:
+                        need[c] = max(need[c], v * (1.0 + 1e-9) + 1e-12)
+        for c, v in need.items():
+            x[c] = v
     return x
 
 
