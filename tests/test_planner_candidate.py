@@ -99,3 +99,15 @@ def test_centralized_candidate_feasible_and_safe():
     assert stats and all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
     assert all(t is not None for t in res.arrivals_s.values())
     assert min(v[0] for v in exact_min_separation(res, setup).values()) >= L - 1e-9
+
+
+def test_infeasible_candidate_is_repaired_when_the_bound_is_exceeded():
+    """Beyond the bound (as on 6-DOF) the candidate often breaks; the LP repair (its binaries kept, the
+    continuous part re-optimised) should win most of those steps back, and the run must go on."""
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.5], 0.4, time_limit_s=2.0)
+    res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 2, fraction=3.0)
+    stats = [s for step in res.steps[1:] for s in step.stats]
+    broken = [s for s in stats if s.candidate_feasible is False]
+    assert broken, "a 3x worst-case disturbance should break some candidates"
+    assert any(s.extra.get("repaired") and not s.infeasible for s in broken)
+    assert all(t is not None for t in res.arrivals_s.values())

@@ -61,12 +61,10 @@ def test_sampled_separation_bound_holds_for_worst_parabola():
     L, T, F, Fw = 1.0, 1.0, 0.2, 0.02
     Lp = sampled_separation(L, T, F, F, Fw, Fw)
     alpha = 2 * (F + Fw)
-    # d(0) = d(T) = L' with constant relative acceleration -alpha: d(t) = L' + v t - alpha t^2 / 2
+    # d(0) = d(T) = L' on the same face, relative acceleration alpha towards each other mid-step:
+    # d(t) = L' - v t + alpha t^2 / 2 with v = alpha T / 2 dips by alpha T^2 / 8 at t = T / 2
     v = alpha * T / 2
     t = np.linspace(0, T, 1001)
-    d = Lp + v * t - alpha * t**2 / 2
-    assert np.isclose(d[0], Lp) and np.isclose(d[-1], Lp)
-    assert d.max() >= Lp  # pushing towards each other makes it bulge the other way: take -alpha
     d2 = Lp - v * t + alpha * t**2 / 2
     assert np.min(d2) >= L - 1e-12 and np.isclose(np.min(d2), L)
 
