@@ -169,11 +169,12 @@ def check_all(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, others
 def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, others: list[Other],
                  cand: Traj | None, cand_ok: bool, setup: PlannerSetup, opts: MilpOptions, step: int,
                  tol: float, time_limit_s: float | None = None, mip_rel_gap: float | None = None,
-                 fallback: Traj | None = None) -> tuple[Traj, SolveStats]:
+                 fallback: Traj | None = None, fallback_ok: bool = False) -> tuple[Traj, SolveStats]:
     """One vehicle's sub-problem: MILP with the candidate as MIP start; the candidate as anytime
     fallback; a softened re-solve when neither exists. Never raises on a bad state or disturbance.
 
-    ``fallback`` is used as last resort when given (e.g. the old-goal candidate after a goal change).
+    ``fallback`` (e.g. the old-goal candidate after a goal change) is flown when the solve fails and
+    ``fallback_ok`` says it is feasible, and is the last resort otherwise.
     """
     t0 = time.perf_counter()
     tl = setup.time_limit_s if time_limit_s is None else time_limit_s
@@ -235,6 +236,8 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
         tr = None  # the time limit left only the MIP start: that is the candidate (counted as fallback)
     if tr is None and cand is not None and cand_ok:
         tr, fb = cand, True
+    if tr is None and fallback is not None and fallback_ok:
+        tr, fb = fallback, True  # e.g. the old-goal candidate while a goal change waits for a plan
     if tr is None:
         # neither a solution nor a feasible candidate: the assumptions broke. Softened re-solve (slack on
         # every tightened constraint, priced so physics is given up last), started from the candidate (or

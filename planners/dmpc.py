@@ -140,7 +140,7 @@ class DMPCPlanner:
             cand_ok = cand is not None and not cand_viol
             if scratch:
                 tr, st = solve_single(vm, x[p], goals[p], G_plan, others, None, False, setup, self.opts,
-                                      inp.step, self.tol, fallback=cand if cand_ok else cand)
+                                      inp.step, self.tol, fallback=cand, fallback_ok=cand_ok)
                 st.candidate_feasible = cand_ok if cand is not None else None
                 st.extra["replan_from_scratch"] = True
                 if not st.fallback and not st.infeasible:
