@@ -54,4 +54,6 @@ def test_scenario_runs_shortened(path, tmp_path):
         if n_ac > 1 and w["min_separation_m"] is not None:
             got = _recompute_min_sep(out / world / "truth.csv", {})
             assert abs(got - w["min_separation_m"]) < 0.01, (world, got, w["min_separation_m"])
-    assert rep["worlds"]["linear"]["verdict"] in ("held", "held_although_assumption_broke")
+    if resolved["planner"]["name"] in ("dmpc", "centralized"):
+        # the theorem's world: the robust planners must keep separation there (arrival does not avoid)
+        assert rep["worlds"]["linear"]["verdict"] in ("held", "held_although_assumption_broke")
