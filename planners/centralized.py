@@ -164,7 +164,11 @@ class CentralizedPlanner:
         info: dict = {}
         changed = [v for v in active if v in self._goals and not np.allclose(self._goals[v], goals[v])]
         for v in changed:
-            check_reachable(self.models[v], x[v], goals[v], G_tol)
+            try:
+                check_reachable(self.models[v], x[v], goals[v], G_tol)
+            except ValueError as exc:
+                # mid-flight: do not abort the run; the vehicle keeps its old plan until it can re-plan
+                info.setdefault("goal_unreachable", {})[v] = str(exc)
         if changed:
             info["goal_changed"] = changed
         old_goals = dict(self._goals)
