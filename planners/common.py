@@ -4,7 +4,7 @@ the candidate as MIP start and anytime fallback, reachability errors.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -30,6 +30,9 @@ class MilpOptions:
     mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
     check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
     highs_options: extra HiGHS options for every solve (e.g. {"mip_heuristic_run_rins": False}).
+    speed_polygon: 'inscribed' (default) puts the speed polygon inside the circle |v| <= V, so the plan's
+      speed never exceeds the airframe's V (a real envelope limit); 'circumscribed' is the paper's
+      G v <= V, whose vertices reach V / cos(pi / n) (8 % over V with 8 sides).
     terminal_margin_m: plan to a goal box this much smaller than G (m), so that a vehicle pushed beyond
       the disturbance bound (6-DOF tracking errors) still ends inside G; arrival is judged against G.
       Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
@@ -48,6 +51,7 @@ class MilpOptions:
     check_tol: float | None = None
     highs_options: Mapping[str, Any] | None = None
     terminal_margin_m: float = 0.0
+    speed_polygon: str = "inscribed"
 
     @classmethod
     def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
@@ -60,6 +64,8 @@ class MilpOptions:
             raise ValueError(f"{planner}: option init must be 'sequential' or 'centralized', got {o.init!r}")
         if not 0 <= o.input_weight < 1:
             raise ValueError(f"{planner}: option input_weight must be in [0, 1), got {o.input_weight}")
+        if o.speed_polygon not in ("inscribed", "circumscribed"):
+            raise ValueError(f"{planner}: option speed_polygon must be 'inscribed' or 'circumscribed', got {o.speed_polygon!r}")
         if o.terminal_margin_m < 0:
             raise ValueError(f"{planner}: option terminal_margin_m must be >= 0, got {o.terminal_margin_m}")
         if o.polygon_sides < 4 or o.min_speed_sides < 3:
@@ -77,14 +83,21 @@ def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleMod
         raise ValueError(f"planner horizon must be >= 2 steps, got {setup.horizon}")
     if setup.order and (sorted(setup.order) != sorted(setup.vehicles)):
         raise ValueError("planner order must list every vehicle exactly once")
-    models = {v: make_vehicle_model(v, setup.limits[v], setup.T_s, setup.horizon, opts.polygon_sides,
-                                    opts.min_speed_sides) for v in setup.vehicles}
+    models = {v: make_vehicle_model(v, _speed_limits(setup.limits[v], opts), setup.T_s, setup.horizon,
+                                    opts.polygon_sides, opts.min_speed_sides) for v in setup.vehicles}
     for v, vm in models.items():
         if plan_tolerance(setup, opts) <= vm.margins.a_at(2):
             raise ValueError(
                 f"vehicle {v}: goal tolerance G={setup.goal_tolerance_m} m (less terminal_margin_m="
                 f"{opts.terminal_margin_m} m) must exceed the margin a(2)={vm.margins.a_at(2):.3g} m (T_s^2 F_w)")
     return models
+
+
+def _speed_limits(lim, opts: MilpOptions):
+    """The limits the MILP enforces: with an inscribed speed polygon its face distance is V cos(pi/n)."""
+    if opts.speed_polygon == "circumscribed":
+        return lim
+    return replace(lim, v_max_mps=lim.v_max_mps * float(np.cos(np.pi / opts.polygon_sides)))
 
 
 def plan_tolerance(setup: PlannerSetup, opts: MilpOptions) -> float:

@@ -15,6 +15,8 @@ Rows are accumulated as COO triplets and passed once, column-wise, per solve.
 """
 from __future__ import annotations
 
+import os
+import sys
 import time
 from dataclasses import dataclass, field
 
@@ -123,8 +125,7 @@ class Milp:
         t0 = time.perf_counter()
         A = self.matrix()
         lo, hi = self.row_bounds()
-        h = highspy.Highs()
-        h.setOptionValue("output_flag", False)
+        h = _quiet_highs()
         h.setOptionValue("threads", 1)
         h.setOptionValue("time_limit", float(max(time_limit_s, 1e-3)))
         h.setOptionValue("mip_rel_gap", float(mip_rel_gap))
@@ -166,3 +167,21 @@ class Milp:
             time_s=time.perf_counter() - t0, timed_out=ms == highspy.HighsModelStatus.kTimeLimit,
             start_accepted=accepted,
         )
+
+
+def _quiet_highs() -> "highspy.Highs":
+    """A silent Highs instance. HiGHS prints its copyright banner from C++ to fd 1 when the first
+    instance of a process is built, before output_flag can be set: keep it out of the user's terminal
+    (and out of piped reports) by pointing fd 1 at /dev/null for the construction only."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+    return h

@@ -193,7 +193,7 @@ def main(argv=None) -> int:
             run_seed = int(rng.integers(2**31))
             names = list(x0)
             setup = paper_setup(names, time_limit_s=args.time_limit, mip_rel_gap=args.gap,
-                                options={"mip_abs_gap": args.abs_gap})
+                                options={"mip_abs_gap": args.abs_gap, "speed_polygon": "circumscribed"})
             method = "centralized" if P <= 3 else "sequential"
             plans0, used, t_init = initial_plans(setup, x0, goals, method)
             planners = ["dmpc"] + (["centralized"] if P <= args.centralized_max else [])
