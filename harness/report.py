@@ -31,6 +31,10 @@ def atomic_write(path: Path, data: bytes | str) -> None:
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data.encode() if isinstance(data, str) else data)
+        # mkstemp creates 0600; a result file should be as readable as any other the user writes
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -56,7 +60,8 @@ def _clean(x: Any) -> Any:
     return x
 
 
-def world_report(world: WorldResult, L_m: float, T_s: float, limits: Mapping[str, VehicleLimits]) -> dict[str, Any]:
+def world_report(world: WorldResult, L_m: float, T_s: float, limits: Mapping[str, VehicleLimits],
+                 assigned_z_m: Mapping[str, float] | None = None) -> dict[str, Any]:
     series = analysis.pair_series(world)
     pairs = analysis.pair_metrics(series, L_m)
     mins = [p["min_separation_m"] for p in pairs if p["min_separation_m"] is not None]
@@ -86,15 +91,42 @@ def world_report(world: WorldResult, L_m: float, T_s: float, limits: Mapping[str
         "wall_time_s": world.wall_time_s,
         "info": world.info,
     }
+    rep["flight"] = flight_envelope(world, assigned_z_m)
     if world.link is not None:
         rep["link"] = world.link
     return rep
 
 
+def flight_envelope(world: WorldResult, assigned_z_m: Mapping[str, float] | None) -> dict[str, Any]:
+    """Per aircraft: worst altitude deviation from the assigned altitude (m), min/max airspeed (m/s),
+    max bank (deg), min height above ground (m), from the truth samples while in the problem."""
+    out = {}
+    for vid, tr in world.tracks.items():
+        m = tr.active
+        if not m.any():
+            continue
+        row: dict[str, Any] = {}
+        ch = tr.channels
+        if assigned_z_m and vid in assigned_z_m:
+            # Height above the flat ground is what the autopilot holds (ENU z sags by d^2/2R with range).
+            z = ch["agl_m"][m] if "agl_m" in ch else tr.pos_m[m, 2]
+            row["max_altitude_error_m"] = float(np.max(np.abs(z - assigned_z_m[vid])))
+        if "airspeed_mps" in ch:
+            row["min_airspeed_mps"] = float(ch["airspeed_mps"][m].min())
+            row["max_airspeed_mps"] = float(ch["airspeed_mps"][m].max())
+        if tr.att_rad is not None:
+            row["max_bank_deg"] = float(np.degrees(np.max(np.abs(tr.att_rad[m, 0]))))
+        if "agl_m" in ch:
+            row["min_agl_m"] = float(ch["agl_m"][m].min())
+        out[vid] = row
+    return out
+
+
 def build_report(result: RunResult, limits: Mapping[str, VehicleLimits]) -> dict[str, Any]:
     scn = result.scenario
     L = scn.planner.separation_L_m
-    worlds = {name: world_report(w, L, scn.planner.T_s, limits) for name, w in result.worlds.items()}
+    assigned = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
+    worlds = {name: world_report(w, L, scn.planner.T_s, limits, assigned) for name, w in result.worlds.items()}
     planner = {name: w["planner_health"] for name, w in worlds.items()}
     rep = {
         "schema_version": SCHEMA_VERSION,
@@ -168,6 +200,11 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
                       f"timeouts {h['timeouts']}, fallbacks {h['fallbacks']}, infeasible {h['infeasible']}.",
                   "Arrivals: " + ", ".join(f"{v}: {_fmt(a['t_s'])} s" if a["reached"] else f"{v}: not reached"
                                            for v, a in w["arrivals"].items()), ""]
+        fl = w.get("flight", {})
+        if fl and any("min_airspeed_mps" in r for r in fl.values()):
+            lines += ["Flight: " + "; ".join(
+                f"{v}: alt err max {_fmt(r.get('max_altitude_error_m'))} m, airspeed {_fmt(r.get('min_airspeed_mps'))}"
+                f"..{_fmt(r.get('max_airspeed_mps'))} m/s, bank max {_fmt(r.get('max_bank_deg'))} deg" for v, r in fl.items()), ""]
         if w["diverged"]:
             lines += ["Diverged: " + "; ".join(f"{k}: {v}" for k, v in w["diverged"].items()), ""]
         if "link" in w:

@@ -127,7 +127,7 @@ def run_linear(scn: Scenario, profiles: dict, seeds: Seeds, progress: Callable[[
         planner,
         x0,
         {a.id: np.array([a.goal.x_m, a.goal.y_m]) for a in scn.aircraft},
-        altitudes_m={a.id: a.altitude_m for a in scn.aircraft},
+        altitudes_m={a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft},  # ENU z, as the JSBSim tracks
         goal_changes=goal_schedule(scn),
         disturbance=dist.mode,
         fraction=dist.fraction,
