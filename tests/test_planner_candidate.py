@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from dataclasses import replace
+
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -105,6 +107,9 @@ def test_infeasible_candidate_is_repaired_when_the_bound_is_exceeded():
     """Beyond the bound (as on 6-DOF) the candidate often breaks; the LP repair (its binaries kept, the
     continuous part re-optimised) should win most of those steps back, and the run must go on."""
     setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.5], 0.4, time_limit_s=2.0)
+    # the paper's polygon (as this test was designed with): the inscribed one is slower, and under 3x
+    # worst-case pushes some vehicles then need longer than the flight time the test allows
+    setup = replace(setup, options={**setup.options, "speed_polygon": "circumscribed"})
     res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 2, fraction=3.0)
     stats = [s for step in res.steps[1:] for s in step.stats]
     broken = [s for s in stats if s.candidate_feasible is False]
