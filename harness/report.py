@@ -21,6 +21,8 @@ from harness.result import RunResult, WorldResult
 from planners.base import VehicleLimits
 
 SCHEMA_VERSION = 1
+LINK_SUMMARY_KEYS = ("sent", "received", "lost", "corrupted", "crc_failures", "duplicated", "reordered",
+                     "rejected_unsigned", "rejected_wrong_key", "rejected_replayed")
 
 
 def atomic_write(path: Path, data: bytes | str) -> None:
@@ -210,7 +212,7 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
         if "link" in w:
             lines += ["Link totals: " + "; ".join(
                 f"{d}: " + ", ".join(f"{k} {v}" for k, v in w["link"].get(d, {}).get("total", {}).items()
-                                     if isinstance(v, (int, float)))
+                                     if k in LINK_SUMMARY_KEYS)
                 for d in ("vehicle_to_ground", "ground_to_vehicle")), ""]
     for p in plots:
         lines += [f"![{p}]({p})", ""]
