@@ -115,6 +115,37 @@ class Path:
     def length_m(self) -> float:
         return float(self.cum[-1])
 
+    def curvature(self) -> tuple[np.ndarray, np.ndarray]:
+        """(arc length, curvature 1/m) at the interior vertices of the polyline."""
+        if len(self.pts) < 3:
+            return np.zeros(0), np.zeros(0)
+        d = np.diff(self.pts, axis=0)
+        h = np.arctan2(d[:, 1], d[:, 0])
+        dh = np.abs((np.diff(h) + np.pi) % (2 * np.pi) - np.pi)
+        ds = np.diff(self.cum)
+        return self.cum[1:-1], dh / np.maximum(0.5 * (ds[1:] + ds[:-1]), _EPS)
+
+    def turn_terms(self, s: float, a_lat_mps2: float, v_floor_mps: float) -> tuple[np.ndarray, np.ndarray]:
+        """(length m, speed limit m/s) of the path pieces ahead of s that are curved: each interior
+        vertex stands for half of its two segments, its limit sqrt(a_lat / curvature) (>= v_floor)."""
+        sk, k = self.curvature()
+        if len(sk) == 0:
+            return np.zeros(0), np.zeros(0)
+        ds = np.diff(self.cum)
+        w = 0.5 * (ds[1:] + ds[:-1])
+        ahead = (sk >= s) & (k > 1e-9)
+        return w[ahead], np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
+
+    def speed_allowed(self, s: float, a_lat_mps2: float, a_dn_mps2: float, v_floor_mps: float) -> float:
+        """Highest speed (m/s) at arc length s from which every turn ahead can be entered at its own
+        limit sqrt(a_lat / curvature) (not below v_floor_mps) by slowing at a_dn_mps2; inf if none."""
+        sk, k = self.curvature()
+        ahead = (sk >= s) & (k > 1e-9)
+        if not np.any(ahead):
+            return math.inf
+        v_turn = np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
+        return float(np.min(np.sqrt(v_turn**2 + 2 * a_dn_mps2 * (sk[ahead] - s))))
+
     def point(self, s: np.ndarray | float) -> np.ndarray:
         """Point(s) at arc length s; past the end the last segment continues straight."""
         s = np.atleast_1d(np.asarray(s, float))
@@ -374,12 +405,13 @@ def build_path(p: np.ndarray, u: np.ndarray, goal: np.ndarray, R: float, circles
 
 def lengthen(
     base: Path, p: np.ndarray, u: np.ndarray, goal: np.ndarray, extra_m: float, R: float, mode: str = "auto",
-    phi_max: float = 2.0,
+    phi_max: float = 2.0, circles=(),
 ) -> Path | None:
     """``base`` made longer by extra_m (m) with turns of radius R (m), or None when it cannot be done:
     a loiter of k whole orbits of radius >= R at the start (back at p, heading u) when extra_m is at
     least one orbit (mode auto/loiter), else S-turns on the longest straight piece of the path
-    (mode auto/sturn; cells with phi <= phi_max rad, so the weave does not loop back on itself)."""
+    (mode auto/sturn; cells with phi <= phi_max rad, so the weave does not loop back on itself), else a
+    dogleg from p (:func:`dogleg`). Candidates crossing a threat circle are refused."""
     if extra_m <= 1.0:
         return base
     orbit = 2 * math.pi * R
@@ -391,7 +423,11 @@ def lengthen(
         c = p + side * R_l * np.array([-u[1], u[0]])
         a0 = math.atan2(p[1] - c[1], p[0] - c[0])
         loop = _arc_points(c, R_l, a0, side * 2 * math.pi * k)
-        return Path.from_points(np.vstack([p[None, :], loop, base.pts[1:]]), extra_m=2 * math.pi * k * R_l, kind="loiter")
+        out = Path.from_points(np.vstack([p[None, :], loop, base.pts[1:]]), extra_m=2 * math.pi * k * R_l, kind="loiter")
+        if _clear_of(out, circles):
+            return out
+        if mode == "loiter":
+            return None
     if mode not in ("auto", "sturn"):
         return None
     seg = np.diff(base.pts, axis=0)
@@ -406,14 +442,92 @@ def lengthen(
             continue
         d_w = 4 * R * n * math.sin(phi)
         if d_w > d_avail:
-            return None  # more cells only need more room
+            break  # more cells only need more room
         e = seg[k] / d_avail
         a = base.pts[k] + e * 0.5 * (d_avail - d_w)
         w = weave(a, e, R, phi, n)
         pts = np.vstack([base.pts[: k + 1], a[None, :], w, base.pts[k + 1 :]])
         out = Path.from_points(pts, kind="sturn")
         out.extra_m = out.length_m - base.length_m
-        return out
+        if _clear_of(out, circles):
+            return out
+        break
+    if len(base.pts) and not circles_on_route(base, circles):
+        out = dogleg(p, u, goal, base.length_m + extra_m, R, circles)
+        if out is not None:
+            out.extra_m = out.length_m - base.length_m
+            return out
+    return None
+
+
+def circles_on_route(base: Path, circles) -> bool:
+    """True when the route had to go round a threat (the dogleg from the start would ignore that
+    detour's shape, so it is only used on threat-free routes)."""
+    for c, r in circles:
+        if np.min(np.linalg.norm(base.pts - c, axis=1)) < 1.5 * r:
+            return True
+    return False
+
+
+def _clear_of(path: Path, circles) -> bool:
+    """True when no path point lies inside any circle (c, r)."""
+    for c, r in circles:
+        if np.min(np.linalg.norm(path.pts - c, axis=1)) < r * 0.999:
+            return False
+    return True
+
+
+def dogleg(
+    p: np.ndarray, u: np.ndarray, goal: np.ndarray, target_m: float, R: float, circles=(), min_final_m: float = 1500.0
+) -> Path | None:
+    """A path of length target_m (m) from (p, heading u) to goal: turn by psi (radius R), fly a
+    straight of length l, turn the short way towards the goal (radius R) and fly to it. For a fixed
+    psi the length grows continuously with l, so a grid over (side, psi, l) and bisection on l hit the
+    target where S-turns do not fit (short legs, large turn radius). Paths through a threat circle, or
+    whose final straight is shorter than min_final_m (m), are refused. None if nothing in the family is within 1 % (or 30 m) of the target."""
+    psi0 = math.atan2(u[1], u[0])
+    span = max(float(np.linalg.norm(goal - p)), target_m)
+
+    def make(side: float, psi: float, ell: float) -> Path | None:
+        pts1, q, hdg = _arc_from_pose(p, psi0, side, R, psi)
+        uu = np.array([math.cos(hdg), math.sin(hdg)])
+        w = q + uu * ell
+        d = goal - w
+        back = 1.0 if (uu[0] * d[1] - uu[1] * d[0]) >= 0 else -1.0
+        arc2 = _turn_side(w, uu, R, goal, back)  # the short way only: no loop-the-loop jumps
+        if arc2 is None or float(np.linalg.norm(goal - arc2[-1])) < min_final_m:
+            return None  # keep a final straight: the autopilot settles on the line before the goal
+        parts = [p[None, :], pts1]
+        if ell > 0:
+            parts.append(w[None, :])
+        parts += [arc2, goal[None, :]]
+        return Path.from_points(np.vstack(parts), kind="sturn")
+
+    tol = max(0.01 * target_m, 30.0)
+    best: Path | None = None
+    ells = np.linspace(0.0, span, 25)
+    for psi in np.radians(np.arange(5.0, 125.0, 5.0)):
+        for side in (-1.0, 1.0):
+            cands = [make(side, float(psi), float(el)) for el in ells]
+            for i in range(len(ells) - 1):
+                c0, c1 = cands[i], cands[i + 1]
+                if c0 is None or c1 is None or not (c0.length_m <= target_m <= c1.length_m):
+                    continue
+                lo, hi, cand = float(ells[i]), float(ells[i + 1]), c1
+                for _ in range(40):
+                    mid = 0.5 * (lo + hi)
+                    cm = make(side, float(psi), mid)
+                    if cm is None:
+                        break
+                    if cm.length_m < target_m:
+                        lo = mid
+                    else:
+                        hi, cand = mid, cm
+                if abs(cand.length_m - target_m) <= tol and _clear_of(cand, circles):
+                    if best is None or abs(cand.length_m - target_m) < abs(best.length_m - target_m):
+                        best = cand
+        if best is not None:
+            return best  # the smallest turn-away angle that works: the gentlest detour
     return None
 
 
@@ -511,9 +625,14 @@ def zoh_track(
             nrm = np.array([-e[1], e[0]])
             a_al = float(a @ e)
             a_la = float(a @ nrm)
-            lo_al = max(-a_dn, (vmin - sp) / dt) if sp >= vmin else -a_dn
-            hi_al = min(a_up, (vmax - sp) / dt) if sp <= vmax else a_up
-            a_al = float(np.clip(a_al, min(lo_al, hi_al), max(lo_al, hi_al)))
+            if sp > vmax:  # above the band: back into it as fast as allowed
+                a_al = max(-a_dn, (vmax - sp) / dt)
+            elif sp < vmin:
+                a_al = min(a_up, (vmin - sp) / dt)
+            else:
+                lo_al = max(-a_dn, (vmin - sp) / dt)
+                hi_al = min(a_up, (vmax - sp) / dt)
+                a_al = float(np.clip(a_al, lo_al, hi_al))
             a_la = float(np.clip(a_la, -a_lat_max_mps2, a_lat_max_mps2))
             a = a_al * e + a_la * nrm
         A[j] = a
@@ -610,6 +729,7 @@ class ArrivalPlanner:
         self.accel: dict[str, tuple[float, float]] = {}
         self.turn_R: dict[str, float] = {}
         self.a_lat: dict[str, float] = {}
+        self.a_geom: dict[str, float] = {}
         for v in vehicles:
             lim = setup.limits[v]
             lo = max(lim.v_min_mps, float(o["speed_min_mps"])) if o["speed_min_mps"] is not None else lim.v_min_mps
@@ -626,8 +746,11 @@ class ArrivalPlanner:
             if a_lat <= 0:
                 raise ValueError("arrival planner: lateral_accel_mps2 must be > 0")
             self.a_lat[v] = a_lat
+            # Turns are sized for 80 % of the limit: the rest is authority to correct tracking errors.
+            self.a_geom[v] = 0.8 * a_lat
             # Routes (initial turn, threat detours) use the radius flyable at any speed in the band.
-            self.turn_R[v] = hi * hi / a_lat
+            self.turn_R[v] = hi * hi / self.a_geom[v]
+        self.r_flyable = max(self.band[v][0] ** 2 / self.a_geom[v] for v in vehicles)
         self.noise_m = float(o["report_noise_m"])
         self.noise_mps = float(o["report_noise_mps"]) if o["report_noise_mps"] is not None else self.noise_m / 10.0
         if self.noise_m < 0 or self.noise_mps < 0 or (self.noise_m > 0 and self.noise_mps <= 0):
@@ -641,10 +764,11 @@ class ArrivalPlanner:
     # -- per-vehicle helpers ---------------------------------------------------------------------
 
     def _circles(self, R: float) -> list[tuple[np.ndarray, float]]:
-        # Planning radius at least the turn radius: a route hugging a polygon around a circle of radius
-        # >= R can be filleted with radius R, so the detour is flyable at the lateral acceleration limit.
+        # Threats inflated by the margin, and at least to the tightest radius the airframe can fly
+        # (at the slowest speed of the band, all vehicles): a detour hugging the circle is then
+        # flyable, slowing for it where needed (_speed_cap, _time_model). R: kept for callers.
         m = float(self.o["threat_margin_m"])
-        return [(c, max(r + m, R)) for c, r in self.threats]
+        return [(c, max(r + m, self.r_flyable)) for c, r in self.threats]
 
     def _pref_speed(self, vid: str) -> float:
         lo, hi = self.band[vid]
@@ -657,47 +781,108 @@ class ArrivalPlanner:
         assert ag.path is not None
         return max(ag.path.length_m - ag.s_m - self.setup.goal_tolerance_m, 0.0)
 
-    def _new_path(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray, t: float) -> Path:
-        """The shortest flyable route from the vehicle's pose (becomes the agent's path)."""
+    def _time_model(self, ag: _Agent, D: float, v_now: float, vmin: float, vmax: float):
+        """(ttime, cruise): ttime(vc) = time (s) to fly the remaining D (m) from v_now ramping to cruise
+        vc, plus the time lost where turns ahead force a lower speed; cruise(T) = (vc, status) with
+        ttime(vc) = T inside [vmin, vmax] ('ok'), or the limit and 'early'/'late'."""
+        assert ag.path is not None
+        a_up, a_dn = self.accel[ag.vid]
+        w, vt = ag.path.turn_terms(ag.s_m, self.a_geom[ag.vid] * 1.04, vmin)
+
+        def ttime(vc: float) -> float:
+            slow = vt < vc
+            return travel_time(D, v_now, vc, a_up, a_dn) + float(np.sum(w[slow] * (1.0 / vt[slow] - 1.0 / vc)))
+
+        def cruise(T: float) -> tuple[float, str]:
+            if T <= 1e-6 or ttime(vmax) > T:
+                return vmax, "late"
+            if ttime(vmin) < T:
+                return vmin, "early"
+            lo, hi = vmin, vmax
+            for _ in range(50):
+                mid = 0.5 * (lo + hi)
+                if ttime(mid) > T:
+                    lo = mid
+                else:
+                    hi = mid
+            return 0.5 * (lo + hi), "ok"
+
+        return ttime, cruise
+
+    def _speed_cap(self, ag: _Agent, vmin: float, vmax: float) -> float:
+        """Upper speed now (m/s): high enough only that every remaining turn of the path can still be
+        flown inside the lateral acceleration limit after slowing at the along-track limit (a
+        lengthened path's turns are sized for a slower speed; a detour may hug a threat). Never below
+        vmin (the band wins; the autopilot then flies the turn wide)."""
+        assert ag.path is not None
+        v = ag.path.speed_allowed(ag.s_m, self.a_geom[ag.vid] * 1.04, self.accel[ag.vid][1], vmin)
+        return float(min(vmax, max(vmin, v)))
+
+    def _route_R(self, vid: str, speed: float) -> float:
+        """Turn radius for routes planned now (m): flyable up to 10 % above the current speed (clipped
+        to the band), never more than the radius at v_max."""
+        vmin, vmax = self.band[vid]
+        return min((1.1 * min(max(speed, vmin), vmax)) ** 2 / self.a_geom[vid], self.turn_R[vid])
+
+    def _route(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray) -> Path:
+        """The shortest flyable route from the vehicle's pose to its goal."""
         sp = float(np.linalg.norm(vel))
         u = vel / sp if sp > 1e-3 else (ag.goal - pos) / max(float(np.linalg.norm(ag.goal - pos)), _EPS)
-        R = self.turn_R[ag.vid]
-        ag.path = build_path(pos, u, ag.goal, R, self._circles(R))
+        R = self._route_R(ag.vid, sp)
+        return build_path(pos, u, ag.goal, R, self._circles(R))
+
+    def _set_path(self, ag: _Agent, path: Path, t: float) -> None:
+        ag.path = path
         ag.s_m = 0.0
         ag.last_replan_s = t
+
+    def _new_path(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray, t: float) -> Path:
+        """Re-plan the shortest route (becomes the agent's path)."""
+        self._set_path(ag, self._route(ag, pos, vel), t)
+        assert ag.path is not None
         return ag.path
 
-    def _lengthened_path(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray, T: float, v_now: float, t: float) -> None:
+    def _lengthened_path(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray, T: float, v_now: float, t: float,
+                         want: str) -> None:
         """Re-plan with a path long enough to be flown in T (s) at the highest speed from the preferred
         one down to v_min for which the loiter/S-turn geometry exists; turns sized for that speed
-        (R = v^2 / a_lat), since the vehicle flies them at it."""
-        base = self._new_path(ag, pos, vel, t)
+        (R = (1.1 v)^2 / a_lat), since the vehicle flies them at it. want: 'longer' (too early) or
+        'shorter' (a lengthened path became too long): the new path replaces the current one only if
+        it moves the remaining length that way, so a re-plan can never make things worse."""
         vid = ag.vid
+        G = self.setup.goal_tolerance_m
+        D_now = self._remaining(ag)
+        base = self._route(ag, pos, vel)
         vmin, _ = self.band[vid]
         a_up, a_dn = self.accel[vid]
-        D0 = max(base.length_m - self.setup.goal_tolerance_m, 0.0)
+        D0 = max(base.length_m - G, 0.0)
         sp = float(np.linalg.norm(vel))
         u = vel / max(sp, _EPS)
         mode = self.o["lengthening"]
         v_pref = self._pref_speed(vid)
-        tries = [(v, 2.0) for v in np.linspace(v_pref, vmin, 6)] + [(vmin, 3.0)]
-        for v, phi_max in tries:
+        circles = self._circles(self._route_R(vid, sp))
+        chosen: Path | None = None
+        for v, phi_max in [(v, 2.0) for v in np.linspace(v_pref, vmin, 6)] + [(vmin, 3.0)]:
             extra = ramp_distance(v_now, float(v), T, a_up, a_dn) - D0
             if extra <= 1.0:
-                return  # the plain route at this speed is already long enough
-            R_v = (1.1 * float(v)) ** 2 / self.a_lat[vid]  # flyable up to 10 % above the sizing speed
-            path = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max)
-            if path is not None:
-                ag.path = path
-                return
-        # Nothing fits: one orbit at v_min's radius if that leaves a smaller timing error than flying
-        # on early at v_min (an orbit late makes the team's value wait for this vehicle).
-        R_v = vmin**2 / self.a_lat[vid]
-        early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
-        if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
-            path = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter")
-            if path is not None:
-                ag.path = path
+                chosen = base  # the plain route at this speed is already long enough
+                break
+            R_v = float(v) ** 2 / self.a_geom[vid]  # _speed_cap keeps the vehicle at v in these turns
+            chosen = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max, circles)
+            if chosen is not None:
+                break
+        if chosen is None:
+            # Nothing fits: one orbit at v_min's radius if that leaves a smaller timing error than
+            # flying on early at v_min (late makes the team's value wait for this vehicle).
+            R_v = vmin**2 / self.a_geom[vid]
+            early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
+            if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
+                chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles)
+        if chosen is None:
+            return
+        D_new = max(chosen.length_m - G, 0.0)
+        if (want == "longer" and D_new > D_now + 1.0) or (want == "shorter" and D_new < D_now - 1.0):
+            self._set_path(ag, chosen, t)
 
     def _estimate(self, ag: _Agent, x_meas: np.ndarray, t: float, in_nb: Sequence[str], active: Sequence[str]) -> tuple[np.ndarray, dict]:
         """(position, velocity) the vehicle uses, from the information filter when report noise is set."""
@@ -759,6 +944,7 @@ class ArrivalPlanner:
             "predicted_arrival_s": {},
             "speed_cmd_mps": {},
             "speed_limits_mps": {},
+            "speed_cap_mps": {},
             "at_speed_limit": {},
             "remaining_m": {},
             "path_length_m": {},
@@ -804,18 +990,29 @@ class ArrivalPlanner:
                 assert ag.path is not None
                 s, d = ag.path.project(pos, ag.s_m, back_m=max(2 * speed * setup.T_s, 200.0), ahead_m=max(6 * speed * setup.T_s, 1000.0))
                 ag.s_m = s
-                if d > dev_lim:
+                missed = (
+                    ag.s_m >= ag.path.length_m - 1.0
+                    and float(np.linalg.norm(pos - goal)) > setup.goal_tolerance_m
+                    and float((goal - pos) @ vel) < 0.0
+                )
+                if d > dev_lim or missed:
+                    # Off the path, or past its end without reaching the goal: a new route (loops back).
                     self._new_path(ag, pos, vel, t)
             D = self._remaining(ag)
             v_now = min(max(speed, 1.0), 10 * vmax)
+            # The time model flies turns at their own limits and cruises up to the band's top; the
+            # cap (turns ahead, reached by slowing at the along-track limit) bounds only what the
+            # plan flies now.
+            cap = self._speed_cap(ag, vmin, vmax)
+            ttime, cruise = self._time_model(ag, D, v_now, vmin, vmax)
             if ag.baseline_speed_mps is None:
                 ag.baseline_speed_mps = float(min(max(speed, vmin), vmax))
             own_eta = D / v_now
             values: dict[str, float] = {}
             if self.coordination:
-                lo = t + travel_time(D, v_now, vmax, a_up, a_dn)
+                lo = t + ttime(vmax)
                 can_lengthen = self.o["lengthening"] != "none"
-                hi = math.inf if can_lengthen else t + travel_time(D, v_now, vmin, a_up, a_dn)
+                hi = math.inf if can_lengthen else t + ttime(vmin)
                 cons = ag.consensus
                 if joined or not math.isfinite(cons.xi_s):
                     cons.xi_s = min(max(t + own_eta, lo), hi)
@@ -825,12 +1022,12 @@ class ArrivalPlanner:
                 info["bound_active"][vid] = bool(cons.xi_s <= lo + 1e-9 or cons.xi_s >= hi - 1e-9)
                 disagreement = cons.disagreement_s(values)
                 T = cons.xi_s - t
-                vc, status = cruise_for(D, T, v_now, vmin, vmax, a_up, a_dn)
+                vc, status = cruise(T)
                 margin = float(self.o["lengthen_margin_mps"]) if self.o["lengthen_margin_mps"] is not None else 0.1 * (vmax - vmin)
                 settled = disagreement <= float(self.o["settle_tol_s"])
                 # Worth lengthening only when the error left at v_min is more than a planner step or
                 # two: in the last seconds an S-turn no longer fits and an orbit would overshoot.
-                early_by = T - travel_time(D, v_now, vmin, a_up, a_dn)
+                early_by = T - ttime(vmin)
                 too_slow = (
                     can_lengthen and vc < vmin + margin - 1e-9 and settled
                     and early_by > float(self.o["lengthen_min_early_s"])
@@ -838,11 +1035,13 @@ class ArrivalPlanner:
                 # A lengthened path that has become too long (the team moved earlier): shorten it.
                 too_long = ag.path is not None and ag.path.extra_m > 0 and status == "late" and settled
                 if (too_slow or too_long) and t - ag.last_replan_s >= setup.T_s - 1e-9:
-                    self._lengthened_path(ag, pos, vel, T, v_now, t)
+                    self._lengthened_path(ag, pos, vel, T, v_now, t, "longer" if too_slow else "shorter")
                     D = self._remaining(ag)
-                    vc, status = cruise_for(D, T, v_now, vmin, vmax, a_up, a_dn)
+                    cap = self._speed_cap(ag, vmin, vmax)
+                    ttime, cruise = self._time_model(ag, D, v_now, vmin, vmax)
+                    vc, status = cruise(T)
                     # Lengthening moves this vehicle's earliest time; keep the value feasible for it.
-                    lo = t + travel_time(D, v_now, vmax, a_up, a_dn)
+                    lo = t + ttime(vmax)
                     cons.xi_s = max(cons.xi_s, lo)
                 xi = cons.xi_s
                 for r in active:
@@ -853,13 +1052,15 @@ class ArrivalPlanner:
             else:
                 vc, status = ag.baseline_speed_mps, "baseline"
                 disagreement = float("nan")
-                xi = t + travel_time(D, v_now, vc, a_up, a_dn)
+                xi = t + ttime(vc)
             info["eta_s"][vid] = own_eta
             info["consensus_s"][vid] = xi
-            info["predicted_arrival_s"][vid] = t + travel_time(D, v_now, vc, a_up, a_dn)
-            info["speed_cmd_mps"][vid] = float(vc)
-            info["speed_limits_mps"][vid] = [vmin, vmax]
-            info["at_speed_limit"][vid] = bool(vc <= vmin + 1e-6 or vc >= vmax - 1e-6)
+            info["predicted_arrival_s"][vid] = t + ttime(vc)
+            vc = float(min(vc, cap))
+            info["speed_cmd_mps"][vid] = vc
+            info["speed_limits_mps"][vid] = list(self.band[vid])
+            info["speed_cap_mps"][vid] = cap
+            info["at_speed_limit"][vid] = bool(vc <= vmin + 1e-6 or vc >= self.band[vid][1] - 1e-6)
             info["remaining_m"][vid] = D
             assert ag.path is not None
             info["path_length_m"][vid] = ag.path.length_m

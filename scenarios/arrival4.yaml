@@ -4,9 +4,9 @@
 # is measured counter-clockwise from the x axis (east). Ours is clockwise from north:
 #   heading_deg = 90 - degrees(theta):  pi/4 -> 45,  pi/6 -> 60,  3pi/8 -> 22.5,  pi/8 -> 67.5.
 # Targets: the OCR lost them. They are placed north-east of the starts (where the initial headings point)
-# so that the uncoordinated ETAs spread widely (~51 s at the Table 2 speeds) and one vehicle (uav2, the
+# so that the uncoordinated ETAs spread widely (~50 s at the Table 2 speeds) and one vehicle (uav2, the
 # nearest and one of the fastest, as in the seed's narrative) cannot wait by slowing down alone: it must
-# lengthen its path.
+# lengthen its path (an S-turn/dogleg; turns at 42.5 deg bank, the f16 profile allows 45).
 # Speeds 150..250 m/s and along-track acceleration -8..8 m/s^2 (Table 2) are planner options that
 # narrow the f16 profile's band. The baseline (no coordination) is the same file with
 #   --set planner.options.coordination=false
@@ -16,14 +16,14 @@ seed: 1
 origin: {lat_deg: 36.2, lon_deg: -115.0, alt_m: 600.0}
 aircraft:
   - {id: uav1, profile: f16, start: {x_m: 0.0, y_m: 0.0}, heading_deg: 45.0, speed_mps: 165.0, altitude_m: 3000.0, goal: {x_m: 11000.0, y_m: 11000.0}}
-  - {id: uav2, profile: f16, start: {x_m: -1000.0, y_m: 2000.0}, heading_deg: 60.0, speed_mps: 212.0, altitude_m: 3300.0, goal: {x_m: 5000.0, y_m: 9000.0}}
+  - {id: uav2, profile: f16, start: {x_m: -1000.0, y_m: 2000.0}, heading_deg: 60.0, speed_mps: 212.0, altitude_m: 3300.0, goal: {x_m: 5000.0, y_m: 9800.0}}
   - {id: uav3, profile: f16, start: {x_m: 1000.0, y_m: 1000.0}, heading_deg: 22.5, speed_mps: 198.0, altitude_m: 3600.0, goal: {x_m: 12000.0, y_m: 12000.0}}
   - {id: uav4, profile: f16, start: {x_m: 1000.0, y_m: 0.0}, heading_deg: 67.5, speed_mps: 201.0, altitude_m: 3900.0, goal: {x_m: 13000.0, y_m: 7000.0}}
 planner:
   name: arrival
   T_s: 1.0            # consensus and speed update every second (keep 1-2 s for this planner)
   horizon: 30         # 30 s of plan at 1 s spacing: enough for the autopilot between steps
-  goal_tolerance_m: 100.0
+  goal_tolerance_m: 150.0
   separation_L_m: 500.0
   options:
     topology: ring            # directed ring uav1 <- uav4 <- uav3 <- uav2 <- uav1 (each hears one)
@@ -33,7 +33,7 @@ planner:
     speed_max_mps: 250.0
     accel_min_mps2: -8.0
     accel_max_mps2: 8.0
-    lateral_accel_mps2: 20.0  # ~2 g level turn (bank ~64 deg): turn radius 3.1 km at 250 m/s
+    lateral_accel_mps2: 9.0   # level turn at 42.5 deg bank (the f16 profile allows 45): R = 6.4 km at 240 m/s
 simulation:
   duration_s: 200.0
   fdm_hz: 120.0

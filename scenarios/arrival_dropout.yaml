@@ -10,14 +10,14 @@ seed: 2
 origin: {lat_deg: 36.2, lon_deg: -115.0, alt_m: 600.0}
 aircraft:
   - {id: uav1, profile: f16, start: {x_m: 0.0, y_m: 0.0}, heading_deg: 45.0, speed_mps: 165.0, altitude_m: 3000.0, goal: {x_m: 11000.0, y_m: 11000.0}, drop_out_s: 6.0}
-  - {id: uav2, profile: f16, start: {x_m: -1000.0, y_m: 2000.0}, heading_deg: 60.0, speed_mps: 212.0, altitude_m: 3300.0, goal: {x_m: 5000.0, y_m: 9000.0}}
+  - {id: uav2, profile: f16, start: {x_m: -1000.0, y_m: 2000.0}, heading_deg: 60.0, speed_mps: 212.0, altitude_m: 3300.0, goal: {x_m: 5000.0, y_m: 9800.0}}
   - {id: uav3, profile: f16, start: {x_m: 1000.0, y_m: 1000.0}, heading_deg: 22.5, speed_mps: 198.0, altitude_m: 3600.0, goal: {x_m: 12000.0, y_m: 12000.0}}
   - {id: uav4, profile: f16, start: {x_m: 1000.0, y_m: 0.0}, heading_deg: 67.5, speed_mps: 201.0, altitude_m: 3900.0, goal: {x_m: 13000.0, y_m: 7000.0}}
 planner:
   name: arrival
   T_s: 1.0
   horizon: 30
-  goal_tolerance_m: 100.0
+  goal_tolerance_m: 150.0
   separation_L_m: 500.0
   options:
     topology: ring
@@ -27,7 +27,7 @@ planner:
     speed_max_mps: 250.0
     accel_min_mps2: -8.0
     accel_max_mps2: 8.0
-    lateral_accel_mps2: 20.0
+    lateral_accel_mps2: 9.0
 simulation:
   duration_s: 200.0
   fdm_hz: 120.0

@@ -61,8 +61,10 @@ def fly(
     zeta: float = 0.9,
     noise_m: float = 0.0,
     rng: np.random.Generator | None = None,
+    vehicle_accel_mps2: float | None = None,
 ) -> WorldResult:
-    """Fly the scenario with the arrival planner in the point-mass world; see the module docstring."""
+    """Fly the scenario with the arrival planner in the point-mass world; see the module docstring.
+    vehicle_accel_mps2: along-track acceleration the vehicle really has (default: the planner's)."""
     setup = setup_from_scenario(scn, options)
     opts = setup.options
     planner = ArrivalPlanner(setup)
@@ -73,6 +75,8 @@ def fly(
     vmax = setup.limits[ids[0]].v_max_mps
     a_up = float(opts.get("accel_max_mps2") or 8.0)
     a_dn = -float(opts.get("accel_min_mps2") or -8.0)
+    if vehicle_accel_mps2 is not None:  # an airframe slower along track than the planner assumes
+        a_up = a_dn = float(vehicle_accel_mps2)
     a_lat = float(opts.get("lateral_accel_mps2") or 20.0) * 1.5  # the airframe has some margin over the plan
     G = setup.goal_tolerance_m
     pos = {v: np.array([spec[v].start.x_m, spec[v].start.y_m], float) for v in ids}
