@@ -246,9 +246,13 @@ def _summary(x: np.ndarray) -> dict[str, float | None]:
 
 
 def verdict(min_sep: float | None, L_m: float, audit: Mapping[str, Any] | None, health: Mapping[str, Any],
-            diverged: Mapping[str, str], link: Mapping[str, Any] | None = None) -> dict[str, Any]:
+            diverged: Mapping[str, str], link: Mapping[str, Any] | None = None,
+            guarantees_separation: bool = True) -> dict[str, Any]:
     """The run's answer: held / held_although_assumption_broke / lost_assumption_broke /
-    lost_assumptions_held (a defect) / diverged, with the broken assumptions listed."""
+    lost_assumptions_held (a defect) / diverged, with the broken assumptions listed.
+
+    guarantees_separation=False (a planner that makes no separation claim, e.g. consensus arrival):
+    a loss is reported as lost_no_guarantee, not as a defect."""
     broken: list[dict[str, Any]] = []
     if audit:
         if audit.get("steps_exceeding", 0) > 0:
@@ -275,6 +279,9 @@ def verdict(min_sep: float | None, L_m: float, audit: Mapping[str, Any] | None, 
     if held:
         v = "held_although_assumption_broke" if broken else "held"
         text = ("separation held" + (" although: " + "; ".join(b["assumption"] for b in broken) if broken else ""))
+    elif not guarantees_separation:
+        return {"verdict": "lost_no_guarantee", "broken_assumptions": broken,
+                "explanation": "separation lost; this planner does not avoid collisions, so there was no guarantee to keep"}
     else:
         v = "lost_assumption_broke" if broken else "lost_assumptions_held"
         text = ("separation lost; broken: " + "; ".join(f"{b['assumption']} (first at {b['first_t_s']}s, {b['vehicle']}, {b['by']})" for b in broken)

@@ -110,6 +110,11 @@ def _summary(rep: dict, run_dir: Path) -> None:
               f"worst pair {wp}, arrived {reached}/{len(w['arrivals'])}, sim {w['sim_time_s']:.0f} s in {w['wall_time_s']:.1f} s wall")
         if w["verdict"] != "held":
             print(f"          {w['explanation']}")
+        if "arrival" in w:
+            b = rep.get("baseline", {}).get("worlds", {}).get(name, {}).get("arrival", {})
+            fmt = lambda x: "n/a" if x is None else f"{x:.2f} s"  # noqa: E731
+            print(f"          arrival spread {fmt(w['arrival'].get('spread_s'))} coordinated, "
+                  f"{fmt(b.get('spread_s'))} uncoordinated baseline")
     print(f"run directory: {run_dir}")
 
 

@@ -101,12 +101,15 @@ def min_separation_exact(xa: np.ndarray, aa: np.ndarray, xb: np.ndarray, ab: np.
 def run_linear_world(setup: PlannerSetup, planner, x0: dict[str, np.ndarray], goals: dict[str, np.ndarray], *,
                      altitudes_m: dict[str, float], goal_changes: dict[str, list[tuple[float, np.ndarray]]],
                      disturbance: str, fraction: float, rng: np.random.Generator, duration_s: float,
-                     truth_hz: float, progress: Callable[[float], None] | None = None) -> WorldResult:
+                     truth_hz: float, progress: Callable[[float], None] | None = None,
+                     membership: dict[str, tuple[float, float | None]] | None = None) -> WorldResult:
     """Fly ``planner`` (already constructed with ``setup``) in the linear world; see the module doc.
 
     x0: (4,) = (x, y, vx, vy) ENU per vehicle (m, m/s). goals: (2,) ENU (m). altitudes_m: z of each
     track. goal_changes: vehicle -> [(t_s, new goal (2,))], applied at the first planner step at or
-    after t_s. disturbance: 'random' | 'worst_case' | 'none' with per-axis bound fraction * F_w.
+    after t_s. membership: vehicle -> (join_s, drop_out_s or None): a vehicle enters the problem at the
+    first planner step at or after join_s and leaves it at the first at or after drop_out_s (it then
+    coasts with active=False, like an arrived one). disturbance: 'random' | 'worst_case' | 'none' with per-axis bound fraction * F_w.
     Returns WorldResult(world='linear') with dense tracks (exact ZOH sampled at truth_hz), one
     PlannerStep per planner step, events and arrival times (None if not reached by duration_s).
     """
@@ -129,7 +132,9 @@ def run_linear_world(setup: PlannerSetup, planner, x0: dict[str, np.ndarray], go
     goal = {v: np.asarray(goals[v], float).copy() for v in names}
     pending = {v: sorted(((float(t), np.asarray(g, float)) for t, g in goal_changes.get(v, [])),
                          key=lambda e: e[0]) for v in names}
-    active = list(names)
+    member = {v: (membership or {}).get(v, (0.0, None)) for v in names}
+    waiting = [v for v in names if member[v][0] > 1e-9]  # not yet joined
+    active = [v for v in names if v not in waiting]
     dt_truth = 1.0 / truth_hz
     samples: dict[str, list] = {v: [] for v in names}  # (t, pos2, vel2, active)
     next_sample = 0  # index of the next truth sample time n * dt_truth
@@ -147,6 +152,15 @@ def run_linear_world(setup: PlannerSetup, planner, x0: dict[str, np.ndarray], go
                 tg, g = pending[v].pop(0)
                 goal[v] = g.copy()
                 events.append(Event(t, "goal_change", v, f"goal of {v} moved to ({g[0]:.1f}, {g[1]:.1f}) m"))
+        for v in names:
+            join_s, drop_s = member[v]
+            if v in waiting and t >= join_s - 1e-9:
+                waiting.remove(v)
+                active.append(v)
+                events.append(Event(t, "join", v, f"{v} joined the problem"))
+            if v in active and drop_s is not None and t >= drop_s - 1e-9:
+                active.remove(v)
+                events.append(Event(t, "drop_out", v, f"{v} dropped out of the problem"))
         inp = PlannerInput(
             t_s=t, step=k,
             states={v: VehicleState(x[v][:2].copy(), x[v][2:].copy(), t) for v in active},
@@ -167,7 +181,7 @@ def run_linear_world(setup: PlannerSetup, planner, x0: dict[str, np.ndarray], go
         steps.append(PlannerStep(k=k, t_s=t, states={v: x[v].copy() for v in inp.states}, plans=dict(out.plans),
                                  stats=list(out.stats), info=dict(out.info)))
         plans = {v: p for v, p in out.plans.items() if v in active}
-        done = not active
+        done = not active and not waiting
         t_next = min(t + T, duration_s) if not done else t
         # inputs over [t, t_next)
         acc = {}

@@ -63,7 +63,7 @@ def _clean(x: Any) -> Any:
 
 
 def world_report(world: WorldResult, L_m: float, T_s: float, limits: Mapping[str, VehicleLimits],
-                 assigned_z_m: Mapping[str, float] | None = None) -> dict[str, Any]:
+                 assigned_z_m: Mapping[str, float] | None = None, guarantees_separation: bool = True) -> dict[str, Any]:
     series = analysis.pair_series(world)
     pairs = analysis.pair_metrics(series, L_m)
     mins = [p["min_separation_m"] for p in pairs if p["min_separation_m"] is not None]
@@ -72,7 +72,7 @@ def world_report(world: WorldResult, L_m: float, T_s: float, limits: Mapping[str
     dseries = analysis.disturbance_series(world, T_s, limits)
     audit = analysis.disturbance_audit(dseries, limits)
     health = analysis.planner_health(world)
-    v = analysis.verdict(min_sep, L_m, audit, health, world.diverged, world.link)
+    v = analysis.verdict(min_sep, L_m, audit, health, world.diverged, world.link, guarantees_separation)
     sep_events = analysis.separation_events(series, L_m)
     rep: dict[str, Any] = {
         "verdict": v["verdict"],
@@ -128,7 +128,8 @@ def build_report(result: RunResult, limits: Mapping[str, VehicleLimits]) -> dict
     scn = result.scenario
     L = scn.planner.separation_L_m
     assigned = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
-    worlds = {name: world_report(w, L, scn.planner.T_s, limits, assigned) for name, w in result.worlds.items()}
+    claims = scn.planner.name != "arrival"  # user planners are held to separation: that is what is validated
+    worlds = {name: world_report(w, L, scn.planner.T_s, limits, assigned, claims) for name, w in result.worlds.items()}
     planner = {name: w["planner_health"] for name, w in worlds.items()}
     rep = {
         "schema_version": SCHEMA_VERSION,
@@ -144,6 +145,17 @@ def build_report(result: RunResult, limits: Mapping[str, VehicleLimits]) -> dict
     }
     if "linear" in worlds and "jsbsim" in worlds:
         rep["comparison"] = compare_worlds(worlds["linear"], worlds["jsbsim"])
+    if scn.planner.name == "arrival":
+        from harness.arrival_report import arrival_metrics
+
+        for name, w in result.worlds.items():
+            worlds[name]["arrival"] = arrival_metrics(w)
+        rep["baseline"] = {
+            "what": "the same scenario flown with planner.options.coordination=false (own path, own speed)",
+            "worlds": {name: {"arrival": arrival_metrics(w),
+                              "min_separation_m": world_report(w, L, scn.planner.T_s, limits, assigned, False)["min_separation_m"]}
+                       for name, w in result.baselines.items()},
+        }
     return _clean(rep)
 
 
@@ -214,6 +226,15 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
                 f"{d}: " + ", ".join(f"{k} {v}" for k, v in w["link"].get(d, {}).get("total", {}).items()
                                      if k in LINK_SUMMARY_KEYS)
                 for d in ("vehicle_to_ground", "ground_to_vehicle")), ""]
+    if "baseline" in rep:
+        lines += ["## Simultaneous arrival: coordinated against the uncoordinated baseline", "",
+                  "| world | coordinated spread (s) | baseline spread (s) | coordinated arrivals (s) |", "|---|---|---|---|"]
+        for name, w in rep["worlds"].items():
+            a = w.get("arrival", {})
+            b = rep["baseline"]["worlds"].get(name, {}).get("arrival", {})
+            arr = ", ".join(f"{v}: {_fmt(t, 2)}" for v, t in a.get("arrival_s", {}).items())
+            lines.append(f"| {name} | {_fmt(a.get('spread_s'), 3)} | {_fmt(b.get('spread_s'), 3)} | {arr} |")
+        lines.append("")
     for p in plots:
         lines += [f"![{p}]({p})", ""]
     return "\n".join(lines)

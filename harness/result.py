@@ -72,3 +72,5 @@ class RunResult:
     worlds: dict[str, WorldResult]
     report: dict[str, Any] = field(default_factory=dict)
     run_dir: str | None = None
+    # The same worlds flown by a reference variant of the planner (for 'arrival': coordination off).
+    baselines: dict[str, WorldResult] = field(default_factory=dict)

@@ -102,6 +102,11 @@ def goal_schedule(scn: Scenario) -> dict[str, list[tuple[float, np.ndarray]]]:
             for a in scn.aircraft}
 
 
+def membership(scn: Scenario) -> dict[str, tuple[float, float | None]]:
+    """Per aircraft (join_s, drop_out_s): when it enters and leaves the problem."""
+    return {a.id: (a.join_s, a.drop_out_s) for a in scn.aircraft}
+
+
 def straight_plan(vid: str, t0: float, pos: np.ndarray, vel: np.ndarray, T_s: float) -> Plan:
     """Constant-velocity plan: what an aircraft flies before its first plan arrives."""
     return Plan(vid, t0, T_s, np.array([pos, pos + vel * T_s]), np.array([vel, vel]), np.zeros((1, 2)))
@@ -135,6 +140,7 @@ def run_linear(scn: Scenario, profiles: dict, seeds: Seeds, progress: Callable[[
         duration_s=scn.simulation.duration_s,
         truth_hz=scn.simulation.truth_hz,
         progress=progress,
+        membership=membership(scn),
     )
     world.wall_time_s = time.perf_counter() - t0
     return world
@@ -149,17 +155,18 @@ class _TrackLog:
     def __init__(self) -> None:
         self.rows: list[tuple] = []
 
-    def add(self, s: AircraftState, bank_cmd: float) -> None:
-        self.rows.append((s.t_s, *s.pos_enu_m, *s.vel_enu_mps, s.roll_rad, s.pitch_rad, s.yaw_rad,
+    def add(self, s: AircraftState, bank_cmd: float, active: bool = True) -> None:
+        self.rows.append((float(active), s.t_s, *s.pos_enu_m, *s.vel_enu_mps, s.roll_rad, s.pitch_rad, s.yaw_rad,
                           s.airspeed_mps, s.throttle_norm, s.aileron_norm, s.elevator_norm, s.rudder_norm,
                           bank_cmd, s.alpha_rad, s.agl_m))
 
     def track(self) -> Track:
-        a = np.array(self.rows, dtype=float).reshape(-1, 18)
+        full = np.array(self.rows, dtype=float).reshape(-1, 19)
+        act, a = full[:, 0] > 0.5, full[:, 1:]
         names = ["airspeed_mps", "throttle_norm", "aileron_norm", "elevator_norm", "rudder_norm",
                  "bank_cmd_rad", "alpha_rad", "agl_m"]
         return Track(
-            t_s=a[:, 0], pos_m=a[:, 1:4], vel_mps=a[:, 4:7], active=np.ones(a.shape[0], bool),
+            t_s=a[:, 0], pos_m=a[:, 1:4], vel_mps=a[:, 4:7], active=act,
             att_rad=a[:, 7:10], channels={n: a[:, 10 + i] for i, n in enumerate(names)},
         )
 
@@ -220,7 +227,9 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
     for a in scn.aircraft:
         s0 = aircraft[a.id].state()
         own_plans[a.id] = straight_plan(a.id, 0.0, s0.pos_enu_m[:2], s0.vel_enu_mps[:2], scn.planner.T_s)
-    active = list(ids)
+    member = membership(scn)
+    waiting = [vid for vid in ids if member[vid][0] > 1e-9]  # flying, but not yet in the problem
+    active = [vid for vid in ids if vid not in waiting]
     steps: list[PlannerStep] = []
     events: list[Event] = []
     arrivals: dict[str, float | None] = {vid: None for vid in ids}
@@ -231,26 +240,38 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
     bank_cmd = {vid: 0.0 for vid in ids}
 
     n = 0
-    while n <= n_end and active:
+    while n <= n_end and (active or waiting):
         t = n / fdm_hz
-        states = {vid: aircraft[vid].state() for vid in active}
-        for vid in list(active):
+        flying = active + waiting
+        states = {vid: aircraft[vid].state() for vid in flying}
+        for vid in list(flying):
             why = aircraft[vid].divergence()
             if why:
                 diverged[vid] = f"{why} at t={t:.1f}s"
                 events.append(Event(t, "divergence", vid, f"{vid} diverged: {why}"))
-                active.remove(vid)
-        if not active:
+                (active if vid in active else waiting).remove(vid)
+        if not (active or waiting):
             break
         if n % n_truth == 0:
             for vid in active:
                 logs[vid].add(states[vid], bank_cmd[vid])
+            for vid in waiting:
+                logs[vid].add(states[vid], bank_cmd[vid], active=False)
         if link is not None:
-            for vid in active:
+            for vid in active + waiting:
                 link.vehicle_tick(t, vid, states[vid])
             link.advance(t)
 
         if n % n_plan == 0:
+            for vid in ids:
+                join_s, drop_s = member[vid]
+                if vid in waiting and t >= join_s - 1e-9:
+                    waiting.remove(vid)
+                    active.append(vid)
+                    events.append(Event(t, "join", vid, f"{vid} joined the problem"))
+                if vid in active and drop_s is not None and t >= drop_s - 1e-9:
+                    active.remove(vid)  # it leaves the sector: no longer simulated, as an arrived aircraft
+                    events.append(Event(t, "drop_out", vid, f"{vid} dropped out of the problem"))
             for vid, sched in changes.items():
                 while sched and sched[0][0] <= t + 1e-9:
                     _, g = sched.pop(0)
@@ -296,7 +317,7 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
             if progress:
                 progress(t)
 
-        for vid in active:
+        for vid in active + waiting:
             plan = (link.vehicle_plan(vid) if link is not None else None) or own_plans[vid]
             p, v, acc = plan.reference(t)
             ref = Reference(np.array([p[0], p[1], altitude[vid]]), np.array([v[0], v[1], 0.0]),
@@ -339,4 +360,18 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = ("linear", "jsbsim"
         finally:
             if prog is not None and hasattr(prog, "close"):
                 prog.close()
-    return RunResult(scenario=scn, worlds=out, run_dir=str(run_dir) if run_dir else None)
+    baselines: dict[str, WorldResult] = {}
+    if scn.planner.name == "arrival" and scn.planner.options.get("coordination", True):
+        # The uncoordinated baseline: each aircraft on its own path at its own speed, same seed and worlds.
+        base = scn.model_copy(update={"planner": scn.planner.model_copy(
+            update={"options": {**scn.planner.options, "coordination": False}})})
+        for w in worlds:
+            seeds = derive_seeds(scn.seed, len(scn.aircraft))
+            prog = progress_factory(f"{w[:2]}-base", scn.simulation.duration_s) if progress_factory else None
+            try:
+                baselines[w] = (run_linear(base, profiles, seeds, prog) if w == "linear"
+                                else run_jsbsim(base, profiles, seeds, None, prog))
+            finally:
+                if prog is not None and hasattr(prog, "close"):
+                    prog.close()
+    return RunResult(scenario=scn, worlds=out, run_dir=str(run_dir) if run_dir else None, baselines=baselines)

@@ -48,7 +48,7 @@ def test_scenario_runs_shortened(path, tmp_path):
     for world in ("linear", "jsbsim"):
         w = rep["worlds"][world]
         assert w["verdict"] in ("held", "held_although_assumption_broke", "lost_assumption_broke",
-                                "lost_assumptions_held", "diverged")
+                                "lost_assumptions_held", "diverged", "lost_no_guarantee")
         assert w["sim_time_s"] <= SHORT_S + 0.5
         n_ac = len(resolved["aircraft"])
         if n_ac > 1 and w["min_separation_m"] is not None:
