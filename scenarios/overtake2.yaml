@@ -10,14 +10,14 @@ aircraft:
     profile: c172p
     start: {x_m: -2400.0, y_m: 0.0}
     heading_deg: 90
-    speed_mps: 44.0
+    speed_mps: 45.0
     altitude_m: 1000.0
     goal: {x_m: 3000.0, y_m: 0.0}
   - id: fast
     profile: c182
     start: {x_m: -3000.0, y_m: 0.0}
     heading_deg: 90
-    speed_mps: 56.0
+    speed_mps: 51.0
     altitude_m: 1000.0
     goal: {x_m: 4500.0, y_m: 0.0}
 planner:

@@ -36,7 +36,7 @@ aircraft:
 planner:
   name: dmpc
   T_s: 5.0
-  horizon: 30
+  horizon: 32
   separation_L_m: 500.0
   goal_tolerance_m: 300.0
 simulation:
