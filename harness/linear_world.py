@@ -23,7 +23,7 @@ from typing import Callable
 
 import numpy as np
 
-from harness.result import Event, PlannerStep, Track, WorldResult
+from harness.result import Event, PlannerStep, Track, WorldResult, update_membership
 from planners.base import Plan, PlannerInput, PlannerSetup, VehicleState
 
 
@@ -152,15 +152,7 @@ def run_linear_world(setup: PlannerSetup, planner, x0: dict[str, np.ndarray], go
                 tg, g = pending[v].pop(0)
                 goal[v] = g.copy()
                 events.append(Event(t, "goal_change", v, f"goal of {v} moved to ({g[0]:.1f}, {g[1]:.1f}) m"))
-        for v in names:
-            join_s, drop_s = member[v]
-            if v in waiting and t >= join_s - 1e-9:
-                waiting.remove(v)
-                active.append(v)
-                events.append(Event(t, "join", v, f"{v} joined the problem"))
-            if v in active and drop_s is not None and t >= drop_s - 1e-9:
-                active.remove(v)
-                events.append(Event(t, "drop_out", v, f"{v} dropped out of the problem"))
+        events.extend(update_membership(t, member, waiting, active))
         inp = PlannerInput(
             t_s=t, step=k,
             states={v: VehicleState(x[v][:2].copy(), x[v][2:].copy(), t) for v in active},

@@ -74,3 +74,20 @@ class RunResult:
     run_dir: str | None = None
     # The same worlds flown by a reference variant of the planner (for 'arrival': coordination off).
     baselines: dict[str, WorldResult] = field(default_factory=dict)
+
+
+def update_membership(t_s: float, member: dict[str, tuple[float, float | None]], waiting: list[str],
+                      active: list[str]) -> list[Event]:
+    """Move vehicles whose join time (s) has come from ``waiting`` to ``active`` and drop those whose
+    drop-out time has come, in place; returns the join/drop_out events. Both worlds call this at each
+    planner step so that membership changes on the same steps in each."""
+    events = []
+    for v, (join_s, drop_s) in member.items():
+        if v in waiting and t_s >= join_s - 1e-9:
+            waiting.remove(v)
+            active.append(v)
+            events.append(Event(t_s, "join", v, f"{v} joined the problem"))
+        if v in active and drop_s is not None and t_s >= drop_s - 1e-9:
+            active.remove(v)
+            events.append(Event(t_s, "drop_out", v, f"{v} dropped out of the problem"))
+    return events

@@ -15,7 +15,7 @@ from typing import Callable
 import numpy as np
 
 from aircraft.state import AircraftState, Reference
-from harness.result import Event, PlannerStep, RunResult, Track, WorldResult
+from harness.result import Event, PlannerStep, RunResult, Track, WorldResult, update_membership
 from harness.scenario import AircraftSpec, Scenario
 from planners.base import Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
 
@@ -263,15 +263,8 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
             link.advance(t)
 
         if n % n_plan == 0:
-            for vid in ids:
-                join_s, drop_s = member[vid]
-                if vid in waiting and t >= join_s - 1e-9:
-                    waiting.remove(vid)
-                    active.append(vid)
-                    events.append(Event(t, "join", vid, f"{vid} joined the problem"))
-                if vid in active and drop_s is not None and t >= drop_s - 1e-9:
-                    active.remove(vid)  # it leaves the sector: no longer simulated, as an arrived aircraft
-                    events.append(Event(t, "drop_out", vid, f"{vid} dropped out of the problem"))
+            # a dropped aircraft leaves the sector: no longer simulated, as an arrived one
+            events.extend(update_membership(t, member, waiting, active))
             for vid, sched in changes.items():
                 while sched and sched[0][0] <= t + 1e-9:
                     _, g = sched.pop(0)
