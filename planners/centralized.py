@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast, plan_tolerance,
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast, intake, plan_tolerance,
                              pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
 
@@ -152,25 +152,8 @@ class CentralizedPlanner:
         setup = self.setup
         T = setup.T_s
         G_tol = setup.goal_tolerance_m
-        active = [v for v in self.order if v in inp.active and v not in self._arrived]
-        for v in active:
-            if v not in inp.states or v not in inp.goals:
-                raise ValueError(f"centralized: active vehicle {v!r} has no state or no goal in PlannerInput")
-        x = {v: inp.states[v].as_vector() for v in active}
-        goals = {v: np.asarray(inp.goals[v], float) for v in active}
-        arrived = tuple(v for v in active if np.max(np.abs(x[v][:2] - goals[v])) <= G_tol + self.tol)
-        self._arrived.update(arrived)
-        active = [v for v in active if v not in arrived]
-        info: dict = {}
-        changed = [v for v in active if v in self._goals and not np.allclose(self._goals[v], goals[v])]
-        for v in changed:
-            try:
-                check_reachable(self.models[v], x[v], goals[v], G_tol)
-            except ValueError as exc:
-                # mid-flight: do not abort the run; the vehicle keeps its old plan until it can re-plan
-                info.setdefault("goal_unreachable", {})[v] = str(exc)
-        if changed:
-            info["goal_changed"] = changed
+        got = intake("centralized", inp, self.order, self._arrived, self._goals, self.models, G_tol, self.tol)
+        active, x, goals, arrived, changed, info = got.active, got.x, got.goals, got.arrived, got.changed, got.info
         old_goals = dict(self._goals)
         for v in active:
             self._goals[v] = goals[v].copy()

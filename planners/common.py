@@ -9,7 +9,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from planners.base import Plan, PlannerSetup, SolveStats
+from planners.base import Plan, PlannerInput, PlannerSetup, SolveStats
 from planners.margins import sampled_separation
 from planners.problem import (Build, Traj, VehicleModel, add_avoidance, add_vehicle, check_pair,
                               check_vehicle, extract, make_vehicle_model, start_vector)
@@ -339,3 +339,42 @@ def _add_unpruned(bd: Build, vv, Lb: np.ndarray, rq: np.ndarray, T_q: int) -> No
     vv.plo[0], vv.phi[0] = vv.lo[0], vv.hi[0]
     add_avoidance(bd, vv, Lb, rq=rq, T_q=T_q)
     vv.plo, vv.phi = plo, phi
+
+
+@dataclass
+class StepIntake:
+    """What both MILP planners read off a PlannerInput before solving: the vehicles still to plan for,
+    their states x (4,) and goals (2,) (m, m/s), who arrived now, whose goal changed, and info notes."""
+
+    active: list[str]
+    x: dict[str, np.ndarray]
+    goals: dict[str, np.ndarray]
+    arrived: tuple[str, ...]
+    changed: list[str]
+    info: dict
+
+
+def intake(planner: str, inp: "PlannerInput", order, arrived_so_far: set, known_goals: Mapping[str, np.ndarray],
+           models: Mapping[str, VehicleModel], G_tol: float, tol: float) -> StepIntake:
+    """Arrival is judged against G (m) on the measured state; a vehicle that arrives leaves the problem
+    (added to ``arrived_so_far``). A goal change out of reach mid-flight is noted, not raised."""
+    active = [v for v in order if v in inp.active and v not in arrived_so_far]
+    for v in active:
+        if v not in inp.states or v not in inp.goals:
+            raise ValueError(f"{planner}: active vehicle {v!r} has no state or no goal in PlannerInput")
+    x = {v: inp.states[v].as_vector() for v in active}
+    goals = {v: np.asarray(inp.goals[v], float) for v in active}
+    arrived = tuple(v for v in active if np.max(np.abs(x[v][:2] - goals[v])) <= G_tol + tol)
+    arrived_so_far.update(arrived)
+    active = [v for v in active if v not in arrived]
+    info: dict = {}
+    changed = [v for v in active if v in known_goals and not np.allclose(known_goals[v], goals[v])]
+    for v in changed:
+        try:
+            check_reachable(models[v], x[v], goals[v], G_tol)
+        except ValueError as exc:
+            # mid-flight: do not abort the run; the vehicle keeps its old plan until it can re-plan
+            info.setdefault("goal_unreachable", {})[v] = str(exc)
+    if changed:
+        info["goal_changed"] = changed
+    return StepIntake(active, x, goals, arrived, changed, info)

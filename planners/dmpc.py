@@ -27,10 +27,10 @@ import time
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, pair_separation,
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, intake, pair_separation,
                              plan_tolerance,
                              plan_age, plan_grid, plan_remaining, plan_to_traj, solve_single, traj_to_plan)
-from planners.problem import Traj, candidate_from
+from planners.problem import candidate_from
 
 
 class DMPCPlanner:
@@ -90,26 +90,9 @@ class DMPCPlanner:
         T = setup.T_s
         G_tol = setup.goal_tolerance_m  # arrival is judged against G
         G_plan = plan_tolerance(setup, self.opts)  # plans aim for the (possibly smaller) box
-        active = [v for v in self.order if v in inp.active and v not in self._arrived]
-        for v in active:
-            if v not in inp.states or v not in inp.goals:
-                raise ValueError(f"dmpc: active vehicle {v!r} has no state or no goal in PlannerInput")
-        x = {v: inp.states[v].as_vector() for v in active}
-        goals = {v: np.asarray(inp.goals[v], float) for v in active}
-        arrived = tuple(v for v in active if np.max(np.abs(x[v][:2] - goals[v])) <= G_tol + self.tol)
-        self._arrived.update(arrived)
-        active = [v for v in active if v not in arrived]
-        info: dict = {}
-        changed = [v for v in active if v in self._goals and not np.allclose(self._goals[v], goals[v])]
-        for v in changed:
-            try:
-                check_reachable(self.models[v], x[v], goals[v], G_tol)
-            except ValueError as exc:
-                # mid-flight: do not abort the run; the vehicle keeps its old plan until it can re-plan
-                info.setdefault("goal_unreachable", {})[v] = str(exc)
-            self._replan.add(v)
-        if changed:
-            info["goal_changed"] = changed
+        got = intake("dmpc", inp, self.order, self._arrived, self._goals, self.models, G_tol, self.tol)
+        active, x, goals, arrived, changed, info = got.active, got.x, got.goals, got.arrived, got.changed, got.info
+        self._replan.update(changed)
         for v in active:
             self._goals[v] = goals[v].copy()
 
