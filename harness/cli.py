@@ -154,7 +154,8 @@ def cmd_compare(args) -> int:
         print(f"{row['a'] + '-' + row['b']:<12}{fmt(row['min_separation_a_m']):>18}{fmt(row['min_separation_b_m']):>18}"
               f"{fmt(row['difference_m']):>12}")
     print(f"{'minimum':<12}{fmt(a['min_separation_m']):>18}{fmt(b['min_separation_m']):>18}")
-    print(f"{'verdict':<12}{a['verdict']:>18.18}{b['verdict']:>18.18}")
+    for name, w in ((na, a), (nb, b)):
+        print(f"verdict {name}: {w['verdict']}")
     print(f"{'max w/F_w':<12}{fmt(a['disturbance_audit']['max_ratio']):>18}{fmt(b['disturbance_audit']['max_ratio']):>18}")
     return 0
 
