@@ -26,6 +26,7 @@ planner:
   goal_tolerance_m: 150.0
   separation_L_m: 500.0
   options:
+    replan_deviation_m: 300.0  # re-plan the path once 300 m off it: a 6-DOF f16 lags an S-turn by more than that
     topology: ring            # directed ring uav1 <- uav4 <- uav3 <- uav2 <- uav1 (each hears one)
     delay_s: 0.5              # communication delay on every edge
     gain: 1.0
