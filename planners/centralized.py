@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, coast, intake, plan_tolerance,
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast, intake, plan_tolerance,
                              pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
 
@@ -144,8 +144,7 @@ class CentralizedPlanner:
         self._goals: dict[str, np.ndarray] = {}
         self._arrived: set[str] = set()
         self.init_method: str | None = None
-        scale = max(setup.separation_L_m, max(m.v_axis_mps * setup.T_s for m in self.models.values()), 1.0)
-        self.tol = self.opts.check_tol if self.opts.check_tol is not None else 1e-6 * scale
+        self.tol = check_tolerance(setup, self.opts, self.models)
 
     def step(self, inp: PlannerInput) -> PlannerOutput:
         t0 = time.perf_counter()

@@ -100,6 +100,15 @@ def _speed_limits(lim, opts: MilpOptions):
     return replace(lim, v_max_mps=lim.v_max_mps * float(np.cos(np.pi / opts.polygon_sides)))
 
 
+def check_tolerance(setup: PlannerSetup, opts: MilpOptions, models: Mapping[str, VehicleModel]) -> float:
+    """Absolute tolerance of the numeric constraint checks: opts.check_tol, else 1e-6 of the problem's
+    largest length scale (L or one step at the axis speed bound), in m, m/s, m/s^2 alike."""
+    if opts.check_tol is not None:
+        return opts.check_tol
+    scale = max(setup.separation_L_m, max(m.v_axis_mps * setup.T_s for m in models.values()), 1.0)
+    return 1e-6 * scale
+
+
 def plan_tolerance(setup: PlannerSetup, opts: MilpOptions) -> float:
     """Half-width of the goal box the plans aim for (m): G less the terminal margin."""
     return setup.goal_tolerance_m - opts.terminal_margin_m

@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, intake, pair_separation,
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake, pair_separation,
                              plan_tolerance,
                              plan_age, plan_grid, plan_remaining, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import candidate_from
@@ -49,8 +49,7 @@ class DMPCPlanner:
         self._arrived: set[str] = set()
         self._plan_goals: dict[str, np.ndarray] = {}  # the goal each stored plan was made for
         self.init_method: str | None = None
-        scale = max(setup.separation_L_m, max(m.v_axis_mps * setup.T_s for m in self.models.values()), 1.0)
-        self.tol = self.opts.check_tol if self.opts.check_tol is not None else 1e-6 * scale
+        self.tol = check_tolerance(setup, self.opts, self.models)
 
     # ------------------------------------------------------------------ helpers
     def _others(self, p: str, t: float, new: dict[str, Plan], heard: dict[str, Plan], active: list[str]) -> list[Other]:
