@@ -66,7 +66,9 @@ def vehicle_limits(profiles: dict) -> dict[str, VehicleLimits]:
     }
 
 
-def planner_setup(scn: Scenario, limits: dict[str, VehicleLimits], seed: int) -> PlannerSetup:
+def planner_setup(scn: Scenario, limits: dict[str, VehicleLimits], seed: int, link: bool = False) -> PlannerSetup:
+    """The planner's setup for one world. link: that world has the MAVLink link, which then carries the
+    arrival planner's coordination messages (``exchange: link``) unless the scenario says otherwise."""
     ps = scn.planner
     ids = scn.ordered_ids()
     if ps.order == "scenario":
@@ -78,6 +80,11 @@ def planner_setup(scn: Scenario, limits: dict[str, VehicleLimits], seed: int) ->
     options = dict(ps.options)
     if ps.name in ("dmpc", "centralized"):
         options.setdefault("init", ps.init)
+    if ps.name == "arrival":
+        if link:
+            options.setdefault("exchange", "link")
+        elif options.get("exchange") == "link":
+            options["exchange"] = "internal"  # this world has no link (the linear twin, or link.enabled false)
     return PlannerSetup(
         vehicles=ids,
         limits=limits,
@@ -180,7 +187,7 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
 
     sim = scn.simulation
     limits = vehicle_limits(profiles)
-    setup = planner_setup(scn, limits, seeds.planner)
+    setup = planner_setup(scn, limits, seeds.planner, link=scn.link.enabled)
     planner = resolve_planner(scn.planner.name)(setup)
     ids = scn.ordered_ids()
     fdm_hz = sim.fdm_hz
@@ -288,7 +295,8 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
                 skipped_steps += 1  # some aircraft never heard yet: they keep flying what they have
             else:
                 inp = PlannerInput(t_s=t, step=k, states=pstates, goals=dict(goals), plans=plans_in,
-                                   active=tuple(active))
+                                   active=tuple(active),
+                                   messages=tuple(link.take_coordination()) if link is not None else ())
                 out = planner.step(inp)
                 steps.append(PlannerStep(k, t, {v: s.as_vector() for v, s in pstates.items()}, dict(out.plans),
                                          list(out.stats), dict(out.info)))
@@ -299,6 +307,7 @@ def run_jsbsim(scn: Scenario, profiles: dict, seeds: Seeds, run_dir: Path | None
                         events.append(Event(t, "infeasible", st.vehicle, f"{st.vehicle}: sub-problem infeasible ({st.status})"))
                 own_plans.update(out.plans)
                 if link is not None:
+                    link.send_coordination(t, out.info.get("broadcast") or {})
                     link.send_plans(t, out.plans)
                     link.advance(t)  # a zero-latency link delivers the new plan on this tick
                 for vid in out.arrived:

@@ -13,8 +13,10 @@ each vehicle's state comes from a decentralized information filter (planners/inf
 own noisy report with its in-neighbours' reports of it. Threat circles force a detour (visibility graph
 around circumscribed polygons, corners filleted to the turn radius).
 
-The planner object runs every vehicle's agent, but agents share nothing except messages through the
-delay channel (their content is in ``info['messages']`` for the link to carry).
+The planner object runs every vehicle's agent, but agents share nothing except messages: through the
+planner's own delay channel (``exchange: internal``, content in ``info['messages']``), or over the
+harness's MAVLink link (``exchange: link``: each agent's value leaves in ``info['broadcast']`` and the
+link's deliveries come back in ``PlannerInput.messages``).
 
 Arrival is reaching the goal's tolerance circle (``goal_tolerance_m``): the ETA is to that circle, so
 the agreed time is the time the harness sees the vehicle arrive.
@@ -45,7 +47,8 @@ DEFAULT_OPTIONS: Mapping[str, Any] = {
     "coordination": True,  # False = baseline: own path, own initial speed, no messages
     "topology": "complete",  # name or list of [from, to] edges
     "topology_schedule": [],  # [{t_s, topology}, ...]: the graph from t_s on (time-varying graph)
-    "delay_s": 0.0,  # number, or {"from->to": s}
+    "exchange": "internal",  # internal: the planner's delay channel | link: the harness carries the messages
+    "delay_s": 0.0,  # number, or {"from->to": s}; over the link the message's total delay is at least this
     "delay_jitter_s": 0.0,  # extra uniform [0, jitter] per message (seeded)
     "message_loss": 0.0,  # probability a message is lost (seeded)
     "gain": 1.0,  # consensus gain in (0, 1]
@@ -211,6 +214,17 @@ def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray
         if arc is not None:
             return arc
     return None
+
+
+def turns_long_way(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> bool:
+    """True when reaching w from (p, heading u) with turns of radius R means turning away from it
+    (w lies inside the turn circle on its own side)."""
+    d = w - p
+    cross = u[0] * d[1] - u[1] * d[0]
+    dist = float(np.linalg.norm(d))
+    if dist < _EPS or (abs(cross) / dist < 1e-4 and float(u @ d) > 0):
+        return False
+    return _turn_side(p, u, R, w, 1.0 if cross >= 0 else -1.0) is None
 
 
 def _turn_side(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray, side: float) -> np.ndarray | None:
@@ -405,19 +419,23 @@ def build_path(p: np.ndarray, u: np.ndarray, goal: np.ndarray, R: float, circles
 
 def lengthen(
     base: Path, p: np.ndarray, u: np.ndarray, goal: np.ndarray, extra_m: float, R: float, mode: str = "auto",
-    phi_max: float = 2.0, circles=(),
+    phi_max: float = 2.0, circles=(), R_start: float = 0.0, s_free_m: float = 0.0,
 ) -> Path | None:
     """``base`` made longer by extra_m (m) with turns of radius R (m), or None when it cannot be done:
     a loiter of k whole orbits of radius >= R at the start (back at p, heading u) when extra_m is at
     least one orbit (mode auto/loiter), else S-turns on the longest straight piece of the path
     (mode auto/sturn; cells with phi <= phi_max rad, so the weave does not loop back on itself), else a
-    dogleg from p (:func:`dogleg`). Candidates crossing a threat circle are refused."""
+    dogleg from p (:func:`dogleg`). Candidates crossing a threat circle are refused.
+
+    R is the radius for the speed the lengthened path is flown at; the vehicle may still be faster. So
+    turns that begin at p (orbit, dogleg) are at least R_start (m, the radius flyable at the current
+    speed), and S-turns begin no earlier than s_free_m (m along base: where the vehicle has slowed)."""
     if extra_m <= 1.0:
         return base
-    orbit = 2 * math.pi * R
+    orbit = 2 * math.pi * max(R, R_start)
     if mode in ("auto", "loiter") and extra_m >= orbit:
         k = max(int(extra_m // orbit), 1)
-        R_l = extra_m / (2 * math.pi * k)
+        R_l = max(extra_m / (2 * math.pi * k), R, R_start)  # k = 1 forced: never tighter than flyable
         d = goal - p
         side = 1.0 if (u[0] * d[1] - u[1] * d[0]) >= 0 else -1.0  # orbit on the goal's side
         c = p + side * R_l * np.array([-u[1], u[0]])
@@ -443,8 +461,11 @@ def lengthen(
         d_w = 4 * R * n * math.sin(phi)
         if d_w > d_avail:
             break  # more cells only need more room
+        off = max(0.5 * (d_avail - d_w), s_free_m - float(base.cum[k]))
+        if off + d_w > d_avail:
+            break  # no room for the weave after the slow-down
         e = seg[k] / d_avail
-        a = base.pts[k] + e * 0.5 * (d_avail - d_w)
+        a = base.pts[k] + e * off
         w = weave(a, e, R, phi, n)
         pts = np.vstack([base.pts[: k + 1], a[None, :], w, base.pts[k + 1 :]])
         out = Path.from_points(pts, kind="sturn")
@@ -453,7 +474,7 @@ def lengthen(
             return out
         break
     if len(base.pts) and not circles_on_route(base, circles):
-        out = dogleg(p, u, goal, base.length_m + extra_m, R, circles)
+        out = dogleg(p, u, goal, base.length_m + extra_m, R, circles, R_first=R_start)
         if out is not None:
             out.extra_m = out.length_m - base.length_m
             return out
@@ -478,18 +499,21 @@ def _clear_of(path: Path, circles) -> bool:
 
 
 def dogleg(
-    p: np.ndarray, u: np.ndarray, goal: np.ndarray, target_m: float, R: float, circles=(), min_final_m: float = 1500.0
+    p: np.ndarray, u: np.ndarray, goal: np.ndarray, target_m: float, R: float, circles=(), min_final_m: float = 1500.0,
+    R_first: float | None = None,
 ) -> Path | None:
     """A path of length target_m (m) from (p, heading u) to goal: turn by psi (radius R), fly a
     straight of length l, turn the short way towards the goal (radius R) and fly to it. For a fixed
     psi the length grows continuously with l, so a grid over (side, psi, l) and bisection on l hit the
     target where S-turns do not fit (short legs, large turn radius). Paths through a threat circle, or
-    whose final straight is shorter than min_final_m (m), are refused. None if nothing in the family is within 1 % (or 30 m) of the target."""
+    whose final straight is shorter than min_final_m (m), are refused. None if nothing in the family is within 1 % (or 30 m) of the target.
+    R_first (m, default R): radius of the first turn, flown before the vehicle has slowed to R's speed."""
     psi0 = math.atan2(u[1], u[0])
+    R1 = R if R_first is None else max(R_first, R)
     span = max(float(np.linalg.norm(goal - p)), target_m)
 
     def make(side: float, psi: float, ell: float) -> Path | None:
-        pts1, q, hdg = _arc_from_pose(p, psi0, side, R, psi)
+        pts1, q, hdg = _arc_from_pose(p, psi0, side, R1, psi)
         uu = np.array([math.cos(hdg), math.sin(hdg)])
         w = q + uu * ell
         d = goal - w
@@ -692,6 +716,9 @@ class ArrivalPlanner:
             raise ValueError(f"arrival planner: gain={self.gain} must be in (0, 1]")
         if o["lengthening"] not in ("auto", "loiter", "sturn", "none"):
             raise ValueError(f"arrival planner: lengthening={o['lengthening']!r}; allowed: auto, loiter, sturn, none")
+        if o["exchange"] not in ("internal", "link"):
+            raise ValueError(f"arrival planner: exchange={o['exchange']!r}; allowed: internal, link")
+        self.over_link = o["exchange"] == "link"
         if o["observers"] not in ("in_neighbours", "none", "all"):
             raise ValueError(f"arrival planner: observers={o['observers']!r}; allowed: in_neighbours, none, all")
         schedule = [(0.0, parse_topology(o["topology"], vehicles))]
@@ -825,11 +852,24 @@ class ArrivalPlanner:
         return min((1.1 * min(max(speed, vmin), vmax)) ** 2 / self.a_geom[vid], self.turn_R[vid])
 
     def _route(self, ag: _Agent, pos: np.ndarray, vel: np.ndarray) -> Path:
-        """The shortest flyable route from the vehicle's pose to its goal."""
+        """The shortest flyable route from the vehicle's pose to its goal. The turn radius is the
+        comfortable one (_route_R) unless the goal lies inside that turn circle: then a fixed-wing
+        would have to go the long way round (a loop of several km, which moves the whole team's agreed
+        time), so the tightest radius flyable at the current speed (the full lateral limit) is tried
+        first."""
         sp = float(np.linalg.norm(vel))
         u = vel / sp if sp > 1e-3 else (ag.goal - pos) / max(float(np.linalg.norm(ag.goal - pos)), _EPS)
-        R = self._route_R(ag.vid, sp)
-        return build_path(pos, u, ag.goal, R, self._circles(R))
+        vid = ag.vid
+        R = self._route_R(vid, sp)
+        circles = self._circles(R)
+        first = route_around(pos, ag.goal, circles)[1]
+        if turns_long_way(pos, u, R, first):
+            v = min(max(sp, self.band[vid][0]), self.band[vid][1])
+            for R_try in (v * v / self.a_geom[vid], v * v / self.a_lat[vid]):
+                if not turns_long_way(pos, u, R_try, first):
+                    R = R_try
+                    break
+        return build_path(pos, u, ag.goal, R, circles)
 
     def _set_path(self, ag: _Agent, path: Path, t: float) -> None:
         ag.path = path
@@ -868,7 +908,12 @@ class ArrivalPlanner:
                 chosen = base  # the plain route at this speed is already long enough
                 break
             R_v = float(v) ** 2 / self.a_geom[vid]  # _speed_cap keeps the vehicle at v in these turns
-            chosen = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max, circles)
+            # Until it has slowed to v (at the along-track limit, plus two steps of autopilot lag) the
+            # vehicle flies faster than R_v allows: no weave before that, no first turn tighter than the
+            # full lateral limit at the current speed.
+            s_free = max(v_now * v_now - float(v) ** 2, 0.0) / (2 * a_dn) + 2 * v_now * self.setup.T_s
+            chosen = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max, circles,
+                              R_start=v_now * v_now / self.a_lat[vid], s_free_m=s_free)
             if chosen is not None:
                 break
         if chosen is None:
@@ -877,11 +922,15 @@ class ArrivalPlanner:
             R_v = vmin**2 / self.a_geom[vid]
             early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
             if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
-                chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles)
+                chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles,
+                                  R_start=v_now * v_now / self.a_lat[vid])
         if chosen is None:
             return
         D_new = max(chosen.length_m - G, 0.0)
-        if (want == "longer" and D_new > D_now + 1.0) or (want == "shorter" and D_new < D_now - 1.0):
+        # A new route can be a loop (the goal inside the turn circle from here): longer, but too long
+        # to fly in T even at v_max, so it would make the vehicle, and then the team, late.
+        reachable = D_new <= ramp_distance(v_now, self.band[vid][1], T, a_up, a_dn)
+        if (want == "longer" and D_now + 1.0 < D_new and reachable) or (want == "shorter" and D_new < D_now - 1.0):
             self._set_path(ag, chosen, t)
 
     def _estimate(self, ag: _Agent, x_meas: np.ndarray, t: float, in_nb: Sequence[str], active: Sequence[str]) -> tuple[np.ndarray, dict]:
@@ -927,6 +976,14 @@ class ArrivalPlanner:
         if unknown:
             raise ValueError(f"arrival planner: active vehicle(s) {', '.join(unknown)} not in setup.vehicles")
         in_nb = self.topology.in_neighbours(t, active) if self.coordination else {v: () for v in active}
+        # Over the link, a value broadcast by a sender arrives at every aircraft; the receiver keeps
+        # those of its in-neighbours (the directed graph is who listens to whom). The delay channel
+        # then holds each for at least delay_s after sending (and drops message_loss of them), so a
+        # scenario's consensus delay means the same in the linear world, which has no link.
+        if self.over_link:
+            for t_sent, sender, receiver, xi_abs in inp.messages:
+                if receiver in self.agents and sender in in_nb.get(receiver, ()):
+                    self.channel.send(Message(float(t_sent), sender, receiver, float(xi_abs) - float(t_sent)))
         # Deliver what arrived by now. Messages to vehicles that left are dropped with them.
         for msg in self.channel.deliver(t):
             ag = self.agents.get(msg.receiver)
@@ -950,11 +1007,13 @@ class ArrivalPlanner:
             "path_length_m": {},
             "path_extra_m": {},
             "path_kind": {},
+            "path_deviation_m": {},  # distance off the path before any re-plan this step
             "disagreement_s": {},
             "bound_active": {},
             "status": {},
             "in_neighbours": {v: list(in_nb.get(v, ())) for v in active},
             "messages": [],
+            "broadcast": {},  # exchange: link: {vehicle: agreed arrival time (s)} to send over the link
             "filter": {},
             "goals": {},
             "goal_tolerance_m": setup.goal_tolerance_m,
@@ -990,6 +1049,7 @@ class ArrivalPlanner:
                 assert ag.path is not None
                 s, d = ag.path.project(pos, ag.s_m, back_m=max(2 * speed * setup.T_s, 200.0), ahead_m=max(6 * speed * setup.T_s, 1000.0))
                 ag.s_m = s
+                info["path_deviation_m"][vid] = float(d)
                 missed = (
                     ag.s_m >= ag.path.length_m - 1.0
                     and float(np.linalg.norm(pos - goal)) > setup.goal_tolerance_m
@@ -1044,11 +1104,14 @@ class ArrivalPlanner:
                     lo = t + ttime(vmax)
                     cons.xi_s = max(cons.xi_s, lo)
                 xi = cons.xi_s
-                for r in active:
-                    if vid in in_nb.get(r, ()):
-                        msg = Message(t, vid, r, xi - t)
-                        self.channel.send(msg)
-                        info["messages"].append(msg.as_tuple())
+                if self.over_link:
+                    info["broadcast"][vid] = xi  # the harness sends it; absolute agreed arrival time (s)
+                else:
+                    for r in active:
+                        if vid in in_nb.get(r, ()):
+                            msg = Message(t, vid, r, xi - t)
+                            self.channel.send(msg)
+                            info["messages"].append(msg.as_tuple())
             else:
                 vc, status = ag.baseline_speed_mps, "baseline"
                 disagreement = float("nan")

@@ -131,6 +131,8 @@ class PlannerInput:
     vehicles. goals: goal positions (2,) in m (a changed goal means: re-plan that vehicle). plans: the
     plans it last heard from each vehicle (may be older than one step when the link lost them; evaluate
     them by their time base). active: vehicles still in the problem (not arrived, not dropped).
+    messages: coordination messages the link delivered since the last step, for planners that exchange
+    their own (the arrival planner with ``exchange: link``): tuples (t_sent_s, sender, receiver, value).
     """
 
     t_s: float
@@ -139,6 +141,7 @@ class PlannerInput:
     goals: Mapping[str, np.ndarray]
     plans: Mapping[str, Plan]
     active: tuple[str, ...]
+    messages: tuple[tuple[float, str, str, float], ...] = ()
 
 
 @dataclass

@@ -27,3 +27,4 @@ gains:
   along_zeta: 1.2
   thr_kp: 0.3
   thr_ki: 0.1
+  acc_cmd_max_mps2: 10.0  # 45 deg bank gives 9.8 m/s^2: the default 8 cut the turns the arrival planner sizes for 7.2 plus corrections

@@ -18,6 +18,19 @@ gives the predicted continuation (Plan.reference extrapolates past its end).
 The ground's picture of the fleet comes only from decoded bytes: GLOBAL_POSITION_INT (1e-7 deg, mm,
 cm/s) converted to local ENU with pymap3d and dead-reckoned to the query time, as a GCS map does.
 
+Coordination (what the arrival planner's consensus needs): each aircraft broadcasts its agreed arrival
+time as the standard NAMED_VALUE_FLOAT (name ``COORD_NAME``, value in s of mission time, time_boot_ms =
+when it was sent) on its telemetry link. The ground routes it as a MAVLink router does a broadcast
+message: the same bytes, signature included, go out on every other aircraft's link, so a value crosses
+two radio hops with both links' losses and delays. Each aircraft decodes what reaches it; which senders
+it listens to is the planner's (directed) communication graph. Why this message: it is the common set's
+one-named-scalar-with-a-timestamp, which every ground station already shows and graphs (MAVProxy
+``graph``, QGroundControl's MAVLink inspector, ``mavlogdump.py --types NAMED_VALUE_FLOAT``); its 18-byte
+payload costs little at 1 Hz; the sender is the header's (signed) source system, and the send time is
+the time stamp the consensus's delay compensation needs (seed 001 eq. 12). A dialect message would add
+only a receiver field, which a broadcast on a shared graph does not need, and no GCS would display it.
+float32 resolves a mission time of 1000 s to 0.06 ms.
+
 The .tlog is the ground station's: packets received from the aircraft (stamped on arrival) and
 packets the ground sent (stamped on sending), in time order. The live mirror sends the same stream.
 """
@@ -48,7 +61,8 @@ GCS_HEARTBEAT_PERIOD_US = 1_000_000  # a GCS sends HEARTBEAT at 1 Hz on every li
 PLAN_RETRY_S = 1.0
 # Messages the ground unpacks; it checks CRC and signature of every other one without unpacking it.
 _GROUND_DECODES = frozenset((mav2.MAVLINK_MSG_ID_HEARTBEAT, mav2.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
-                             mav2.MAVLINK_MSG_ID_HARNESS_PLAN_CHUNK))
+                             mav2.MAVLINK_MSG_ID_HARNESS_PLAN_CHUNK, mav2.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT))
+COORD_NAME = "ARR_T"  # NAMED_VALUE_FLOAT name of the agreed arrival time (s); at most 10 characters
 VERIFIED = object()  # _Endpoint.decode: accepted, not unpacked
 _TELEMETRY = ("heartbeat", "sys_status", "global_position_int", "local_position_ned", "attitude", "vfr_hud")
 
@@ -77,6 +91,14 @@ def _key_from_hex(text: str, where: str) -> bytes:
     if len(key) != 32:
         raise ValueError(f"{where}: {len(key)} bytes; a MAVLink 2 key is 32 bytes (64 hex characters)")
     return key
+
+
+def _name(m) -> str:
+    """A MAVLink char[] field as text (pymavlink gives str or bytes, NUL-padded)."""
+    n = m.name
+    if isinstance(n, (bytes, bytearray)):
+        n = n.decode("ascii", "replace")
+    return n.rstrip("\x00")
 
 
 class RxCounters:
@@ -246,7 +268,8 @@ class _Vehicle:
 
     __slots__ = ("index", "aircraft_id", "sysid", "ep", "sched_period_us", "sched_next_us", "next_due_us",
                  "plan", "plan_id", "assembler", "setpoint", "armed", "mode_override",
-                 "plans_decoded", "plan_stale_calls", "plan_missing_calls", "last_gcs_heartbeat_s")
+                 "plans_decoded", "plan_stale_calls", "plan_missing_calls", "last_gcs_heartbeat_s",
+                 "coord_inbox", "coord_sent", "coord_received")
 
     def __init__(self, index: int, aircraft_id: str, sysid: int, key: bytes | None, periods_us: list[int]) -> None:
         self.index = index
@@ -266,13 +289,17 @@ class _Vehicle:
         self.plan_stale_calls = 0
         self.plan_missing_calls = 0
         self.last_gcs_heartbeat_s: float | None = None
+        self.coord_inbox: list[tuple[float, str, str, float]] = []  # (t_sent, sender, self, value), not yet taken
+        self.coord_sent = 0
+        self.coord_received = 0
 
 
 class _GroundLink:
     """The ground side of one link."""
 
     __slots__ = ("ep", "fix", "heard", "heard_id", "assembler", "plans_heard", "heard_stale_calls",
-                 "last_heartbeat", "plan_id_sent", "plans_sent", "plan_sent", "retry_at_s", "plan_retries")
+                 "last_heartbeat", "plan_id_sent", "plans_sent", "plan_sent", "retry_at_s", "plan_retries",
+                 "coord", "coord_heard", "coord_forwarded")
 
     def __init__(self, gcs_sysid: int, index: int, aircraft_id: str, key: bytes | None) -> None:
         self.ep = _Endpoint(gcs_sysid, GCS_COMPONENT, index, key)
@@ -288,6 +315,9 @@ class _GroundLink:
         self.plan_sent: Plan | None = None
         self.retry_at_s = math.inf  # next retransmission of the unacknowledged plan
         self.plan_retries = 0
+        self.coord: tuple[float, float] | None = None  # newest (t_sent, value) heard from this aircraft
+        self.coord_heard = 0
+        self.coord_forwarded = 0
 
 
 class MavLinkNetwork:
@@ -328,6 +358,7 @@ class MavLinkNetwork:
         self._vehicles = {aid: _Vehicle(i, aid, cfg.first_system_id + i, self._key, list(periods))
                           for i, aid in enumerate(ids)}
         self._by_index = [self._vehicles[aid] for aid in ids]
+        self._by_sysid = {v.sysid: aid for aid, v in self._vehicles.items()}
         self._ground = [_GroundLink(cfg.gcs_system_id, i, aid, self._key) for i, aid in enumerate(ids)]
         imp = cfg.impairments
         ch_imp = ChannelImpairments(imp.latency_s, imp.jitter_s, imp.loss, imp.reorder, imp.duplicate, imp.corrupt)
@@ -454,6 +485,36 @@ class MavLinkNetwork:
             elif t == "HEARTBEAT":
                 if m.type == mav2.MAV_TYPE_GCS:
                     v.last_gcs_heartbeat_s = t_s
+            elif t == "NAMED_VALUE_FLOAT":
+                sender = self._by_sysid.get(m._header.srcSystem)
+                if _name(m) != COORD_NAME or sender is None or sender == v.aircraft_id:
+                    v.ep.rx.not_for_me += 1
+                    return
+                v.coord_received += 1
+                v.coord_inbox.append((m.time_boot_ms * 1e-3, sender, v.aircraft_id, float(m.value)))
+
+    def send_coordination(self, t_s: float, values: dict[str, float]) -> None:
+        """Each aircraft in ``values`` broadcasts its coordination value (s of mission time) at t_s (s)."""
+        for aid, value in values.items():
+            v = self._vehicles.get(aid)
+            if v is None:
+                raise ValueError(f"send_coordination: unknown aircraft {aid!r}; known: {', '.join(self.ids)}")
+            msg = v.ep.mav.named_value_float_encode(codec.time_boot_ms(t_s), COORD_NAME.encode(), float(value))
+            v.coord_sent += 1
+            self._transport.send(t_s, 2 * v.index, v.ep.encode(t_s, msg))
+
+    def take_coordination(self) -> list[tuple[float, str, str, float]]:
+        """Every coordination message the aircraft decoded since the last call, as (t_sent_s, sender,
+        receiver, value), in scenario order of the receivers."""
+        out = []
+        for v in self._by_index:
+            out.extend(v.coord_inbox)
+            v.coord_inbox = []
+        return out
+
+    def ground_coordination(self) -> dict[str, tuple[float, float]]:
+        """Newest coordination value the ground heard from each aircraft: {aircraft: (t_sent_s, value)}."""
+        return {aid: g.coord for aid, g in zip(self.ids, self._ground) if g.coord is not None}
 
     # ---- ground side -----------------------------------------------------------------------------
 
@@ -533,6 +594,17 @@ class MavLinkNetwork:
                     g.plans_heard += 1
             elif t == "HEARTBEAT":
                 g.last_heartbeat = (t_s, m.base_mode, m.custom_mode)
+            elif t == "NAMED_VALUE_FLOAT" and _name(m) == COORD_NAME:
+                g.coord_heard += 1
+                t_sent = m.time_boot_ms * 1e-3
+                if g.coord is None or t_sent >= g.coord[0]:
+                    g.coord = (t_sent, float(m.value))
+                # Routed like any broadcast: unchanged bytes on every other link (not in the tlog,
+                # which already holds the packet as received).
+                for j in range(len(self._ground)):
+                    if j != index:
+                        g.coord_forwarded += 1
+                        self._transport.send(t_s, 2 * j + 1, data)
 
     def ground_states(self, t_s: float) -> dict[str, VehicleState]:
         """The ground's estimate (local ENU, 2-D) from decoded telemetry, dead-reckoned from the newest
@@ -667,6 +739,11 @@ class MavLinkNetwork:
             aid: {"sent": g.plans_sent, "decoded_by_vehicle": v.plans_decoded, "heard_back": g.plans_heard,
                   "vehicle_plan_stale_calls": v.plan_stale_calls, "vehicle_plan_missing_calls": v.plan_missing_calls,
                   "heard_plan_stale_calls": g.heard_stale_calls, "retransmissions": g.plan_retries}
+            for aid, v, g in zip(self.ids, self._by_index, self._ground)
+        }
+        out["coordination"] = {
+            aid: {"sent": v.coord_sent, "heard_by_ground": g.coord_heard, "forwarded_by_ground": g.coord_forwarded,
+                  "received_from_others": v.coord_received}
             for aid, v, g in zip(self.ids, self._by_index, self._ground)
         }
         out["planner_inputs"] = {"steps": self._planner_steps, "used_predicted_plans": dict(self._used_predicted),
