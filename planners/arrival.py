@@ -681,6 +681,7 @@ class _Agent:
     goal: np.ndarray | None = None
     baseline_speed_mps: float | None = None
     last_replan_s: float = -1e9
+    last_try_s: float = -1e9  # last lengthening attempt that found no better path (s)
     filt: InformationFilter | None = None
     own_filt: InformationFilter | None = None
     joined_s: float = 0.0
@@ -1094,8 +1095,13 @@ class ArrivalPlanner:
                 )
                 # A lengthened path that has become too long (the team moved earlier): shorten it.
                 too_long = ag.path is not None and ag.path.extra_m > 0 and status == "late" and settled
-                if (too_slow or too_long) and t - ag.last_replan_s >= setup.T_s - 1e-9:
+                # A failed attempt (no geometry fits) is retried only after 5 steps: the search is the
+                # planner's most expensive part and the answer changes slowly.
+                if ((too_slow or too_long) and t - ag.last_replan_s >= setup.T_s - 1e-9
+                        and t - ag.last_try_s >= 5 * setup.T_s - 1e-9):
                     self._lengthened_path(ag, pos, vel, T, v_now, t, "longer" if too_slow else "shorter")
+                    if ag.last_replan_s != t:
+                        ag.last_try_s = t
                     D = self._remaining(ag)
                     cap = self._speed_cap(ag, vmin, vmax)
                     ttime, cruise = self._time_model(ag, D, v_now, vmin, vmax)

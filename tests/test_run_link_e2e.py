@@ -61,3 +61,41 @@ def test_compare_cli(lossy_run):
     assert row.split()[-1] in ("0.0", "-0.0")  # a run against itself differs by nothing
     p3 = subprocess.run([sys.executable, "-m", "harness.cli", "compare", str(lossy_run / "nope")], capture_output=True, text=True)
     assert p3.returncode == 2 and "no report.json" in p3.stderr
+
+
+@pytest.fixture(scope="module")
+def arrival_run(tmp_path_factory):
+    """arrival4 in JSBSim with its consensus carried over a delayed link (0.2 s per hop)."""
+    out = tmp_path_factory.mktemp("arrival") / "run"
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/arrival4.yaml"), "--out", str(out),
+                        "--quiet", "--world", "jsbsim", "--set", "link.impairments.latency_s=0.2", "--set", "outputs.plots=false",
+                        "--set", "outputs.recording=false"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return out
+
+
+def test_arrival_consensus_travels_over_the_link(arrival_run):
+    rep = json.loads((arrival_run / "report.json").read_text())
+    w = rep["worlds"]["jsbsim"]
+    coord = w["link"]["coordination"]
+    ids = sorted(coord)
+    assert ids == ["uav1", "uav2", "uav3", "uav4"]
+    sent = sum(c["sent"] for c in coord.values())
+    heard = sum(c["heard_by_ground"] for c in coord.values())
+    received = sum(c["received_from_others"] for c in coord.values())
+    # No loss: the ground hears every broadcast and routes it to the three others (the last ones are
+    # still in flight, or reach aircraft that have arrived and left, when the run ends).
+    assert sent > 200 and sent - len(ids) <= heard <= sent  # at most the last broadcast each in flight
+    assert 0.95 < received / (3 * sent) <= 1.0
+    # Over two 0.2-s hops the team still agreed: every aircraft arrived, within a second of each
+    # other (uncoordinated, the same aircraft arrive ~47 s apart).
+    arr = w["arrival"]
+    assert arr["not_arrived"] == [] and arr["spread_s"] < 1.0
+    # The ground station's own copy of the values: NAMED_VALUE_FLOAT ARR_T from every aircraft.
+    sysids = w["link"]["system_ids"]["aircraft"]
+    for aid, sid in sysids.items():
+        q = subprocess.run([*_mavlogdump(), "--types", "NAMED_VALUE_FLOAT", "--source-system", str(sid),
+                            str(arrival_run / "link.tlog")], capture_output=True, text=True)
+        assert q.returncode == 0, q.stderr
+        assert q.stdout.count("ARR_T") == coord[aid]["heard_by_ground"], aid
