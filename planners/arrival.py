@@ -920,11 +920,11 @@ class ArrivalPlanner:
         if chosen is None:
             # Nothing fits: one orbit at v_min's radius if that leaves a smaller timing error than
             # flying on early at v_min (late makes the team's value wait for this vehicle).
-            R_v = vmin**2 / self.a_geom[vid]
+            # The orbit starts now, so it is no tighter than the current speed allows.
+            R_v = max(vmin**2 / self.a_geom[vid], v_now * v_now / self.a_lat[vid])
             early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
             if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
-                chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles,
-                                  R_start=v_now * v_now / self.a_lat[vid])
+                chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles)
         if chosen is None:
             return
         D_new = max(chosen.length_m - G, 0.0)

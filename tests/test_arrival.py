@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 import harness.scenario as scenario_mod
 from harness.arrival_report import arrival_metrics, side_by_side
 from harness.result import PlannerStep, Track, WorldResult
-from planners.arrival import DEFAULT_OPTIONS, ArrivalPlanner, Path, build_path, lengthen, zoh_track
+from planners.arrival import DEFAULT_OPTIONS, ArrivalPlanner, Path, build_path, lengthen, turns_long_way, zoh_track
 from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
 from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
 from planners.info_filter import InformationFilter, contribution, report_covariance
@@ -424,3 +424,33 @@ def test_arrival_metrics_known_answer():
     assert m["convergence"]["converged_at_s"] == pytest.approx(15.0)
     assert m["time_at_speed_limit_cmd_s"]["a"] == pytest.approx(3.0)
     assert m["time_at_speed_limit_track_s"]["a"] > 0 and m["time_at_speed_limit_track_s"]["b"] == 0.0
+
+
+def test_turns_long_way_only_when_the_goal_is_inside_the_turn_circle():
+    p, u = np.zeros(2), np.array([0.0, 1.0])  # heading north
+    goal = np.array([4500.0, 2000.0])  # ahead right, 4.9 km away
+    # Right-turn circle of radius R centred at (R, 0): goal inside for R = 5 km, outside for R = 2.5 km.
+    assert turns_long_way(p, u, 5000.0, goal)
+    assert not turns_long_way(p, u, 2500.0, goal)
+    assert not turns_long_way(p, u, 5000.0, np.array([0.0, 9000.0]))  # straight ahead
+    tight, wide = build_path(p, u, goal, 2500.0, []), build_path(p, u, goal, 5000.0, [])
+    assert tight.length_m < 7000.0 < 20000.0 < wide.length_m  # the long way round is a loop
+
+
+def test_lengthening_waits_for_the_slow_down_and_never_turns_tighter_than_now():
+    p, u, g = np.zeros(2), np.array([1.0, 0.0]), np.array([30000.0, 0.0])
+    base = build_path(p, u, g, 3000.0, [])
+    out = lengthen(base, p, u, g, 2000.0, 3000.0, "sturn", s_free_m=12000.0)
+    assert out is not None and out.kind == "sturn"
+    # The weave (points off the straight line) begins only after 12 km.
+    off_line = out.pts[np.abs(out.pts[:, 1]) > 1.0]
+    assert off_line[:, 0].min() >= 12000.0 - 1.0
+    # Orbits begin at once, so they are never tighter than the current speed's radius R_start:
+    # 31.4 km of extra length is two orbits of 2.5 km at R = 2 km, but one of 5 km at R_start = 4 km.
+    extra = 2 * math.pi * 5000.0
+    two = lengthen(base, p, u, g, extra, 2000.0, "loiter")
+    one = lengthen(base, p, u, g, extra, 2000.0, "loiter", R_start=4000.0)
+    assert two is not None and one is not None and two.kind == one.kind == "loiter"
+    r_two = np.max(np.linalg.norm(two.pts[:200] - [0.0, 2500.0], axis=1))
+    r_one = np.max(np.linalg.norm(one.pts[:200] - [0.0, 5000.0], axis=1))
+    assert r_two == pytest.approx(2500.0, rel=1e-2) and r_one == pytest.approx(5000.0, rel=1e-2)
