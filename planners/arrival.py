@@ -128,27 +128,6 @@ class Path:
         ds = np.diff(self.cum)
         return self.cum[1:-1], dh / np.maximum(0.5 * (ds[1:] + ds[:-1]), _EPS)
 
-    def turn_terms(self, s: float, a_lat_mps2: float, v_floor_mps: float) -> tuple[np.ndarray, np.ndarray]:
-        """(length m, speed limit m/s) of the path pieces ahead of s that are curved: each interior
-        vertex stands for half of its two segments, its limit sqrt(a_lat / curvature) (>= v_floor)."""
-        sk, k = self.curvature()
-        if len(sk) == 0:
-            return np.zeros(0), np.zeros(0)
-        ds = np.diff(self.cum)
-        w = 0.5 * (ds[1:] + ds[:-1])
-        ahead = (sk >= s) & (k > 1e-9)
-        return w[ahead], np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
-
-    def speed_allowed(self, s: float, a_lat_mps2: float, a_dn_mps2: float, v_floor_mps: float) -> float:
-        """Highest speed (m/s) at arc length s from which every turn ahead can be entered at its own
-        limit sqrt(a_lat / curvature) (not below v_floor_mps) by slowing at a_dn_mps2; inf if none."""
-        sk, k = self.curvature()
-        ahead = (sk >= s) & (k > 1e-9)
-        if not np.any(ahead):
-            return math.inf
-        v_turn = np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
-        return float(np.min(np.sqrt(v_turn**2 + 2 * a_dn_mps2 * (sk[ahead] - s))))
-
     def point(self, s: np.ndarray | float) -> np.ndarray:
         """Point(s) at arc length s; past the end the last segment continues straight."""
         s = np.atleast_1d(np.asarray(s, float))
@@ -573,25 +552,6 @@ def ramp_distance(v0: float, vc: float, T: float, a_up: float, a_dn: float) -> f
     return 0.5 * (v0 + vc) * tr + vc * (T - tr)
 
 
-def cruise_for(D: float, T: float, v0: float, vmin: float, vmax: float, a_up: float, a_dn: float) -> tuple[float, str]:
-    """Cruise speed in [vmin, vmax] so that distance D (m) takes time T (s) with the ramp from v0;
-    returns (speed, 'ok' | 'early' (even vmin arrives early) | 'late' (even vmax arrives late))."""
-    if T <= 1e-6:
-        return vmax, "late"
-    if ramp_distance(v0, vmax, T, a_up, a_dn) < D:
-        return vmax, "late"
-    if ramp_distance(v0, vmin, T, a_up, a_dn) > D:
-        return vmin, "early"
-    lo, hi = vmin, vmax
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if ramp_distance(v0, mid, T, a_up, a_dn) < D:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi), "ok"
-
-
 def travel_time(D: float, v0: float, vc: float, a_up: float, a_dn: float) -> float:
     """Time (s) to fly D (m) from v0 ramping to vc and holding it."""
     if D <= 0:
@@ -609,15 +569,77 @@ def travel_time(D: float, v0: float, vc: float, a_up: float, a_dn: float) -> flo
     return tr + (D - dr) / max(vc, _EPS)
 
 
-def speed_profile(v0: float, vc: float, times: np.ndarray, a_up: float, a_dn: float) -> tuple[np.ndarray, np.ndarray]:
-    """Speed v(t) and distance s(t) at ``times`` (s from now): ramp from v0 to vc, then hold."""
-    a = a_up if vc >= v0 else a_dn
-    sgn = 1.0 if vc >= v0 else -1.0
-    tr = abs(vc - v0) / max(a, _EPS)
-    t = np.asarray(times, float)
-    v = np.where(t < tr, v0 + sgn * a * t, vc)
-    s = np.where(t < tr, v0 * t + sgn * 0.5 * a * t * t, 0.5 * (v0 + vc) * tr + vc * (t - tr))
-    return v, s
+@dataclass(frozen=True)
+class AlongProfile:
+    """Speed along the rest of a path for any cruise speed: the vehicle starts at v0 (m/s), changes
+    speed at a_up / a_dn (> 0, m/s^2) and is held below every turn's limit ahead, slowing for it in
+    time and speeding up after it at those same rates (the forward-backward profile of a racing line:
+    the minimum of the cones from each turn limit, in closed form). A vehicle faster than a turn
+    allows that cannot slow down in time flies it faster (it runs wide). s (m from the vehicle) is
+    the grid; envelope (m/s) the turn cones, which do not depend on the cruise speed, so a bisection
+    on the cruise speed costs one vector pass per try."""
+
+    s: np.ndarray
+    envelope: np.ndarray
+    v0: float
+    a_up: float
+    a_dn: float
+    D: float  # remaining length to the goal circle (m), a grid point
+
+    @classmethod
+    def build(cls, path: "Path", s0: float, D: float, extend_m: float, v0: float, a_up: float, a_dn: float,
+              a_lat_mps2: float, v_floor_mps: float, step_m: float = 100.0) -> "AlongProfile":
+        """Profile from arc length s0 over D (m) to the goal circle and extend_m beyond (the plan's
+        horizon may run past arrival); turn limits sqrt(a_lat / curvature), never below v_floor."""
+        end = D + max(extend_m, 0.0)
+        sk, k = path.curvature()
+        ahead = (sk > s0) & (sk - s0 <= end) & (k > 1e-9)
+        s_turn = sk[ahead] - s0
+        grid = np.unique(np.concatenate([np.linspace(0.0, end, max(int(math.ceil(end / step_m)), 1) + 1),
+                                         s_turn, [D]]))
+        lim = np.full(grid.shape, np.inf)
+        if len(s_turn):
+            c = np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
+            idx = np.searchsorted(grid, s_turn)
+            np.minimum.at(lim, idx, c)
+            # Grid points between two vertices of the same arc are on the arc too (else the cones
+            # would let the speed bulge between the polyline's vertices).
+            c_vert = np.full(len(path.cum), np.inf)
+            c_vert[1:-1] = np.where(k > 1e-9, np.maximum(np.sqrt(a_lat_mps2 / np.maximum(k, 1e-12)), v_floor_mps), np.inf)
+            seg = np.clip(np.searchsorted(path.cum, s0 + grid, side="right") - 1, 0, len(path.cum) - 2)
+            lim = np.minimum(lim, np.maximum(c_vert[seg], c_vert[seg + 1]))
+        # Backward cones (slow down before a turn) and forward cones (speed up after it):
+        # min_j sqrt(c_j^2 + 2 a (s_j - s)) over turns ahead is a reverse running minimum.
+        qb = np.minimum.accumulate((lim**2 + 2 * a_dn * grid)[::-1])[::-1]
+        qf = np.minimum.accumulate(lim**2 - 2 * a_up * grid)
+        env = np.minimum(np.sqrt(np.maximum(qb - 2 * a_dn * grid, 0.0)), np.sqrt(np.maximum(qf + 2 * a_up * grid, 0.0)))
+        return cls(grid, env, float(v0), float(a_up), float(a_dn), float(D))
+
+    def speeds(self, vc: float) -> np.ndarray:
+        """Speed (m/s) on the grid when cruising at vc."""
+        up = np.minimum(np.minimum(vc, self.envelope), np.sqrt(self.v0**2 + 2 * self.a_up * self.s))
+        floor = np.sqrt(np.maximum(self.v0**2 - 2 * self.a_dn * self.s, 0.0))  # cannot slow faster
+        return np.maximum(up, floor)
+
+    def times(self, vc: float) -> tuple[np.ndarray, np.ndarray]:
+        """(time s at every grid point, speed m/s there); constant acceleration between points."""
+        v = np.maximum(self.speeds(vc), 1e-3)
+        dt = 2.0 * np.diff(self.s) / (v[1:] + v[:-1])
+        return np.concatenate([[0.0], np.cumsum(dt)]), v
+
+    def time_to_goal(self, vc: float) -> float:
+        """Time (s) to fly the remaining D at cruise vc."""
+        tau, _ = self.times(vc)
+        return float(np.interp(self.D, self.s, tau))
+
+    def sample(self, vc: float, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(speed m/s, distance m) at ``times`` (s from now); past the grid's end at its last speed."""
+        tau, v = self.times(vc)
+        t = np.asarray(times, float)
+        s = np.interp(t, tau, self.s)
+        beyond = t > tau[-1]
+        s = np.where(beyond, self.s[-1] + v[-1] * (t - tau[-1]), s)
+        return np.interp(s, self.s, v), s
 
 
 def zoh_track(
@@ -682,6 +704,7 @@ class _Agent:
     baseline_speed_mps: float | None = None
     last_replan_s: float = -1e9
     last_try_s: float = -1e9  # last lengthening attempt that found no better path (s)
+    stuck: bool = False  # that attempt wanted a longer path: v_min bounds this vehicle's time until a new path
     filt: InformationFilter | None = None
     own_filt: InformationFilter | None = None
     joined_s: float = 0.0
@@ -794,7 +817,7 @@ class ArrivalPlanner:
     def _circles(self, R: float) -> list[tuple[np.ndarray, float]]:
         # Threats inflated by the margin, and at least to the tightest radius the airframe can fly
         # (at the slowest speed of the band, all vehicles): a detour hugging the circle is then
-        # flyable, slowing for it where needed (_speed_cap, _time_model). R: kept for callers.
+        # flyable, slowing for it where needed (AlongProfile). R: kept for callers.
         m = float(self.o["threat_margin_m"])
         return [(c, max(r + m, self.r_flyable)) for c, r in self.threats]
 
@@ -810,16 +833,18 @@ class ArrivalPlanner:
         return max(ag.path.length_m - ag.s_m - self.setup.goal_tolerance_m, 0.0)
 
     def _time_model(self, ag: _Agent, D: float, v_now: float, vmin: float, vmax: float):
-        """(ttime, cruise): ttime(vc) = time (s) to fly the remaining D (m) from v_now ramping to cruise
-        vc, plus the time lost where turns ahead force a lower speed; cruise(T) = (vc, status) with
-        ttime(vc) = T inside [vmin, vmax] ('ok'), or the limit and 'early'/'late'."""
+        """(ttime, cruise, profile): ttime(vc) = time (s) to fly the remaining D (m) from v_now with
+        cruise vc, slowing for every turn ahead and speeding up after it at the along-track limits
+        (AlongProfile); cruise(T) = (vc, status) with ttime(vc) = T inside [vmin, vmax] ('ok'), or the
+        limit and 'early'/'late'. The plan flies the same profile, so the time it takes is the time
+        the consensus was told."""
         assert ag.path is not None
         a_up, a_dn = self.accel[ag.vid]
-        w, vt = ag.path.turn_terms(ag.s_m, self.a_geom[ag.vid] * 1.04, vmin)
+        extend = (max(self.setup.horizon, 2) + 1) * self.dt * vmax + self.setup.goal_tolerance_m
+        prof = AlongProfile.build(ag.path, ag.s_m, D, extend, v_now, a_up, a_dn, self.a_geom[ag.vid] * 1.04, vmin)
 
         def ttime(vc: float) -> float:
-            slow = vt < vc
-            return travel_time(D, v_now, vc, a_up, a_dn) + float(np.sum(w[slow] * (1.0 / vt[slow] - 1.0 / vc)))
+            return prof.time_to_goal(vc)
 
         def cruise(T: float) -> tuple[float, str]:
             if T <= 1e-6 or ttime(vmax) > T:
@@ -827,7 +852,7 @@ class ArrivalPlanner:
             if ttime(vmin) < T:
                 return vmin, "early"
             lo, hi = vmin, vmax
-            for _ in range(50):
+            for _ in range(40):
                 mid = 0.5 * (lo + hi)
                 if ttime(mid) > T:
                     lo = mid
@@ -835,16 +860,7 @@ class ArrivalPlanner:
                     hi = mid
             return 0.5 * (lo + hi), "ok"
 
-        return ttime, cruise
-
-    def _speed_cap(self, ag: _Agent, vmin: float, vmax: float) -> float:
-        """Upper speed now (m/s): high enough only that every remaining turn of the path can still be
-        flown inside the lateral acceleration limit after slowing at the along-track limit (a
-        lengthened path's turns are sized for a slower speed; a detour may hug a threat). Never below
-        vmin (the band wins; the autopilot then flies the turn wide)."""
-        assert ag.path is not None
-        v = ag.path.speed_allowed(ag.s_m, self.a_geom[ag.vid] * 1.04, self.accel[ag.vid][1], vmin)
-        return float(min(vmax, max(vmin, v)))
+        return ttime, cruise, prof
 
     def _route_R(self, vid: str, speed: float) -> float:
         """Turn radius for routes planned now (m): flyable up to 10 % above the current speed (clipped
@@ -874,6 +890,7 @@ class ArrivalPlanner:
 
     def _set_path(self, ag: _Agent, path: Path, t: float) -> None:
         ag.path = path
+        ag.stuck = False
         ag.s_m = 0.0
         ag.last_replan_s = t
 
@@ -903,25 +920,31 @@ class ArrivalPlanner:
         v_pref = self._pref_speed(vid)
         circles = self._circles(self._route_R(vid, sp))
         chosen: Path | None = None
-        for v, phi_max in [(v, 2.0) for v in np.linspace(v_pref, vmin, 6)] + [(vmin, 3.0)]:
-            extra = ramp_distance(v_now, float(v), T, a_up, a_dn) - D0
-            if extra <= 1.0:
-                chosen = base  # the plain route at this speed is already long enough
-                break
-            R_v = float(v) ** 2 / self.a_geom[vid]  # _speed_cap keeps the vehicle at v in these turns
-            # Until it has slowed to v (at the along-track limit, plus two steps of autopilot lag) the
-            # vehicle flies faster than R_v allows: no weave before that, no first turn tighter than the
-            # full lateral limit at the current speed.
-            s_free = max(v_now * v_now - float(v) ** 2, 0.0) / (2 * a_dn) + 2 * v_now * self.setup.T_s
-            chosen = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max, circles,
-                              R_start=v_now * v_now / self.a_lat[vid], s_free_m=s_free)
+        # A first turn sized for the current speed with the same 20 % margin as every other turn: at
+        # the full lateral limit the autopilot has nothing left to catch up with, and a 6-DOF f16
+        # that rolls out of one turn into the other falls behind it for good. Only when nothing fits
+        # so is the full limit tried.
+        for a_first in (self.a_geom[vid], self.a_lat[vid]):
+            for v, phi_max in [(v, 2.0) for v in np.linspace(v_pref, vmin, 6)] + [(vmin, 3.0)]:
+                extra = ramp_distance(v_now, float(v), T, a_up, a_dn) - D0
+                if extra <= 1.0:
+                    chosen = base  # the plain route at this speed is already long enough
+                    break
+                R_v = float(v) ** 2 / self.a_geom[vid]  # the profile keeps the vehicle at v in these turns
+                # Until it has slowed to v (at the along-track limit, plus two steps of autopilot
+                # lag) the vehicle flies faster than R_v allows: no weave before that.
+                s_free = max(v_now * v_now - float(v) ** 2, 0.0) / (2 * a_dn) + 2 * v_now * self.setup.T_s
+                chosen = lengthen(base, pos, u, ag.goal, extra, R_v, mode, phi_max, circles,
+                                  R_start=v_now * v_now / a_first, s_free_m=s_free)
+                if chosen is not None:
+                    break
             if chosen is not None:
                 break
         if chosen is None:
             # Nothing fits: one orbit at v_min's radius if that leaves a smaller timing error than
             # flying on early at v_min (late makes the team's value wait for this vehicle).
             # The orbit starts now, so it is no tighter than the current speed allows.
-            R_v = max(vmin**2 / self.a_geom[vid], v_now * v_now / self.a_lat[vid])
+            R_v = max(vmin**2, v_now * v_now) / self.a_geom[vid]
             early_by = T - travel_time(D0, v_now, vmin, a_up, a_dn)
             if mode in ("auto", "loiter") and early_by > 0.5 * 2 * math.pi * R_v / vmin:
                 chosen = lengthen(base, pos, u, ag.goal, 2 * math.pi * R_v, R_v, "loiter", circles=circles)
@@ -1061,11 +1084,7 @@ class ArrivalPlanner:
                     self._new_path(ag, pos, vel, t)
             D = self._remaining(ag)
             v_now = min(max(speed, 1.0), 10 * vmax)
-            # The time model flies turns at their own limits and cruises up to the band's top; the
-            # cap (turns ahead, reached by slowing at the along-track limit) bounds only what the
-            # plan flies now.
-            cap = self._speed_cap(ag, vmin, vmax)
-            ttime, cruise = self._time_model(ag, D, v_now, vmin, vmax)
+            ttime, cruise, prof = self._time_model(ag, D, v_now, vmin, vmax)
             if ag.baseline_speed_mps is None:
                 ag.baseline_speed_mps = float(min(max(speed, vmin), vmax))
             own_eta = D / v_now
@@ -1073,8 +1092,15 @@ class ArrivalPlanner:
             if self.coordination:
                 lo = t + ttime(vmax)
                 can_lengthen = self.o["lengthening"] != "none"
-                hi = math.inf if can_lengthen else t + ttime(vmin)
+                # Its latest time is open while it can still lengthen its path; once no longer path
+                # fits, the time at v_min bounds its value, so the projected consensus moves the team
+                # to a time this vehicle can meet instead of one it cannot.
+                # Likewise when its value is early by less than lengthening is worth: the team
+                # then closes that last gap by meeting it at its v_min time.
                 cons = ag.consensus
+                t_slow = t + ttime(vmin)
+                small_gap = not joined and math.isfinite(cons.xi_s) and 0.0 < cons.xi_s - t_slow <= float(self.o["lengthen_min_early_s"])
+                hi = math.inf if can_lengthen and not ag.stuck and not small_gap else t_slow
                 if joined or not math.isfinite(cons.xi_s):
                     cons.xi_s = min(max(t + own_eta, lo), hi)
                 values = cons.neighbour_values(t, in_nb.get(vid, ()), self.timeout_s)
@@ -1088,9 +1114,14 @@ class ArrivalPlanner:
                 settled = disagreement <= float(self.o["settle_tol_s"])
                 # Worth lengthening only when the error left at v_min is more than a planner step or
                 # two: in the last seconds an S-turn no longer fits and an orbit would overshoot.
-                early_by = T - ttime(vmin)
+                # A stuck vehicle's own value sits at its bound; what it would need to lengthen for
+                # is the time its neighbours hold.
+                T_len = max([T] + [x - t for x in values.values()]) if ag.stuck else T
+                early_by = T_len - ttime(vmin)
+                # A stuck vehicle holds the team's value apart by its own bound, so it retries
+                # without waiting for agreement.
                 too_slow = (
-                    can_lengthen and vc < vmin + margin - 1e-9 and settled
+                    can_lengthen and vc < vmin + margin - 1e-9 and (settled or ag.stuck)
                     and early_by > float(self.o["lengthen_min_early_s"])
                 )
                 # A lengthened path that has become too long (the team moved earlier): shorten it.
@@ -1099,12 +1130,12 @@ class ArrivalPlanner:
                 # planner's most expensive part and the answer changes slowly.
                 if ((too_slow or too_long) and t - ag.last_replan_s >= setup.T_s - 1e-9
                         and t - ag.last_try_s >= 5 * setup.T_s - 1e-9):
-                    self._lengthened_path(ag, pos, vel, T, v_now, t, "longer" if too_slow else "shorter")
+                    self._lengthened_path(ag, pos, vel, T_len if too_slow else T, v_now, t, "longer" if too_slow else "shorter")
                     if ag.last_replan_s != t:
                         ag.last_try_s = t
+                        ag.stuck = too_slow
                     D = self._remaining(ag)
-                    cap = self._speed_cap(ag, vmin, vmax)
-                    ttime, cruise = self._time_model(ag, D, v_now, vmin, vmax)
+                    ttime, cruise, prof = self._time_model(ag, D, v_now, vmin, vmax)
                     vc, status = cruise(T)
                     # Lengthening moves this vehicle's earliest time; keep the value feasible for it.
                     lo = t + ttime(vmax)
@@ -1125,11 +1156,14 @@ class ArrivalPlanner:
             info["eta_s"][vid] = own_eta
             info["consensus_s"][vid] = xi
             info["predicted_arrival_s"][vid] = t + ttime(vc)
-            vc = float(min(vc, cap))
-            info["speed_cmd_mps"][vid] = vc
+            # What the plan flies over the next step: the cruise speed unless a turn ahead (or the
+            # ramp towards vc) holds it lower.
+            v_next = float(prof.sample(vc, np.array([self.dt]))[0][0])
+            cap = float(min(max(prof.envelope[0], vmin), vmax))
+            info["speed_cmd_mps"][vid] = v_next
             info["speed_limits_mps"][vid] = list(self.band[vid])
             info["speed_cap_mps"][vid] = cap
-            info["at_speed_limit"][vid] = bool(vc <= vmin + 1e-6 or vc >= self.band[vid][1] - 1e-6)
+            info["at_speed_limit"][vid] = bool(v_next <= vmin + 1e-6 or v_next >= self.band[vid][1] - 1e-6)
             info["remaining_m"][vid] = D
             assert ag.path is not None
             info["path_length_m"][vid] = ag.path.length_m
@@ -1138,7 +1172,7 @@ class ArrivalPlanner:
             info["disagreement_s"][vid] = disagreement
             info["status"][vid] = status
             info["goals"][vid] = [float(goal[0]), float(goal[1])]
-            plans[vid] = self._plan(ag, t, pos, vel, v_now, vc, a_up, a_dn)
+            plans[vid] = self._plan(ag, t, pos, vel, prof, vc, a_up, a_dn)
             # Arrived: inside the tolerance circle now, or crossed it since the last step (at 200 m/s a
             # 1 s step is longer than the circle's chord, so a vehicle can pass through between steps).
             here = x_meas[:2]
@@ -1152,13 +1186,14 @@ class ArrivalPlanner:
         self._last_t = t
         return PlannerOutput(plans=plans, stats=stats, arrived=tuple(arrived), info=info)
 
-    def _plan(self, ag: _Agent, t: float, pos: np.ndarray, vel: np.ndarray, v0: float, vc: float, a_up: float, a_dn: float) -> Plan:
-        """The speed profile along the path sampled at t + j dt, flown by a ZOH double integrator
-        from the vehicle's (estimated) state pos, vel."""
+    def _plan(self, ag: _Agent, t: float, pos: np.ndarray, vel: np.ndarray, prof: AlongProfile, vc: float,
+              a_up: float, a_dn: float) -> Plan:
+        """The along-path speed profile (cruise vc) sampled at t + j dt, flown by a ZOH double
+        integrator from the vehicle's (estimated) state pos, vel."""
         assert ag.path is not None
         n = max(self.setup.horizon, 2)
         times = np.arange(n + 1) * self.dt
-        v, s = speed_profile(v0, vc, times, a_up, a_dn)
+        v, s = prof.sample(vc, times)
         sj = ag.s_m + s
         pr = ag.path.point(sj)
         vr = ag.path.tangent(sj) * v[:, None]

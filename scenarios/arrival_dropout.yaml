@@ -26,8 +26,8 @@ planner:
     gain: 1.0
     speed_min_mps: 150.0
     speed_max_mps: 250.0
-    accel_min_mps2: -8.0
-    accel_max_mps2: 8.0
+    accel_min_mps2: -2.0     # the f16 at idle, not Table 2's -8 (see arrival4.yaml)
+    accel_max_mps2: 5.0      # afterburner, with margin (+6.4 measured at v_max)
     lateral_accel_mps2: 9.0
 simulation:
   duration_s: 200.0

@@ -14,7 +14,17 @@ from hypothesis import strategies as st
 import harness.scenario as scenario_mod
 from harness.arrival_report import arrival_metrics, side_by_side
 from harness.result import PlannerStep, Track, WorldResult
-from planners.arrival import DEFAULT_OPTIONS, ArrivalPlanner, Path, build_path, lengthen, turns_long_way, zoh_track
+from planners.arrival import (
+    DEFAULT_OPTIONS,
+    AlongProfile,
+    ArrivalPlanner,
+    Path,
+    build_path,
+    lengthen,
+    travel_time,
+    turns_long_way,
+    zoh_track,
+)
 from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
 from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
 from planners.info_filter import InformationFilter, contribution, report_covariance
@@ -187,7 +197,10 @@ def test_arrival4_coordinated_spread_far_below_baseline():
 
 
 def test_nearest_vehicle_lengthens_its_path_and_stays_in_band():
-    w = fly(_scn())
+    # Table 2's +-8 m/s^2: uav2 slows within a few seconds, so an S-turn sized for the preferred speed
+    # fits before its goal. With the f16's own -2 (the scenario's value) it needs 30 s to slow and only
+    # v_min's tighter turns fit: it then flies at v_min, without the margin checked here.
+    w = fly(_scn(), {"accel_min_mps2": -8.0, "accel_max_mps2": 8.0})
     kinds = {s.info["path_kind"]["uav2"] for s in w.steps}
     assert kinds & {"sturn", "loiter"}
     last = [s for s in w.steps if "uav2" in s.info["speed_cmd_mps"]][-1]
@@ -198,7 +211,10 @@ def test_nearest_vehicle_lengthens_its_path_and_stays_in_band():
 
 def test_consensus_under_larger_delays_and_jitter_still_arrives_together():
     # 1-2 s delays, 20 % loss, directed ring: gain 0.5 (a full gain rings for long under delays).
-    w = fly(_scn(), {"delay_s": 1.0, "delay_jitter_s": 1.0, "message_loss": 0.2, "gain": 0.5})
+    # Table 2's +-8 m/s^2: with the f16's -2 the team agrees only after 9 s, when uav2 (still
+    # slowing from 212 m/s) no longer finds a lengthened path that fits before its goal.
+    w = fly(_scn(), {"delay_s": 1.0, "delay_jitter_s": 1.0, "message_loss": 0.2, "gain": 0.5,
+                     "accel_min_mps2": -8.0, "accel_max_mps2": 8.0})
     m = arrival_metrics(w)
     assert set(m["arrived"]) == {"uav1", "uav2", "uav3", "uav4"}
     assert m["spread_s"] < 1.0
@@ -253,6 +269,8 @@ def test_same_seed_same_run():
 def test_speed_commands_never_leave_their_limits(n, data):
     ids = [f"v{i}" for i in range(n)]
     vmin, vmax = 150.0, 250.0
+    a_dn = data.draw(st.floats(1.5, 8.0))  # an f16 at idle (1.9) up to Table 2's 8
+    a_up = data.draw(st.floats(2.0, 8.0))
     setup = PlannerSetup(
         vehicles=tuple(ids),
         limits={v: VehicleLimits(v_max_mps=vmax, f_max_mps2=8.0, f_w_mps2=0.0, v_min_mps=vmin) for v in ids},
@@ -264,8 +282,8 @@ def test_speed_commands_never_leave_their_limits(n, data):
         options={
             "topology": data.draw(st.sampled_from(["complete", "ring", "line", "bidirectional_ring"])),
             "delay_s": data.draw(st.floats(0.0, 3.0)),
-            "accel_min_mps2": -8.0,
-            "accel_max_mps2": 8.0,
+            "accel_min_mps2": -a_dn,
+            "accel_max_mps2": a_up,
             "lateral_accel_mps2": 20.0,
             "gain": data.draw(st.floats(0.2, 1.0)),
         },
@@ -291,7 +309,7 @@ def test_speed_commands_never_leave_their_limits(n, data):
             # Along-track input (the part that changes speed) inside the acceleration limits.
             e = plan.velocities_mps[:-1] / np.linalg.norm(plan.velocities_mps[:-1], axis=1)[:, None]
             a_al = np.einsum("ij,ij->i", plan.accels_mps2, e)
-            assert a_al.min() >= -8.0 - 1e-6 and a_al.max() <= 8.0 + 1e-6
+            assert a_al.min() >= -a_dn - 1e-6 and a_al.max() <= a_up + 1e-6
         for v in list(states):
             if v in out.arrived:
                 del states[v]
@@ -454,3 +472,69 @@ def test_lengthening_waits_for_the_slow_down_and_never_turns_tighter_than_now():
     r_two = np.max(np.linalg.norm(two.pts[:200] - [0.0, 2500.0], axis=1))
     r_one = np.max(np.linalg.norm(one.pts[:200] - [0.0, 5000.0], axis=1))
     assert r_two == pytest.approx(2500.0, rel=1e-2) and r_one == pytest.approx(5000.0, rel=1e-2)
+
+
+# ---------------------------------------------------------------------------------------------
+# Speed along the path (the time model the consensus is told and the plan flies)
+# ---------------------------------------------------------------------------------------------
+
+
+def test_along_profile_on_a_straight_is_the_ramp_then_cruise():
+    path = Path.from_points(np.array([[0.0, 0.0], [20000.0, 0.0]]))
+    for v0, vc, a_up, a_dn in [(212.0, 150.0, 5.0, 2.0), (150.0, 250.0, 5.0, 2.0), (200.0, 200.0, 8.0, 8.0)]:
+        prof = AlongProfile.build(path, 0.0, 10000.0, 3000.0, v0, a_up, a_dn, 7.5, 150.0)
+        # 100-m grid: the ramp's end falls inside a cell, where the speed is interpolated (< 1 ms here)
+        assert prof.time_to_goal(vc) == pytest.approx(travel_time(10000.0, v0, vc, a_up, a_dn), abs=1e-3)
+        v, s = prof.sample(vc, np.array([0.0, 1.0, 100.0]))
+        assert v[0] == pytest.approx(v0) and s[0] == 0.0
+        assert v[2] == pytest.approx(vc)
+
+
+def test_along_profile_slows_before_a_turn_and_speeds_up_after_it():
+    # A straight of `lead` m, a 90 deg turn of radius 3125 m (150 m/s at 7.2 m/s^2), 6 km straight.
+    R = 3125.0
+    for lead in (6000.0, 4000.0):
+        arc = np.column_stack([lead + R * np.sin(np.linspace(0, np.pi / 2, 91)), R - R * np.cos(np.linspace(0, np.pi / 2, 91))])
+        path = Path.from_points(np.vstack([[0.0, 0.0], arc, [lead + R, R + 6000.0]]))
+        D = path.length_m
+        prof = AlongProfile.build(path, 0.0, D, 0.0, 200.0, 5.0, 2.0, 7.2, 100.0)
+        v = prof.speeds(250.0)
+        on_arc = (prof.s > lead + 5.0) & (prof.s < lead + R * np.pi / 2 - 5.0)
+        # Slowing from 200 to 150 at 2 m/s^2 takes (200^2 - 150^2) / 4 = 4375 m.
+        if lead > 4375.0:
+            assert v[on_arc].max() <= 150.0 * 1.001  # slowed in time: the turn at its limit
+            assert v[1] == pytest.approx(min(250.0, math.sqrt(200.0**2 + 2 * 5.0 * prof.s[1])))  # first speeds up
+        else:
+            # Too short to slow: it brakes at once and enters the turn as slow as it can.
+            assert v[1] < 200.0
+            k = int(np.argmax(on_arc))
+            assert v[k] == pytest.approx(math.sqrt(200.0**2 - 2 * 2.0 * prof.s[k]), rel=1e-6)
+        assert v[-1] == pytest.approx(min(250.0, math.sqrt(150.0**2 + 2 * 5.0 * 6000.0)), rel=1e-3)
+        assert D / 250.0 < prof.time_to_goal(250.0) < D / 150.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    gx=st.floats(-15000.0, 15000.0), gy=st.floats(-15000.0, 15000.0), heading=st.floats(0.0, 2 * math.pi),
+    v0=st.floats(150.0, 250.0), vc=st.floats(150.0, 250.0), a_up=st.floats(1.0, 8.0), a_dn=st.floats(1.0, 8.0),
+)
+def test_along_profile_is_flyable_and_monotone(gx, gy, heading, v0, vc, a_up, a_dn):
+    goal = np.array([gx, gy])
+    if np.linalg.norm(goal) < 3000.0:
+        return
+    u = np.array([math.cos(heading), math.sin(heading)])
+    path = build_path(np.zeros(2), u, goal, 4000.0, [])
+    D = path.length_m
+    prof = AlongProfile.build(path, 0.0, D, 2000.0, v0, a_up, a_dn, 7.2, 150.0)
+    v = prof.speeds(vc)
+    floor = np.sqrt(np.maximum(v0**2 - 2 * a_dn * prof.s, 0.0))
+    # Never above the cruise speed or a turn's limit, unless the vehicle cannot have slowed yet.
+    assert np.all((v <= max(vc, v0) + 1e-6))
+    assert np.all((v <= prof.envelope + 1e-6) | (v <= floor + 1e-6))
+    # Between grid points the speed changes no faster than the along-track limits allow.
+    dv2 = np.diff(v**2)
+    ds = np.diff(prof.s)
+    assert np.all(dv2 <= 2 * a_up * ds * (1 + 1e-9) + 1e-6)
+    assert np.all(dv2 >= -2 * a_dn * ds * (1 + 1e-9) - 1e-6)
+    # A faster cruise never takes longer.
+    assert prof.time_to_goal(min(vc + 10.0, 250.0)) <= prof.time_to_goal(vc) + 1e-9

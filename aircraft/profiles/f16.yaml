@@ -28,3 +28,4 @@ gains:
   thr_kp: 0.3
   thr_ki: 0.1
   acc_cmd_max_mps2: 10.0  # 45 deg bank gives 9.8 m/s^2: the default 8 cut the turns the arrival planner sizes for 7.2 plus corrections
+  bank_rate_max_dps: 45.0  # the default 20 deg/s (light aircraft) takes 4.5 s to reverse a 45 deg bank; an S-turn then leaves the f16 300 m off its path
