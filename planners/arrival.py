@@ -180,14 +180,9 @@ def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray
     """Arc of radius R from p (unit heading u) turning until the heading points at w; returns the arc's
     points (the last is the tangent point), or None when no turn is needed. Turns towards w's side, or
     the other way round when w lies inside that turn circle (the long way, as a fixed-wing must)."""
-    d = w - p
-    cross = u[0] * d[1] - u[1] * d[0]
-    dist = float(np.linalg.norm(d))
-    if dist < _EPS:
+    pref = _turn_side_towards(p, u, w)
+    if pref is None:
         return None
-    if abs(cross) / dist < 1e-4 and float(u @ d) > 0:
-        return None  # already pointing at w
-    pref = 1.0 if cross >= 0 else -1.0  # +1 = left (counter-clockwise)
     for side in (pref, -pref):
         arc = _turn_side(p, u, R, w, side)
         if arc is not None:
@@ -198,12 +193,19 @@ def turn_to(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> np.ndarray
 def turns_long_way(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray) -> bool:
     """True when reaching w from (p, heading u) with turns of radius R means turning away from it
     (w lies inside the turn circle on its own side)."""
+    pref = _turn_side_towards(p, u, w)
+    return pref is not None and _turn_side(p, u, R, w, pref) is None
+
+
+def _turn_side_towards(p: np.ndarray, u: np.ndarray, w: np.ndarray) -> float | None:
+    """+1 (left) or -1 (right): the side of (p, heading u) that w lies on; None when no turn is
+    needed (w is at p, or dead ahead)."""
     d = w - p
     cross = u[0] * d[1] - u[1] * d[0]
     dist = float(np.linalg.norm(d))
     if dist < _EPS or (abs(cross) / dist < 1e-4 and float(u @ d) > 0):
-        return False
-    return _turn_side(p, u, R, w, 1.0 if cross >= 0 else -1.0) is None
+        return None
+    return 1.0 if cross >= 0 else -1.0
 
 
 def _turn_side(p: np.ndarray, u: np.ndarray, R: float, w: np.ndarray, side: float) -> np.ndarray | None:
@@ -599,13 +601,12 @@ class AlongProfile:
                                          s_turn, [D]]))
         lim = np.full(grid.shape, np.inf)
         if len(s_turn):
-            c = np.maximum(np.sqrt(a_lat_mps2 / k[ahead]), v_floor_mps)
-            idx = np.searchsorted(grid, s_turn)
-            np.minimum.at(lim, idx, c)
-            # Grid points between two vertices of the same arc are on the arc too (else the cones
-            # would let the speed bulge between the polyline's vertices).
+            # Limit at every polyline vertex (inf on straights), then at the grid points: a vertex
+            # takes its own, a point between two vertices of the same arc is on the arc too (else
+            # the cones would let the speed bulge between the vertices).
             c_vert = np.full(len(path.cum), np.inf)
             c_vert[1:-1] = np.where(k > 1e-9, np.maximum(np.sqrt(a_lat_mps2 / np.maximum(k, 1e-12)), v_floor_mps), np.inf)
+            np.minimum.at(lim, np.searchsorted(grid, s_turn), c_vert[1:-1][ahead])
             seg = np.clip(np.searchsorted(path.cum, s0 + grid, side="right") - 1, 0, len(path.cum) - 2)
             lim = np.minimum(lim, np.maximum(c_vert[seg], c_vert[seg + 1]))
         # Backward cones (slow down before a turn) and forward cones (speed up after it):
