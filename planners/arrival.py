@@ -1093,7 +1093,7 @@ class ArrivalPlanner:
             if self.coordination:
                 lo = t + ttime(vmax)
                 can_lengthen = self.o["lengthening"] != "none"
-                # Its latest time is open while it can still lengthen its path; once no longer path
+                # Its latest time is open while it can still lengthen its path; once no lengthened path
                 # fits, the time at v_min bounds its value, so the projected consensus moves the team
                 # to a time this vehicle can meet instead of one it cannot.
                 # Likewise when its value is early by less than lengthening is worth: the team
