@@ -8,6 +8,14 @@ period ``T_s`` with a :class:`PlannerInput`; it returns a :class:`PlannerOutput`
 active vehicle plus solve statistics). Built-in planners are named in :data:`BUILTIN_PLANNERS`; a user
 brings their own with ``planner: {name: "mypackage.module:MyPlanner"}`` in a scenario.
 
+The contract a planner declares as class attributes, so that the harness never branches on its name:
+
+* ``capabilities``: a :class:`Capabilities` (what it claims: separation in which metric, the baseline
+  it is compared with, whether it exchanges its own messages). Default: :data:`DEFAULT_CAPABILITIES`.
+* ``Options``: a pydantic model of its options (unknown keys forbidden, every default stated). The
+  harness validates a scenario's ``planner.options`` with it when the scenario is loaded and writes
+  every default into the resolved scenario. Without one, options are passed through as given.
+
 This module imports numpy only: planners never import jsbsim, pymavlink, rerun or harness.
 """
 from __future__ import annotations
@@ -18,6 +26,35 @@ from types import MappingProxyType
 from typing import Any, Mapping, Protocol, runtime_checkable
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a planner claims, read by the harness instead of the planner's name.
+
+    claims_separation: the planner guarantees separation L between every pair while the disturbance
+      stays in its bound (the verdict then holds it to that); False for planners that do not avoid
+      collisions (a loss is then 'lost_no_guarantee', not a defect).
+    separation_metric: the metric of the claim; 'horizontal_inf' = ||r_p - r_q||_inf of the horizontal
+      offset (the inf-norm box the MILP keeps clear).
+    baseline: option overrides that turn this planner into the reference it is compared with (e.g.
+      {'coordination': False} for simultaneous arrival); None = no baseline. The harness flies the
+      baseline only when the overrides change the validated options.
+    baseline_label: what the baseline is, in words, for the report.
+    exchanges_messages: the planner exchanges its own coordination values (PlannerOutput.broadcast ->
+      PlannerInput.messages); a world with a link carries them over it (PlannerSetup.link_available).
+    arrival_metrics: the report shows arrival-time spreads (simultaneous arrival).
+    """
+
+    claims_separation: bool = True
+    separation_metric: str = "horizontal_inf"
+    baseline: Mapping[str, Any] | None = None
+    baseline_label: str = ""
+    exchanges_messages: bool = False
+    arrival_metrics: bool = False
+
+
+DEFAULT_CAPABILITIES = Capabilities()
 
 
 @dataclass(frozen=True)
@@ -105,9 +142,13 @@ class PlannerSetup:
 
     vehicles: ids in the scenario's order. T_s: planner step (s). horizon: steps N. separation_L_m: L,
     the required separation ||r_p - r_q||_inf >= L (m).
-    order: sub-problem order for DMPC (ids). time_limit_s: per sub-problem. mip_rel_gap: relative MIP gap.
-    goal_tolerance_m: G, the terminal box half-width (m). seed: for any random choice the planner makes.
-    options: planner-specific keys (validated by the planner; unknown keys are an error).
+    order: sub-problem order for DMPC (ids). time_limit_s: wall-clock limit per sub-problem (s), or None
+    for none: runs are deterministic, so a wall-clock limit is set only when the harness paces to the
+    wall clock (--realtime); otherwise solves are bounded by work budgets in the planner's options.
+    mip_rel_gap: relative MIP gap. goal_tolerance_m: G, the terminal box half-width (m). seed: for any
+    random choice the planner makes. options: planner-specific keys (the validated ``Options`` model's
+    fields as a dict when the planner declares one; unknown keys are an error).
+    link_available: this world carries the planner's own messages over the MAVLink link.
     """
 
     vehicles: tuple[str, ...]
@@ -117,10 +158,11 @@ class PlannerSetup:
     separation_L_m: float
     goal_tolerance_m: float
     order: tuple[str, ...] = ()
-    time_limit_s: float = 2.0
+    time_limit_s: float | None = None
     mip_rel_gap: float = 0.05
     seed: int = 0
     options: Mapping[str, Any] = field(default_factory=dict)
+    link_available: bool = False
 
 
 @dataclass
@@ -148,9 +190,13 @@ class PlannerInput:
 class SolveStats:
     """Statistics of one (sub-)problem solve.
 
-    time_s: wall time of the solve (s). status: solver status string. mip_gap: relative gap at the end
-    (nan when unknown). fallback: the candidate solution was used instead of the solver's.
-    candidate_feasible: the explicitly built candidate passed the constraint check (None if not built).
+    time_s: wall time of the solve (s): a measurement, never an input to a result. status: solver status
+    string. mip_gap: relative gap at the end (nan when unknown). fallback: the candidate solution was
+    used instead of the solver's. candidate_feasible: the explicitly built candidate passed the
+    constraint check (None if not built). infeasible: no plan met the tightened constraints.
+    timed_out: the solve stopped on its budget (work limit, or the wall-clock limit under --realtime)
+    before it finished. work: deterministic work measure of the solve (e.g. MIP nodes + simplex
+    iterations), comparable between machines.
     """
 
     vehicle: str
@@ -161,17 +207,22 @@ class SolveStats:
     fallback: bool = False
     candidate_feasible: bool | None = None
     infeasible: bool = False
+    timed_out: bool = False
+    work: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass
 class PlannerOutput:
-    """A plan per (active) vehicle plus statistics. arrived: vehicles that reached their goal this step."""
+    """A plan per (active) vehicle plus statistics. arrived: vehicles that reached their goal this step.
+    broadcast: coordination values each vehicle sends this step (vehicle -> value), for planners that
+    exchange messages (Capabilities.exchanges_messages). info: free-form diagnostics for the report."""
 
     plans: dict[str, Plan]
     stats: list[SolveStats] = field(default_factory=list)
     arrived: tuple[str, ...] = ()
     info: dict[str, Any] = field(default_factory=dict)
+    broadcast: dict[str, float] = field(default_factory=dict)
 
 
 @runtime_checkable
@@ -218,3 +269,33 @@ def resolve_planner(name: str) -> type:
     if not callable(getattr(cls, "step", None)):
         raise UnknownPlannerError(f"planner {name!r}: {path} has no step(inp) method")
     return cls
+
+
+def capabilities_of(cls: type) -> Capabilities:
+    """A planner class's declared capabilities (DEFAULT_CAPABILITIES when it declares none)."""
+    caps = getattr(cls, "capabilities", DEFAULT_CAPABILITIES)
+    if not isinstance(caps, Capabilities):
+        raise UnknownPlannerError(f"planner {cls.__name__}: capabilities must be a planners.base.Capabilities")
+    return caps
+
+
+def validate_options(cls: type, options: Mapping[str, Any]) -> dict[str, Any]:
+    """Validate ``options`` with the planner's ``Options`` model and return every field with its default
+    filled in (a plain dict). Raises ValueError with one line naming the bad key and the allowed ones.
+    A planner without an ``Options`` model gets its options back unchanged."""
+    model = getattr(cls, "Options", None)
+    if model is None:
+        return dict(options)
+    from pydantic import ValidationError
+
+    try:
+        validated = model.model_validate(dict(options))
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        loc = ".".join(str(p) for p in e["loc"])
+        if e["type"] == "extra_forbidden":
+            msg = f"unknown option; allowed: {', '.join(model.model_fields)}"
+        else:
+            msg = e["msg"].removeprefix("Value error, ")
+        raise ValueError(f"options.{loc}: {msg}") from None
+    return validated.model_dump()
