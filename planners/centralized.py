@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast, intake, plan_tolerance,
                              pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
 from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
@@ -134,6 +134,9 @@ class CentralizedPlanner:
     """All vehicles in one MILP per step. ``CentralizedPlanner(setup).step(inp) -> PlannerOutput``."""
 
     name = "centralized"
+    # the claim the harness's verdict holds the planner to: ||r_p - r_q||_inf >= L between every pair
+    capabilities = Capabilities(claims_separation=True, separation_metric="horizontal_inf")
+    Options = MilpOptions
 
     def __init__(self, setup: PlannerSetup) -> None:
         self.setup = setup

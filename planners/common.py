@@ -1,76 +1,19 @@
-"""Shared plumbing of the built-in MILP planners: options, plan <-> trajectory, sub-problem solving with
-the candidate as MIP start and anytime fallback, reachability errors.
+"""Shared plumbing of the built-in MILP planners (their options: planners/options.py): plan <->
+trajectory, sub-problem solving with the candidate as MIP start and anytime fallback, reachability errors.
 """
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
 import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerSetup, SolveStats
 from planners.margins import sampled_separation
+from planners.options import MilpOptions
 from planners.problem import (Build, Traj, VehicleModel, add_avoidance, add_vehicle, check_pair,
                               check_vehicle, extract, make_vehicle_model, start_vector)
-
-
-@dataclass(frozen=True)
-class MilpOptions:
-    """Planner options (``setup.options``) of the built-in DMPC and centralized planners.
-
-    init: initial feasible solution, 'sequential' (each vehicle against the earlier ones' plans) or
-      'centralized' (one MILP, first good solution; falls back to sequential if it finds none).
-    initial_plans: {vehicle: Plan} to start from instead (the same initial solution for two planners).
-    init_time_limit_s, init_mip_rel_gap: limits of the initialising solve(s).
-    polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
-    min_speed_sides: sides of the inner polygon of the minimum speed.
-    input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
-    mip_start: give the candidate to HiGHS as MIP start. prune: reachability pruning of binaries.
-    mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
-    check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
-    highs_options: extra HiGHS options for every solve (e.g. {"mip_heuristic_run_rins": False}).
-    speed_polygon: 'inscribed' (default) puts the speed polygon inside the circle |v| <= V, so the plan's
-      speed never exceeds the airframe's V (a real envelope limit); 'circumscribed' is the paper's
-      G v <= V, whose vertices reach V / cos(pi / n) (8 % over V with 8 sides).
-    terminal_margin_m: plan to a goal box this much smaller than G (m), so that a vehicle pushed beyond
-      the disturbance bound (6-DOF tracking errors) still ends inside G; arrival is judged against G.
-      Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
-    """
-
-    init: str = "sequential"
-    initial_plans: Mapping[str, Plan] | None = None
-    init_time_limit_s: float = 30.0
-    init_mip_rel_gap: float = 0.2
-    polygon_sides: int = 8
-    min_speed_sides: int = 8
-    input_weight: float = 0.0
-    mip_start: bool = True
-    prune: bool = True
-    mip_abs_gap: float | None = None
-    check_tol: float | None = None
-    highs_options: Mapping[str, Any] | None = None
-    terminal_margin_m: float = 0.0
-    speed_polygon: str = "inscribed"
-
-    @classmethod
-    def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(options) - set(allowed))
-        if unknown:
-            raise ValueError(f"{planner}: unknown option(s) {', '.join(unknown)}; allowed: {', '.join(allowed)}")
-        o = cls(**dict(options))
-        if o.init not in ("sequential", "centralized"):
-            raise ValueError(f"{planner}: option init must be 'sequential' or 'centralized', got {o.init!r}")
-        if not 0 <= o.input_weight < 1:
-            raise ValueError(f"{planner}: option input_weight must be in [0, 1), got {o.input_weight}")
-        if o.speed_polygon not in ("inscribed", "circumscribed"):
-            raise ValueError(f"{planner}: option speed_polygon must be 'inscribed' or 'circumscribed', got {o.speed_polygon!r}")
-        if o.terminal_margin_m < 0:
-            raise ValueError(f"{planner}: option terminal_margin_m must be >= 0, got {o.terminal_margin_m}")
-        if o.polygon_sides < 4 or o.min_speed_sides < 3:
-            raise ValueError(f"{planner}: polygon_sides must be >= 4 and min_speed_sides >= 3")
-        return o
 
 
 def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleModel]:

@@ -18,7 +18,7 @@ PlannerInput.goals differs from the one it planned for re-plans from scratch (fu
 the others keep their plans and carry on as usual. If its new problem has no solution yet it keeps flying
 its old candidate and tries again next step.
 
-Options: see planners/common.py:MilpOptions (unknown keys raise ValueError).
+Options: planners/options.py:MilpOptions (DMPCPlanner.Options; unknown keys raise ValueError).
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup
+from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake, pair_separation,
                              plan_tolerance,
                              plan_age, plan_grid, plan_remaining, plan_to_traj, solve_single, traj_to_plan)
@@ -37,6 +37,9 @@ class DMPCPlanner:
     """Robust DMPC. ``DMPCPlanner(setup).step(inp) -> PlannerOutput`` every T_s seconds."""
 
     name = "dmpc"
+    # the claim the harness's verdict holds the planner to: ||r_p - r_q||_inf >= L between every pair
+    capabilities = Capabilities(claims_separation=True, separation_metric="horizontal_inf")
+    Options = MilpOptions
 
     def __init__(self, setup: PlannerSetup) -> None:
         self.setup = setup

@@ -85,7 +85,7 @@ def test_goal_change_with_interaction_stays_safe():
 @pytest.mark.parametrize("cls", [DMPCPlanner, CentralizedPlanner])
 def test_unknown_option_is_a_clear_error(cls):
     setup, _, _ = _three_far_apart()
-    with pytest.raises(ValueError, match="unknown option.*bogus.*allowed"):
+    with pytest.raises(ValueError, match=r"options\.bogus: unknown option; allowed: "):
         cls(dataclasses.replace(setup, options={"bogus": 1}))
 
 

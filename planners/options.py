@@ -1,0 +1,78 @@
+"""Options of the built-in MILP planners (DMPC and centralized): one pydantic model, every default stated.
+
+The harness validates a scenario's ``planner.options`` with :class:`MilpOptions` when the scenario is
+loaded (planners/base.py:validate_options) and writes every default into the resolved scenario; the
+planners parse ``setup.options`` with :meth:`MilpOptions.parse` again (a planner built in code gets the
+same checks). ``initial_plans`` is programmatic only (Plan objects, never in a scenario file or a dump).
+"""
+from __future__ import annotations
+
+from typing import Any, Literal, Mapping
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from planners.base import Plan
+
+
+class MilpOptions(BaseModel):
+    """Planner options (``setup.options``) of the built-in DMPC and centralized planners.
+
+    init: initial feasible solution, 'sequential' (each vehicle against the earlier ones' plans) or
+      'centralized' (one MILP, first good solution; falls back to sequential if it finds none).
+    initial_plans: {vehicle: Plan} to start from instead (the same initial solution for two planners);
+      programmatic only, excluded from dumps.
+    init_time_limit_s, init_mip_rel_gap: limits of the initialising solve(s).
+    polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
+    min_speed_sides: sides of the inner polygon of the minimum speed.
+    input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
+    mip_start: give the candidate to HiGHS as MIP start. prune: reachability pruning of binaries.
+    mip_abs_gap: absolute MIP gap (steps); None = HiGHS default.
+    check_tol: absolute tolerance of the numeric constraint checks (m, m/s, m/s^2); None = 1e-6 * scale.
+    highs_options: extra HiGHS options for every solve (e.g. {"mip_heuristic_run_rins": False}).
+    speed_polygon: 'inscribed' (default) puts the speed polygon inside the circle |v| <= V, so the plan's
+      speed never exceeds the airframe's V (a real envelope limit); 'circumscribed' is the paper's
+      G v <= V, whose vertices reach V / cos(pi / n) (8 % over V with 8 sides).
+    terminal_margin_m: plan to a goal box this much smaller than G (m), so that a vehicle pushed beyond
+      the disturbance bound (6-DOF tracking errors) still ends inside G; arrival is judged against G.
+      Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+    init: Literal["sequential", "centralized"] = "sequential"
+    initial_plans: Any = Field(default=None, exclude=True)
+    init_time_limit_s: float = Field(default=30.0, gt=0.0)
+    init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
+    polygon_sides: int = Field(default=8, ge=4)
+    min_speed_sides: int = Field(default=8, ge=3)
+    input_weight: float = Field(default=0.0, ge=0.0, lt=1.0)
+    mip_start: bool = True
+    prune: bool = True
+    mip_abs_gap: float | None = Field(default=None, ge=0.0)
+    check_tol: float | None = Field(default=None, gt=0.0)
+    highs_options: dict[str, Any] | None = None
+    terminal_margin_m: float = Field(default=0.0, ge=0.0)
+    speed_polygon: Literal["inscribed", "circumscribed"] = "inscribed"
+
+    @field_validator("initial_plans")
+    @classmethod
+    def _plans(cls, v: Any) -> Any:
+        if v is None:
+            return None
+        if not isinstance(v, Mapping) or not all(isinstance(p, Plan) for p in v.values()):
+            raise ValueError("must be a mapping vehicle -> planners.base.Plan")
+        return dict(v)
+
+    @classmethod
+    def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
+        """Validate ``options``; a ValueError names the planner, the option and what is allowed."""
+        try:
+            return cls.model_validate(dict(options))
+        except ValidationError as exc:
+            e = exc.errors()[0]
+            loc = ".".join(str(p) for p in e["loc"])
+            if e["type"] == "extra_forbidden":
+                msg = f"unknown option; allowed: {', '.join(cls.model_fields)}"
+            else:
+                msg = e["msg"].removeprefix("Value error, ")
+            raise ValueError(f"{planner}: options.{loc}: {msg}") from None
