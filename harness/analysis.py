@@ -1,55 +1,114 @@
-"""Separation analysis, disturbance audit and verdict: pure functions of a WorldResult.
+"""Analyse a world once: :func:`analyse` -> :class:`WorldAnalysis`, read by report.json, report.md, the
+recording, ``harness compare`` and campaigns (none of them recompute it).
 
-Separation is analysed on the dense truth samples (truth_hz, >= 10 Hz), not only at planner steps, and
-only while both aircraft of a pair are active (in the problem). The planner's metric is the inf-norm
-of the horizontal offset (the box of side 2L the MILP keeps clear); operational figures are the
-horizontal (Euclidean) and vertical distances, with NMAC = 500 ft horizontal and 100 ft vertical.
+Separation is judged in the metric the planner claims (the inf-norm of the horizontal offset, L) over
+continuous time while both aircraft of a pair are in the problem: exactly in the linear world (ZOH
+segments), from the samples plus an inter-sample bound in the JSBSim world (harness/separation.py).
+Beside it, losses of separation as air traffic control counts them: horizontal distance < L and vertical
+separation < H, where two aircraft level at assigned altitudes H or more apart (each within
+:data:`LEVEL_TOL_M` of its own) are vertically separated whatever small deviations they fly. NMAC is
+500 ft horizontal and 100 ft vertical.
 """
 from __future__ import annotations
 
-import math
-from itertools import combinations
+from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 import numpy as np
 
+from harness import audit as audit_mod
+from harness import separation as sep
 from harness.result import WorldResult
+from harness.verdict import Verdict, broken_assumptions, decide
 from planners.base import VehicleLimits
 
 NMAC_HORIZONTAL_M = 500 * 0.3048
 NMAC_VERTICAL_M = 100 * 0.3048
+LEVEL_TOL_M = 200 * 0.3048  # ICAO: an aircraft is at its assigned level within +-200 ft
 
 
-def _aligned(world: WorldResult, a: str, b: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Indices into tracks a and b at common sample times (the tracks share the truth clock)."""
-    ta, tb = world.tracks[a].t_s, world.tracks[b].t_s
-    # Round to microseconds: both tracks come from one integer tick clock.
-    ka, kb = np.round(ta * 1e6).astype(np.int64), np.round(tb * 1e6).astype(np.int64)
-    common, ia, ib = np.intersect1d(ka, kb, assume_unique=False, return_indices=True)
-    return common / 1e6, ia, ib
+@dataclass(frozen=True)
+class AnalysisContext:
+    """What the analysis needs besides the world: L (m), H (m), planner step T_s (s), the planner's
+    limits, each aircraft's assigned altitude as ENU z (m), and the planner's claim."""
+
+    L_m: float
+    H_m: float
+    T_s: float
+    limits: Mapping[str, VehicleLimits]
+    assigned_z_m: Mapping[str, float]
+    claims_separation: bool = True
+    arrival_metrics: bool = False
 
 
-def pair_series(world: WorldResult) -> dict[tuple[str, str], dict[str, np.ndarray]]:
-    """Per pair (a, b): t_s, sep_inf_m (planner metric), horizontal_m, vertical_m, active (both in problem).
+@dataclass
+class WorldAnalysis:
+    """Everything the harness says about one world. ``series`` and ``disturbance`` hold arrays for plots
+    and the recording; :meth:`to_dict` is the report.json form (no wall-clock figure)."""
 
-    Samples where either aircraft is inactive are kept with active=False so a plot shows the whole run.
-    """
-    out: dict[tuple[str, str], dict[str, np.ndarray]] = {}
-    for a, b in combinations(world.tracks, 2):
-        t, ia, ib = _aligned(world, a, b)
-        A, B = world.tracks[a], world.tracks[b]
-        d = A.pos_m[ia] - B.pos_m[ib]
-        out[(a, b)] = {
-            "t_s": t,
-            "sep_inf_m": np.max(np.abs(d[:, :2]), axis=1),
-            "horizontal_m": np.hypot(d[:, 0], d[:, 1]),
-            "vertical_m": np.abs(d[:, 2]),
-            "active": A.active[ia] & B.active[ib],
+    world: str
+    L_m: float
+    H_m: float
+    separation_method: str
+    pairs: list[dict[str, Any]]
+    min_separation_m: float | None
+    min_separation_lower_bound_m: float | None
+    worst_pair: tuple[str, str] | None
+    t_closest_s: float | None
+    time_inside_L_s: float
+    nmac: bool
+    operational_losses: list[dict[str, Any]]
+    separation_events: list[dict[str, Any]]
+    audit: dict[str, Any]
+    health: dict[str, Any]
+    verdict: Verdict
+    arrivals: dict[str, dict[str, Any]]
+    never_arrived: dict[str, str]
+    diverged: dict[str, str]
+    flight: dict[str, Any]
+    events: list[dict[str, Any]]
+    sim_time_s: float
+    link: dict[str, Any] | None = None
+    arrival: dict[str, Any] | None = None
+    info: dict[str, Any] = field(default_factory=dict)
+    series: dict = field(default_factory=dict, repr=False)
+    disturbance: dict = field(default_factory=dict, repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        v = self.verdict
+        out = {
+            "verdict": v.verdict,
+            "explanation": v.explanation,
+            "broken_assumptions": [b.to_dict() for b in v.broken],
+            "separation_method": self.separation_method,
+            "min_separation_m": self.min_separation_m,
+            "min_separation_lower_bound_m": self.min_separation_lower_bound_m,
+            "worst_pair": list(self.worst_pair) if self.worst_pair else None,
+            "t_closest_s": self.t_closest_s,
+            "time_inside_L_s": self.time_inside_L_s,
+            "nmac": self.nmac,
+            "vertical_separation_H_m": self.H_m,
+            "operational_losses": self.operational_losses,
+            "pairs": self.pairs,
+            "arrivals": self.arrivals,
+            "never_arrived": self.never_arrived,
+            "diverged": self.diverged,
+            "disturbance_audit": self.audit,
+            "planner_health": self.health,
+            "separation_events": self.separation_events,
+            "events": self.events,
+            "sim_time_s": self.sim_time_s,
+            "flight": self.flight,
+            "info": self.info,
         }
-    return out
+        if self.link is not None:
+            out["link"] = self.link
+        if self.arrival is not None:
+            out["arrival"] = self.arrival
+        return out
 
 
-def _runs_inside(t: np.ndarray, inside: np.ndarray) -> float:
+def _time_inside(t: np.ndarray, inside: np.ndarray) -> float:
     """Time (s) spent inside: each sample inside counts its sample interval."""
     if t.size < 2 or not inside.any():
         return 0.0
@@ -57,233 +116,168 @@ def _runs_inside(t: np.ndarray, inside: np.ndarray) -> float:
     return float(np.sum(dt[inside]))
 
 
-def pair_metrics(series: Mapping[tuple[str, str], Mapping[str, np.ndarray]], L_m: float) -> list[dict[str, Any]]:
-    """Per pair: minimum separation (planner metric), time of closest approach, time inside L, and the
-    operational minima. Pairs never active together get None figures."""
-    rows = []
+def _vertically_separated(world: WorldResult, a: str, b: str, s: Mapping[str, np.ndarray], ctx: AnalysisContext) -> np.ndarray:
+    za, zb = ctx.assigned_z_m.get(a), ctx.assigned_z_m.get(b)
+    ok = s["vertical_m"] >= ctx.H_m
+    if za is not None and zb is not None and abs(za - zb) >= ctx.H_m - 1e-9:
+        A, B = world.tracks[a], world.tracks[b]
+        ha = A.channels.get("agl_m", A.pos_m[:, 2])[s["ia"]]
+        hb = B.channels.get("agl_m", B.pos_m[:, 2])[s["ib"]]
+        ok = ok | ((np.abs(ha - za) <= LEVEL_TOL_M) & (np.abs(hb - zb) <= LEVEL_TOL_M))
+    return ok
+
+
+def _pairs(world: WorldResult, series, ctx: AnalysisContext, exact: Mapping | None, bounds: Mapping | None):
+    rows, losses = [], []
     for (a, b), s in series.items():
         act = s["active"]
         row: dict[str, Any] = {"a": a, "b": b}
         if not act.any():
-            row.update(min_separation_m=None, t_closest_s=None, time_inside_L_s=0.0,
-                       min_horizontal_m=None, min_vertical_m=None, nmac=False, samples=0)
+            row.update(min_separation_m=None, t_closest_s=None, min_separation_sampled_m=None, lower_bound_m=None,
+                       time_inside_L_s=0.0, min_horizontal_m=None, min_vertical_m=None, nmac=False,
+                       operational_loss_s=0.0, samples=0)
             rows.append(row)
             continue
-        sep = np.where(act, s["sep_inf_m"], np.inf)
+        sepv = np.where(act, s["sep_inf_m"], np.inf)
         hz = np.where(act, s["horizontal_m"], np.inf)
-        # The inf-norm has plateaus (a pass abeam keeps it constant): break ties by horizontal distance.
-        i = int(np.lexsort((hz, sep))[0])
-        vt = np.where(act, s["vertical_m"], np.inf)
+        i = int(np.lexsort((hz, sepv))[0])  # the inf-norm has plateaus: break ties by horizontal distance
+        sampled, t_cl = float(sepv[i]), float(s["t_s"][i])
+        m, lb = sampled, None
+        if exact is not None and (a, b) in exact and np.isfinite(exact[(a, b)][0]):
+            m, t_cl = min(exact[(a, b)][0], sampled), (exact[(a, b)][1] if exact[(a, b)][0] < sampled else t_cl)
+            lb = m
+        elif bounds is not None:
+            lb = bounds.get((a, b))
+        vsep = _vertically_separated(world, a, b, s, ctx)
+        op = act & (s["horizontal_m"] < ctx.L_m) & ~vsep
         nmac = bool(np.any(act & (s["horizontal_m"] < NMAC_HORIZONTAL_M) & (s["vertical_m"] < NMAC_VERTICAL_M)))
-        row.update(
-            min_separation_m=float(sep[i]),
-            t_closest_s=float(s["t_s"][i]),
-            time_inside_L_s=_runs_inside(s["t_s"], act & (s["sep_inf_m"] < L_m)),
-            min_horizontal_m=float(np.min(hz)),
-            min_vertical_m=float(np.min(vt)),
-            nmac=nmac,
-            samples=int(act.sum()),
-        )
+        row.update(min_separation_m=m, t_closest_s=t_cl, min_separation_sampled_m=sampled, lower_bound_m=lb,
+                   time_inside_L_s=_time_inside(s["t_s"], act & (s["sep_inf_m"] < ctx.L_m)),
+                   min_horizontal_m=float(np.min(hz)), min_vertical_m=float(np.min(np.where(act, s["vertical_m"], np.inf))),
+                   nmac=nmac, operational_loss_s=_time_inside(s["t_s"], op), samples=int(act.sum()))
+        if op.any():
+            j = int(np.flatnonzero(op)[0])
+            losses.append({"a": a, "b": b, "first_t_s": float(s["t_s"][j]), "duration_s": row["operational_loss_s"],
+                           "min_horizontal_m": float(np.min(s["horizontal_m"][op])),
+                           "min_vertical_m": float(np.min(s["vertical_m"][op]))})
         rows.append(row)
-    return rows
+    return rows, losses
 
 
 def separation_events(series, L_m: float) -> list[dict[str, Any]]:
-    """Times at which a pair's separation fell below L and came back (for the event log)."""
+    """Times at which a pair's sampled separation fell below L and came back (for the event log)."""
     ev = []
     for (a, b), s in series.items():
         inside = s["active"] & (s["sep_inf_m"] < L_m)
-        edges = np.flatnonzero(np.diff(inside.astype(np.int8)))
         state = bool(inside[0]) if inside.size else False
         if state:
             ev.append({"t_s": float(s["t_s"][0]), "kind": "separation_lost", "pair": [a, b]})
-        for e in edges:
+        for e in np.flatnonzero(np.diff(inside.astype(np.int8))):
             state = not state
-            t = float(s["t_s"][e + 1])
-            ev.append({"t_s": t, "kind": "separation_lost" if state else "separation_regained", "pair": [a, b]})
+            ev.append({"t_s": float(s["t_s"][e + 1]), "kind": "separation_lost" if state else "separation_regained",
+                       "pair": [a, b]})
     return sorted(ev, key=lambda r: r["t_s"])
 
 
-def zoh_double_integrator(T_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """A (4x4), B (4x2) of the 2-D ZOH double integrator for step T_s (s); x = (r, v)."""
-    I = np.eye(2)
-    Z = np.zeros((2, 2))
-    A = np.block([[I, T_s * I], [Z, I]])
-    B = np.vstack([0.5 * T_s**2 * I, T_s * I])
-    return A, B
+def flight_envelope(world: WorldResult, assigned_z_m: Mapping[str, float]) -> dict[str, Any]:
+    """Per aircraft while in the problem: worst altitude deviation from the assigned altitude (m),
+    min/max airspeed (m/s), max bank (deg), min height above ground (m)."""
+    out = {}
+    for vid, tr in world.tracks.items():
+        m = tr.active
+        if not m.any():
+            continue
+        row: dict[str, Any] = {}
+        ch = tr.channels
+        if vid in assigned_z_m:
+            # Height above the flat ground is what the autopilot holds (ENU z sags by d^2/2R with range).
+            z = ch["agl_m"][m] if "agl_m" in ch else tr.pos_m[m, 2]
+            row["max_altitude_error_m"] = float(np.max(np.abs(z - assigned_z_m[vid])))
+        if "airspeed_mps" in ch:
+            row["min_airspeed_mps"] = float(ch["airspeed_mps"][m].min())
+            row["max_airspeed_mps"] = float(ch["airspeed_mps"][m].max())
+        if tr.att_rad is not None:
+            row["max_bank_deg"] = float(np.degrees(np.max(np.abs(tr.att_rad[m, 0]))))
+        if "agl_m" in ch:
+            row["min_agl_m"] = float(ch["agl_m"][m].min())
+        out[vid] = row
+    return out
 
 
-def _state_at(track, t_s: float) -> np.ndarray | None:
-    """Truth state (x, y, vx, vy) at t_s, linearly interpolated; None when outside the track or inactive."""
-    t = track.t_s
-    if t.size == 0 or t_s < t[0] - 1e-9 or t_s > t[-1] + 1e-9:
-        return None
-    i = int(np.clip(np.searchsorted(t, t_s), 1, t.size - 1))
-    if not (track.active[i - 1] and track.active[i]):
-        return None
-    f = (t_s - t[i - 1]) / (t[i] - t[i - 1]) if t[i] > t[i - 1] else 0.0
-    pos = track.pos_m[i - 1, :2] + f * (track.pos_m[i, :2] - track.pos_m[i - 1, :2])
-    vel = track.vel_mps[i - 1, :2] + f * (track.vel_mps[i, :2] - track.vel_mps[i - 1, :2])
-    return np.concatenate([pos, vel])
+def _never_arrived(world: WorldResult, flight: Mapping[str, Any], dropped: set) -> dict[str, str]:
+    out = {}
+    for v, t in world.arrivals_s.items():
+        if t is not None or v in dropped:
+            continue
+        if v in world.diverged:
+            out[v] = f"diverged ({world.diverged[v]})"
+            continue
+        f = flight.get(v, {})
+        bits = []
+        if "max_altitude_error_m" in f:
+            bits.append(f"altitude error up to {f['max_altitude_error_m']:.0f} m")
+        if "min_airspeed_mps" in f:
+            bits.append(f"airspeed down to {f['min_airspeed_mps']:.1f} m/s")
+        out[v] = "still flying when the run ended" + (f" ({', '.join(bits)})" if bits else "")
+    return out
 
 
-def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, VehicleLimits]) -> dict[str, dict[str, np.ndarray]]:
-    """Equivalent disturbance per vehicle and planner step from the truth trajectory:
-    w_k = B^+ (x_{k+1} - A x_k) - u_k, u_k the first input of the plan made at step k.
+def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
+    """The one analysis of a world; see the module doc."""
+    series = sep.pair_series(world)
+    exact = sep.exact_min_separation(world) if world.segments else None
+    bounds = None if exact is not None else sep.intersample_lower_bound(world, series)
+    pairs, losses = _pairs(world, series, ctx, exact, bounds)
+    known = [p for p in pairs if p["min_separation_m"] is not None]
+    worst = min(known, key=lambda p: p["min_separation_m"], default=None)
+    lbs = [p["lower_bound_m"] for p in known if p["lower_bound_m"] is not None]
+    dseries = audit_mod.disturbance_series(world, ctx.T_s, ctx.limits)
+    aud = audit_mod.disturbance_audit(dseries, ctx.limits)
+    health = audit_mod.planner_health(world)
+    non_finite = [v for v, tr in world.tracks.items() if not np.all(np.isfinite(tr.pos_m[tr.active]))]
+    min_sep = worst["min_separation_m"] if worst else None
+    notes = []
+    if exact is None and lbs and min_sep is not None:
+        lb = min(lbs)
+        notes.append(f"Between truth samples the separation is bounded below by {lb:.1f} m, {lb - ctx.L_m:+.1f} m from L"
+                     + ("." if lb >= ctx.L_m else ": between samples it is not proven to have held."))
+    broken = broken_assumptions(world, aud, ctx.T_s)
+    verdict = decide(world, min_sep, ctx.L_m, broken, ctx.claims_separation, non_finite, notes)
+    flight = flight_envelope(world, ctx.assigned_z_m)
+    dropped = {e.vehicle for e in world.events if e.kind == "drop_out"}
+    arrival = None
+    if ctx.arrival_metrics:
+        from harness.arrival_report import arrival_metrics
 
-    Returns per vehicle: t_s (step times), w_mps2 (n, 2), w_inf_mps2 (n,), ratio (w_inf / F_w),
-    speed_mps (n,) at t_k, accel_inf_mps2 (n,) = ||u_k + w_k||_inf (the acceleration actually flown).
-    """
-    A, B = zoh_double_integrator(T_s)
-    Bp = np.linalg.pinv(B)
-    out: dict[str, dict[str, list]] = {}
-    for step in world.steps:
-        for vid, plan in step.plans.items():
-            tr = world.tracks.get(vid)
-            if tr is None or plan.n_steps == 0:
-                continue
-            x0 = _state_at(tr, step.t_s)
-            x1 = _state_at(tr, step.t_s + T_s)
-            if x0 is None or x1 is None:
-                continue
-            u = plan.accels_mps2[0]
-            w = Bp @ (x1 - A @ x0) - u
-            d = out.setdefault(vid, {"t_s": [], "w_mps2": [], "speed_mps": [], "accel_inf_mps2": []})
-            d["t_s"].append(step.t_s)
-            d["w_mps2"].append(w)
-            d["speed_mps"].append(float(np.hypot(x0[2], x0[3])))
-            d["accel_inf_mps2"].append(float(np.max(np.abs(u + w))))
-    res = {}
-    for vid, d in out.items():
-        w = np.array(d["w_mps2"]).reshape(-1, 2)
-        winf = np.max(np.abs(w), axis=1) if w.size else np.zeros(0)
-        fw = limits[vid].f_w_mps2
-        res[vid] = {
-            "t_s": np.array(d["t_s"]),
-            "w_mps2": w,
-            "w_inf_mps2": winf,
-            "ratio": winf / fw if fw > 0 else np.full_like(winf, np.inf),
-            "speed_mps": np.array(d["speed_mps"]),
-            "accel_inf_mps2": np.array(d["accel_inf_mps2"]),
-        }
-    return res
-
-
-def disturbance_audit(series: Mapping[str, Mapping[str, np.ndarray]], limits: Mapping[str, VehicleLimits]) -> dict[str, Any]:
-    """Audit of the planner's assumptions: the disturbance bound, the speed band and the force bound."""
-    first = None
-    steps_exceeding = 0
-    max_ratio = 0.0
-    worst = None
-    per_vehicle = {}
-    speed_exc = []
-    for vid, s in series.items():
-        lim = limits[vid]
-        r = s["ratio"]
-        exceed = np.flatnonzero(r > 1.0)
-        steps_exceeding += int(exceed.size)
-        if r.size and float(r.max()) > max_ratio:
-            max_ratio = float(r.max())
-            worst = vid
-        if exceed.size:
-            i = int(exceed[0])
-            cand = {"t_s": float(s["t_s"][i]), "vehicle": vid, "ratio": float(r[i]),
-                    "w_inf_mps2": float(s["w_inf_mps2"][i])}
-            if first is None or cand["t_s"] < first["t_s"]:
-                first = cand
-        sp = s["speed_mps"]
-        lo = np.flatnonzero(sp < lim.v_min_mps - 1e-6) if lim.v_min_mps > 0 else np.zeros(0, int)
-        hi = np.flatnonzero(sp > lim.v_max_mps + 1e-6)
-        for idx, kind in ((lo, "below_v_min"), (hi, "above_v_max")):
-            if idx.size:
-                speed_exc.append({"vehicle": vid, "kind": kind, "steps": int(idx.size),
-                                  "first_t_s": float(s["t_s"][idx[0]]),
-                                  "worst_speed_mps": float(sp[idx].min() if kind == "below_v_min" else sp[idx].max())})
-        per_vehicle[vid] = {
-            "bound_mps2": lim.f_w_mps2,
-            "max_w_inf_mps2": float(s["w_inf_mps2"].max()) if r.size else 0.0,
-            "max_ratio": float(r.max()) if r.size else 0.0,
-            "steps": int(r.size),
-            "steps_exceeding": int(exceed.size),
-            "max_accel_inf_mps2": float(s["accel_inf_mps2"].max()) if r.size else 0.0,
-            "force_bound_mps2": lim.f_max_mps2,
-        }
-    bounds = sorted({limits[v].f_w_mps2 for v in series}) if series else []
-    return {
-        "bound": bounds[0] if len(bounds) == 1 else {v: limits[v].f_w_mps2 for v in series},
-        "max_ratio": max_ratio,
-        "worst_vehicle": worst,
-        "steps_exceeding": steps_exceeding,
-        "steps": int(sum(s["ratio"].size for s in series.values())),
-        "first_exceedance": first,
-        "speed_excursions": speed_exc,
-        "per_vehicle": per_vehicle,
-    }
+        arrival = arrival_metrics(world)
+    return WorldAnalysis(
+        world=world.world, L_m=ctx.L_m, H_m=ctx.H_m,
+        separation_method="exact (ZOH segments)" if exact is not None else "truth samples + inter-sample bound",
+        pairs=pairs, min_separation_m=min_sep, min_separation_lower_bound_m=min(lbs) if lbs else None,
+        worst_pair=(worst["a"], worst["b"]) if worst else None, t_closest_s=worst["t_closest_s"] if worst else None,
+        time_inside_L_s=float(sum(p["time_inside_L_s"] for p in pairs)), nmac=any(p["nmac"] for p in pairs),
+        operational_losses=losses, separation_events=separation_events(series, ctx.L_m), audit=aud, health=health,
+        verdict=verdict,
+        arrivals={v: {"t_s": t, "reached": t is not None} for v, t in world.arrivals_s.items()},
+        never_arrived=_never_arrived(world, flight, dropped), diverged=dict(world.diverged), flight=flight,
+        events=[{"t_s": e.t_s, "kind": e.kind, "vehicle": e.vehicle, "text": e.text} for e in world.events],
+        sim_time_s=float(world.info.get("sim_time_s", 0.0)), link=world.link, arrival=arrival,
+        info={k: v for k, v in world.info.items() if k not in ("w",)}, series=series, disturbance=dseries,
+    )
 
 
-def planner_health(world: WorldResult) -> dict[str, Any]:
-    stats = [s for step in world.steps for s in step.stats]
-    times = np.array([s.time_s for s in stats]) if stats else np.zeros(0)
-    # Per-step time = sum over the sequential sub-problems of that step (what one DMPC step costs).
-    per_step = np.array([sum(s.time_s for s in step.stats) for step in world.steps if step.stats])
-    return {
-        "steps": len(world.steps),
-        "subproblems": len(stats),
-        "step_time_s": _summary(per_step),
-        "subproblem_time_s": _summary(times),
-        "timeouts": sum(1 for s in stats if "time" in s.status.lower() and "limit" in s.status.lower()),
-        "fallbacks": sum(1 for s in stats if s.fallback),
-        "infeasible": sum(1 for s in stats if s.infeasible),
-        "candidate_infeasible": sum(1 for s in stats if s.candidate_feasible is False),
-    }
+def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
+    """The analysis context of a scenario: its L, H, T_s, assigned altitudes and the planner's claims."""
+    from planners.base import capabilities_of, resolve_planner
+
+    caps = capabilities_of(resolve_planner(scn.planner.name))
+    return AnalysisContext(
+        L_m=scn.planner.separation_L_m, H_m=scn.analysis.vertical_separation_m, T_s=scn.planner.T_s, limits=limits,
+        assigned_z_m={a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft},
+        claims_separation=caps.claims_separation, arrival_metrics=caps.arrival_metrics)
 
 
-def _summary(x: np.ndarray) -> dict[str, float | None]:
-    if x.size == 0:
-        return {"mean": None, "max": None, "min": None, "p95": None}
-    return {"mean": float(x.mean()), "max": float(x.max()), "min": float(x.min()),
-            "p95": float(np.percentile(x, 95))}
-
-
-def verdict(min_sep: float | None, L_m: float, audit: Mapping[str, Any] | None, health: Mapping[str, Any],
-            diverged: Mapping[str, str], link: Mapping[str, Any] | None = None,
-            guarantees_separation: bool = True) -> dict[str, Any]:
-    """The run's answer: held / held_although_assumption_broke / lost_assumption_broke /
-    lost_assumptions_held (a defect) / diverged, with the broken assumptions listed.
-
-    guarantees_separation=False (a planner that makes no separation claim, e.g. consensus arrival):
-    a loss is reported as lost_no_guarantee, not as a defect."""
-    broken: list[dict[str, Any]] = []
-    if audit:
-        if audit.get("steps_exceeding", 0) > 0:
-            fe = audit["first_exceedance"]
-            broken.append({"assumption": "disturbance bound F_w", "first_t_s": fe["t_s"], "vehicle": fe["vehicle"],
-                           "by": f"{audit['max_ratio']:.2f}x the bound at worst ({audit['steps_exceeding']} steps)"})
-        for e in audit.get("speed_excursions", []):
-            broken.append({"assumption": f"speed band ({e['kind']})", "first_t_s": e["first_t_s"],
-                           "vehicle": e["vehicle"], "by": f"{e['worst_speed_mps']:.1f} m/s over {e['steps']} steps"})
-    if health.get("infeasible", 0):
-        broken.append({"assumption": "sub-problem feasibility", "first_t_s": None, "vehicle": None,
-                       "by": f"{health['infeasible']} infeasible sub-problems"})
-    pred = sum((link or {}).get("planner_inputs", {}).get("used_predicted_plans", {}).values())
-    if pred:
-        broken.append({"assumption": "plans exchanged every step", "first_t_s": None, "vehicle": None,
-                       "by": f"{pred} uses of a predicted (older) plan"})
-    if diverged:
-        return {"verdict": "diverged", "explanation": "; ".join(f"{k}: {v}" for k, v in diverged.items()),
-                "broken_assumptions": broken}
-    if min_sep is None or not math.isfinite(min_sep):
-        held = True
-    else:
-        held = min_sep >= L_m
-    if held:
-        v = "held_although_assumption_broke" if broken else "held"
-        text = ("separation held" + (" although: " + "; ".join(b["assumption"] for b in broken) if broken else ""))
-    elif not guarantees_separation:
-        return {"verdict": "lost_no_guarantee", "broken_assumptions": broken,
-                "explanation": "separation lost; this planner does not avoid collisions, so there was no guarantee to keep"}
-    else:
-        v = "lost_assumption_broke" if broken else "lost_assumptions_held"
-        text = ("separation lost; broken: " + "; ".join(f"{b['assumption']} (first at {b['first_t_s']}s, {b['vehicle']}, {b['by']})" for b in broken)
-                if broken else "separation lost while every audited assumption held: a defect to investigate")
-    return {"verdict": v, "explanation": text, "broken_assumptions": broken}
+def analyse_run(result, limits: Mapping[str, VehicleLimits]) -> dict[str, WorldAnalysis]:
+    """The analysis of every world of a RunResult."""
+    ctx = context_for(result.scenario, limits)
+    return {name: analyse(w, ctx) for name, w in result.worlds.items()}

@@ -51,6 +51,7 @@ class _Progress:
 
 def cmd_run(args) -> int:
     from harness import report as rpt
+    from harness.analysis import analyse_run
     from harness.run import load_profiles, run_scenario, vehicle_limits
     from harness.scenario import dump, load
 
@@ -71,18 +72,20 @@ def cmd_run(args) -> int:
                           mirror=args.mavlink, realtime=args.realtime)
     for name, w in result.worlds.items():
         rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
-    rep = rpt.build_report(result, limits)
+    analyses = analyse_run(result, limits)
+    base = analyse_run(type(result)(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
+    rep = rpt.build_report(result, analyses, limits, base)
+    result.report = rep
     rec = None
     if scn.outputs.recording:
-        try:
-            from harness.recording import write_recording
-        except ImportError:
-            rec = {"error": "recording module not available"}
-        else:
-            rec = write_recording(result, run_dir / "recording.rrd", limits)
-    plots = rpt.plot(result, limits, run_dir) if scn.outputs.plots else []
+        from harness.recording import write_recording
+
+        rec = write_recording(result, run_dir / "recording.rrd", limits, analyses)
+    plots = rpt.plot(result, analyses, run_dir) if scn.outputs.plots else []
+    from harness.audit import solve_timing
+
     rep["timing"] = {"wall_time_s": time.perf_counter() - t0,
-                     "per_world_wall_s": {n: w.wall_time_s for n, w in result.worlds.items()},
+                     "per_world": {n: solve_timing(w) for n, w in result.worlds.items()},
                      "recording": rec}
     rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
     rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
@@ -106,10 +109,13 @@ def _summary(rep: dict, run_dir: Path) -> None:
         ms_txt = "n/a" if ms is None else f"{ms:8.1f} m ({ms - L:+.1f} vs L)"
         wp = "-".join(w["worst_pair"]) if w["worst_pair"] else "n/a"
         reached = sum(1 for a in w["arrivals"].values() if a["reached"])
+        wall = rep.get("timing", {}).get("per_world", {}).get(name, {}).get("wall_time_s")
         print(f"  {name:>6}: {w['verdict']:<32} min sep {ms_txt}, inside L {w['time_inside_L_s']:.1f} s, "
-              f"worst pair {wp}, arrived {reached}/{len(w['arrivals'])}, sim {w['sim_time_s']:.0f} s in {w['wall_time_s']:.1f} s wall")
+              f"worst pair {wp}, arrived {reached}/{len(w['arrivals'])}, sim {w['sim_time_s']:.0f} s"
+              + (f" in {wall:.1f} s wall" if wall is not None else ""))
         if w["verdict"] != "held":
-            print(f"          {w['explanation']}")
+            for line in w["explanation"]:
+                print(f"          {line}")
         if "arrival" in w:
             b = rep.get("baseline", {}).get("worlds", {}).get(name, {}).get("arrival", {})
             fmt = lambda x: "n/a" if x is None else f"{x:.2f} s"  # noqa: E731

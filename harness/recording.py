@@ -13,7 +13,8 @@ run; ``<id>`` an aircraft id; ``<a>-<b>`` a pair in scenario order). Timeline ``
 (duration, seconds of simulated time). Frame: local ENU metres (x east, y north, z up), declared on
 ``/world`` as ``RIGHT_HAND_Z_UP``::
 
-    /summary                           TextDocument (static): scenario, L, G, T, minimum separation per world
+    /summary                           TextDocument (static): scenario, L, G, T, per world the verdict,
+                                       minimum separation and the explanation
     /world                             ViewCoordinates RIGHT_HAND_Z_UP (static)
     /world/<w>/<id>/trail              Points3D, the truth position at the truth rate (the blueprint
                                        shows the last 60 s as a trail)
@@ -23,10 +24,10 @@ run; ``<id>`` an aircraft id; ``<a>-<b>`` a pair in scenario order). Timeline ``
                                        linear twin: along its velocity, wings level) + a static
                                        LineStrips3D silhouette in body x forward, y left, z up,
                                        span 0.4 L (not to scale), so heading and bank show
-    /world/<w>/<id>/frame/exclusion    Boxes3D, half-size (L/2, L/2, 50 ft), axis-aligned in ENU: two
+    /world/<w>/<id>/frame/exclusion    Boxes3D, half-size (L/2, L/2, H/2), axis-aligned in ENU: two
                                        boxes touching horizontally = inf-norm separation L, vertically
-                                       = 100 ft (NMAC); rows only when the aircraft enters or leaves
-                                       the problem (empty while out of it)
+                                       = the vertical separation H; rows only when the aircraft enters
+                                       or leaves the problem (empty while out of it)
     /world/<w>/<id>/plan               LineStrips3D, the plan made at each planner step, drawn at the
                                        aircraft's altitude; empty at steps where it got no plan
     /world/<w>/<id>/goal               Boxes3D, the terminal box (half-size G) at t = 0 and at each goal change
@@ -42,11 +43,13 @@ run; ``<id>`` an aircraft id; ``<a>-<b>`` a pair in scenario order). Timeline ``
                                        e.g. bank_cmd]
     /plots/<w>/<id>/controls_norm      Scalars, the *_norm channels [aileron, elevator, rudder, throttle]
     /plots/<w>/<id>/channels/<name>    Scalars, any other track channel
-    /plots/<w>/solve_time_s/step       Scalars, wall time of each planner step (sum of its sub-problems)
-    /plots/<w>/solve_time_s/<id>       Scalars, each vehicle's sub-problem time
-    /events/<w>                        TextLog: separation lost/regained, timeout, fallback, infeasible,
-                                       goal change, link loss, divergence, arrival (the run's events,
-                                       plus those derived from the result when the run did not log them)
+    /plots/<w>/solve_work/step         Scalars, deterministic solver work of each planner step (sum of its
+                                       sub-problems; wall-clock figures stay out of the recording so the
+                                       same seed gives the same recording)
+    /plots/<w>/solve_work/<id>         Scalars, each vehicle's sub-problem work
+    /events/<w>                        TextLog: the loop's events (goal change, join, drop-out, arrival,
+                                       divergence, timeout, fallback, infeasible, skipped steps, stale
+                                       states) and the analysis's separation lost/regained
 
 Multi-series entities hold one scalar per series in each row, named by a static SeriesLines.
 """
@@ -65,7 +68,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from harness.analysis import NMAC_VERTICAL_M, pair_metrics, pair_series, disturbance_series, separation_events
+from harness.analysis import WorldAnalysis, analyse_run
 from harness.result import Event, RunResult, Track, WorldResult
 from planners.base import VehicleLimits
 
@@ -89,7 +92,7 @@ _LEVELS = MappingProxyType({
 
 
 # Names used beside aircraft ids under /plots/<w>/.
-_RESERVED = frozenset({"separation", "disturbance", "solve_time_s"})
+_RESERVED = frozenset({"separation", "disturbance", "solve_work"})
 
 
 class RecordingError(ValueError):
@@ -243,7 +246,7 @@ def _scene_box(result: RunResult) -> tuple[np.ndarray, float] | None:
     return (lo + hi) / 2.0, float(max(np.max(hi[:2] - lo[:2]), 1.0))
 
 
-def _log_track(rec: rr.RecordingStream, w: str, vid: str, i: int, tr: Track, L: float) -> None:
+def _log_track(rec: rr.RecordingStream, w: str, vid: str, i: int, tr: Track, L: float, H: float) -> None:
     root = f"/world/{w}/{_e(vid)}"
     color = _palette(i, w)
     t = np.asarray(tr.t_s, dtype=float)
@@ -276,7 +279,7 @@ def _log_track(rec: rr.RecordingStream, w: str, vid: str, i: int, tr: Track, L: 
     edges = np.flatnonzero(np.diff(active.astype(np.int8))) + 1
     rows = np.concatenate([[0], edges])
     lengths = active[rows].astype(np.int32)
-    half = np.tile([L / 2.0, L / 2.0, NMAC_VERTICAL_M / 2.0], (int(lengths.sum()), 1))
+    half = np.tile([L / 2.0, L / 2.0, H / 2.0], (int(lengths.sum()), 1))
     rec.send_columns(f"{root}/frame/exclusion", indexes=_time(t[rows]),
                      columns=rr.Boxes3D.columns(half_sizes=half).partition(lengths))
     rec.log(f"{root}/frame/exclusion", rr.Boxes3D.from_fields(colors=color + [160], radii=rr.Radius.ui_points(1.0)), static=True)
@@ -316,7 +319,7 @@ def _log_goals(rec: rr.RecordingStream, w: str, world: WorldResult, scn: Any, G:
         tr = world.tracks.get(vid)
         t = np.array([r[0] for r in rows])
         centers = np.array([[x, y, _z_at(tr, tt) if tr is not None else 0.0] for tt, x, y in rows])
-        half = np.tile([G, G, NMAC_VERTICAL_M / 2.0], (len(rows), 1))
+        half = np.tile([G, G, 15.0], (len(rows), 1))
         path = f"/world/{w}/{_e(vid)}/goal"
         rec.send_columns(path, indexes=_time(t), columns=rr.Boxes3D.columns(centers=centers, half_sizes=half))
         rec.log(path, rr.Boxes3D.from_fields(colors=_palette(i, w), labels=f"goal {vid}", show_labels=True,
@@ -390,70 +393,26 @@ def _log_disturbance(rec: rr.RecordingStream, w: str, dist: Mapping, ids: Mappin
         _reference(rec, f"{root}/bound", t0, t1, 1.0, f"{_tag(w)} bound F_w")
 
 
-def _log_solve_times(rec: rr.RecordingStream, w: str, world: WorldResult, ids: Mapping[str, int]) -> None:
+def _log_solve_work(rec: rr.RecordingStream, w: str, world: WorldResult, ids: Mapping[str, int]) -> None:
     steps = [s for s in world.steps if s.stats]
     if not steps:
         return
-    root = f"/plots/{w}/solve_time_s"
-    _scalars(rec, f"{root}/step", [s.t_s for s in steps], [sum(x.time_s for x in s.stats) for s in steps],
-             f"{_tag(w)} step (sum of sub-problems) s", [230, 230, 230] if w == "jsbsim" else [150, 150, 150])
+    root = f"/plots/{w}/solve_work"
+    _scalars(rec, f"{root}/step", [s.t_s for s in steps], [float(sum(x.work for x in s.stats)) for s in steps],
+             f"{_tag(w)} step work (sum of sub-problems)", [230, 230, 230] if w == "jsbsim" else [150, 150, 150])
     for vid, i in ids.items():
         t = [s.t_s for s in steps if any(x.vehicle == vid for x in s.stats)]
-        y = [sum(x.time_s for x in s.stats if x.vehicle == vid) for s in steps if any(x.vehicle == vid for x in s.stats)]
-        _scalars(rec, f"{root}/{_e(vid)}", t, y, f"{_tag(w)} {vid} s", _palette(i, w))
+        y = [float(sum(x.work for x in s.stats if x.vehicle == vid)) for s in steps if any(x.vehicle == vid for x in s.stats)]
+        _scalars(rec, f"{root}/{_e(vid)}", t, y, f"{_tag(w)} {vid} work", _palette(i, w))
 
 
-def _is_timeout(status: str) -> bool:
-    s = status.lower()
-    return "time" in s and "limit" in s
-
-
-def world_events(world: WorldResult, scn: Any, series: Mapping, L: float) -> list[Event]:
-    """The world's events plus those derivable from the result when the run loop did not log them:
-    separation lost/regained (from the dense series), timeouts, fallbacks and infeasible sub-problems
-    (from the solve stats), goal changes (from the scenario), divergence and arrivals. Sorted by time."""
-    events = list(world.events)
-    have = {e.kind for e in events}
-    if not have & {"separation_lost", "separation_regained"}:
-        for e in separation_events(series, L):
-            a, b = e["pair"]
-            s = series[(a, b)]
-            if e["kind"] == "separation_lost":
-                # The episode's depth: minimum separation until the pair is back outside L.
-                inside = s["active"] & (s["sep_inf_m"] < L)
-                j = int(np.searchsorted(s["t_s"], e["t_s"] - 1e-9))
-                k = j
-                while k < len(inside) and inside[k]:
-                    k += 1
-                depth = float(np.min(s["sep_inf_m"][j:max(k, j + 1)]))
-                text = f"{a}-{b}: separation lost (inf-norm {depth:.0f} m at worst < L = {L:g} m)"
-            else:
-                text = f"{a}-{b}: separation regained (>= L = {L:g} m)"
-            events.append(Event(e["t_s"], e["kind"], None, text))
-    for step in world.steps:
-        for st in step.stats:
-            if "timeout" not in have and _is_timeout(st.status):
-                events.append(Event(step.t_s, "timeout", st.vehicle, f"{st.vehicle}: solver time limit at step {step.k} ({st.time_s:.2f} s, {st.status})"))
-            if "fallback" not in have and st.fallback:
-                events.append(Event(step.t_s, "fallback", st.vehicle, f"{st.vehicle}: fell back to the candidate at step {step.k}"))
-            if "infeasible" not in have and st.infeasible:
-                events.append(Event(step.t_s, "infeasible", st.vehicle, f"{st.vehicle}: sub-problem infeasible at step {step.k} ({st.status})"))
-    if "goal_change" not in have:
-        for a in scn.aircraft:
-            for c in a.goal_changes:
-                events.append(Event(c.t_s, "goal_change", a.id, f"{a.id}: goal moved to ({c.x_m:.0f}, {c.y_m:.0f}) m"))
-    if "divergence" not in have:
-        for vid, why in world.diverged.items():
-            tr = world.tracks.get(vid)
-            t = 0.0
-            if tr is not None and len(tr.t_s):
-                ok = np.flatnonzero(np.all(np.isfinite(tr.pos_m), axis=1))
-                t = float(tr.t_s[ok[-1]]) if ok.size else float(tr.t_s[0])
-            events.append(Event(t, "divergence", vid, f"{vid}: diverged ({why})"))
-    if "arrival" not in have:
-        for vid, t in world.arrivals_s.items():
-            if t is not None:
-                events.append(Event(float(t), "arrival", vid, f"{vid}: arrived"))
+def world_events(an: WorldAnalysis) -> list[Event]:
+    """The loop's events and the analysis's separation events, sorted by time."""
+    events = [Event(e["t_s"], e["kind"], e["vehicle"], e["text"]) for e in an.events]
+    for e in an.separation_events:
+        a, b = e["pair"]
+        word = "lost (< L)" if e["kind"] == "separation_lost" else "regained (>= L)"
+        events.append(Event(e["t_s"], e["kind"], None, f"{a}-{b}: separation {word}, L = {an.L_m:g} m"))
     return sorted(events, key=lambda e: e.t_s)
 
 
@@ -465,18 +424,13 @@ def _log_events(rec: rr.RecordingStream, w: str, events: Sequence[Event]) -> Non
                                                 level=[_LEVELS.get(e.kind, "INFO") for e in events]))
 
 
-def _summary(scn: Any, L: float, G: float, T: float, metrics: Mapping[str, list], result: RunResult) -> str:
+def _summary(scn: Any, L: float, G: float, T: float, analyses: Mapping[str, WorldAnalysis]) -> str:
     lines = [f"# {scn.name}", "", f"L = {L:g} m (inf-norm), G = {G:g} m, T = {T:g} s, planner `{scn.planner.name}`", ""]
-    for w, rows in metrics.items():
-        mins = [r["min_separation_m"] for r in rows if r["min_separation_m"] is not None]
-        worst = min(mins) if mins else None
-        txt = f"{worst:.1f} m" if worst is not None else "n/a"
-        lines.append(f"- **{WORLD_LABELS.get(w, w)}**: minimum separation {txt}")
-    # report.json's worlds.<w>.verdict / explanation, when the report was built before the recording.
-    reports = result.report.get("worlds", {}) if isinstance(result.report, dict) else {}
-    for w, rep in (reports.items() if isinstance(reports, dict) else ()):
-        if isinstance(rep, dict) and isinstance(rep.get("verdict"), str):
-            lines.append(f"- {WORLD_LABELS.get(w, w)} verdict: `{rep['verdict']}`: {rep.get('explanation', '')}")
+    for w, an in analyses.items():
+        ms = an.min_separation_m
+        txt = f"{ms:.1f} m" if ms is not None else "n/a"
+        lines += [f"- **{WORLD_LABELS.get(w, w)}**: `{an.verdict.verdict}`, minimum separation {txt}", ""]
+        lines += [f"  {x}" for x in an.verdict.explanation] + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -524,7 +478,7 @@ def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, t
                  for q in ("speed_mps", "altitude_m", "attitude_deg", "controls_norm")]
         per_aircraft.append(rrb.Grid(*views, grid_columns=2, name=vid))
     planner = rrb.Horizontal(
-        plot(origin="/plots", name="solve time (s)", contents=[f"+ /plots/{w}/solve_time_s/**" for w in worlds]),
+        plot(origin="/plots", name="solver work per step", contents=[f"+ /plots/{w}/solve_work/**" for w in worlds]),
         rrb.TextLogView(origin="/events", name="events"),
         name="planner & events",
     )
@@ -535,18 +489,22 @@ def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, t
                          rrb.TimePanel(timeline=TIMELINE, state="collapsed", play_state="paused"), collapse_panels=False)
 
 
-def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleLimits]) -> dict[str, Any]:
+def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleLimits],
+                    analyses: Mapping[str, WorldAnalysis] | None = None) -> dict[str, Any]:
     """Write the run's recording and return {'seconds': wall time to write (s), 'bytes': file size, 'path'}.
 
     path: the .rrd file, or a directory (then ``<path>/recording.rrd``). limits: VehicleLimits per
-    aircraft id (F_w for the disturbance audit). The file appears atomically: it is written to a
-    temporary name in the same directory and renamed over the target when complete.
+    aircraft id. analyses: the run's analysis per world (computed here when not given). The file appears
+    atomically: it is written to a temporary name in the same directory and renamed over the target
+    when complete.
     """
     t_start = time.perf_counter()
     path = Path(path)
     if path.is_dir() or path.suffix != ".rrd":
         path = path / RECORDING_NAME
     scn, L, G, T = _check(result, limits)
+    if analyses is None:
+        analyses = analyse_run(result, limits)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
 
@@ -556,7 +514,8 @@ def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleL
     t0, t1 = _span(result)
     box = _scene_box(result)
 
-    rec = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
+    # The same scenario and seed give the same recording id: a re-run replaces, not duplicates, in the viewer.
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id=str(uuid.uuid5(uuid.NAMESPACE_URL, f"{scn.name}/{scn.seed}")))
     try:
         # Wall-clock log_time would only add noise: everything here is on sim_time or static.
         rec.set_log_time_enabled(False)
@@ -569,25 +528,22 @@ def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleL
         rec.send_blueprint(bp, make_active=True, make_default=True)
         rec.send_recording_name(f"{scn.name} (seed {scn.seed})")
         rec.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        metrics = {}
         for w, world in result.worlds.items():
+            an = analyses[w]
             # Colour index from the scenario order, so an aircraft has the same hue everywhere.
             ids = {v: i for i, v in enumerate(ids_all) if v in world.tracks or any(v in s.plans for s in world.steps)}
             for i, vid in enumerate(ids_all):
                 tr = world.tracks.get(vid)
                 if tr is not None:
-                    _log_track(rec, w, vid, i, tr, L)
+                    _log_track(rec, w, vid, i, tr, L, an.H_m)
                     _log_series(rec, w, vid, i, tr)
             _log_plans(rec, w, world, ids)
             _log_goals(rec, w, world, scn, G, ids)
-            series = pair_series(world)
-            metrics[w] = pair_metrics(series, L)
-            _log_separation(rec, w, series, L, t0, t1)
-            dist = disturbance_series(world, T, limits)
-            _log_disturbance(rec, w, dist, ids, t0, t1)
-            _log_solve_times(rec, w, world, ids)
-            _log_events(rec, w, world_events(world, scn, series, L))
-        rec.log("/summary", rr.TextDocument(_summary(scn, L, G, T, metrics, result), media_type=rr.MediaType.MARKDOWN), static=True)
+            _log_separation(rec, w, an.series, L, t0, t1)
+            _log_disturbance(rec, w, an.disturbance, ids, t0, t1)
+            _log_solve_work(rec, w, world, ids)
+            _log_events(rec, w, world_events(an))
+        rec.log("/summary", rr.TextDocument(_summary(scn, L, G, T, analyses), media_type=rr.MediaType.MARKDOWN), static=True)
         rec.flush()
         rec.disconnect()  # closes the file and writes the footer
         os.replace(tmp, path)

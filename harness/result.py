@@ -33,7 +33,15 @@ class Track:
 
 @dataclass
 class PlannerStep:
-    """One planner step: the measured states it used (x = (r, v), (4,)), the plans it returned, stats."""
+    """One planner step.
+
+    states: the measured states the planner used (x = (r, v), (4,), m and m/s); plans: the plans it
+    returned; stats: one per sub-problem. truth: the exact truth state (4,) of every simulated aircraft
+    at t_s (the analysis channel: the disturbance audit reads it). skipped: the step was skipped (an
+    active aircraft had never been heard); active: the aircraft in the problem at this step; stale /
+    predicted: aircraft whose state was stale / whose plan was an older one's continuation; arrived:
+    aircraft the planner reported arrived (they leave the problem after this step).
+    """
 
     k: int
     t_s: float
@@ -41,12 +49,20 @@ class PlannerStep:
     plans: dict[str, Plan]
     stats: list[SolveStats]
     info: dict[str, Any] = field(default_factory=dict)
+    truth: dict[str, np.ndarray] = field(default_factory=dict)
+    skipped: bool = False
+    active: tuple[str, ...] = ()
+    stale: tuple[str, ...] = ()
+    predicted: tuple[str, ...] = ()
+    arrived: tuple[str, ...] = ()
 
 
 @dataclass
 class Event:
     t_s: float
-    kind: str  # separation_lost, separation_regained, timeout, fallback, goal_change, link_loss, divergence, arrival
+    # goal_change, join, drop_out, arrival, divergence, timeout, fallback, infeasible, candidate_infeasible,
+    # no_plan, stale_state, predicted_plan, step_skipped (the loop); separation_lost/_regained (analysis)
+    kind: str
     vehicle: str | None
     text: str
 
@@ -62,8 +78,11 @@ class WorldResult:
     arrivals_s: dict[str, float | None] = field(default_factory=dict)
     diverged: dict[str, str] = field(default_factory=dict)  # aircraft -> reason (NaN, stall, ground)
     link: dict[str, Any] | None = None  # link counters when the MAVLink link was in the loop
+    # Linear world: per aircraft the ZOH segments flown, rows (t0_s, t1_s, x, y, vx, vy, ax, ay, active),
+    # from which the exact continuous-time separation follows (harness/separation.py).
+    segments: dict[str, np.ndarray] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
-    wall_time_s: float = float("nan")
+    wall_time_s: float = float("nan")  # a measurement: reported under timing only
 
 
 @dataclass
@@ -74,20 +93,3 @@ class RunResult:
     run_dir: str | None = None
     # The same worlds flown by a reference variant of the planner (for 'arrival': coordination off).
     baselines: dict[str, WorldResult] = field(default_factory=dict)
-
-
-def update_membership(t_s: float, member: dict[str, tuple[float, float | None]], waiting: list[str],
-                      active: list[str]) -> list[Event]:
-    """Move vehicles whose join time (s) has come from ``waiting`` to ``active`` and drop those whose
-    drop-out time has come, in place; returns the join/drop_out events. Both worlds call this at each
-    planner step so that membership changes on the same steps in each."""
-    events = []
-    for v, (join_s, drop_s) in member.items():
-        if v in waiting and t_s >= join_s - 1e-9:
-            waiting.remove(v)
-            active.append(v)
-            events.append(Event(t_s, "join", v, f"{v} joined the problem"))
-        if v in active and drop_s is not None and t_s >= drop_s - 1e-9:
-            active.remove(v)
-            events.append(Event(t_s, "drop_out", v, f"{v} dropped out of the problem"))
-    return events

@@ -68,10 +68,14 @@ class PlannerSpec(_Strict):
     separation_L_m: float = Field(default=500.0, gt=0)  # inf-norm separation L
     goal_tolerance_m: float = Field(default=300.0, gt=0)  # terminal box half-width G
     order: list[str] | str = "scenario"  # DMPC sub-problem order: scenario | random | a list of every id
-    time_limit_s: float = Field(default=2.0, gt=0)  # per sub-problem
+    # Wall-clock limit per sub-problem (s), applied only under --realtime (paced to the wall clock);
+    # otherwise solves are bounded by the planner's deterministic work budgets (planner.options), so a
+    # seed gives the same result on a quiet or a loaded machine.
+    time_limit_s: float = Field(default=2.0, gt=0)
     mip_rel_gap: float = Field(default=0.05, ge=0, le=1)
-    init: Literal["centralized", "sequential"] = "sequential"  # the initial feasible solution
-    options: dict[str, Any] = {}  # planner-specific; the planner validates them
+    # Planner-specific, validated by the planner's own Options model when the scenario is loaded; the
+    # resolved scenario holds every default.
+    options: dict[str, Any] = {}
 
 
     @field_validator("order")
@@ -104,7 +108,7 @@ class Simulation(_Strict):
     duration_s: float = Field(default=600.0, gt=0)  # upper bound; the run ends when all have arrived
     fdm_hz: float = Field(default=120.0, gt=0)
     autopilot_hz: float = Field(default=40.0, gt=0)
-    truth_hz: float = Field(default=10.0, gt=0)
+    truth_hz: float = Field(default=10.0, ge=10)  # the separation analysis assumes >= 10 Hz
     wind: Wind = Wind()
     turbulence: Turbulence = Turbulence()
     linear_disturbance: LinearDisturbance = LinearDisturbance()
@@ -146,6 +150,14 @@ class Link(_Strict):
     realtime: bool = False
 
 
+class Analysis(_Strict):
+    """How the harness judges a run besides the planner's own metric."""
+
+    # Vertical separation H (m): a loss of separation as air traffic control counts it is horizontal
+    # distance < L and vertical < H. 300 m is the 1000 ft step of metric flight levels.
+    vertical_separation_m: float = Field(default=300.0, gt=0)
+
+
 class Outputs(_Strict):
     dir: str = "runs"
     recording: bool = True
@@ -162,6 +174,7 @@ class Scenario(_Strict):
     planner: PlannerSpec = PlannerSpec()
     simulation: Simulation = Simulation()
     link: Link = Link()
+    analysis: Analysis = Analysis()
     outputs: Outputs = Outputs()
 
     @field_validator("aircraft")
@@ -286,11 +299,28 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
 
 
 def load(path: str | Path, overrides: list[str] | None = None) -> Scenario:
-    """Load, override and validate a scenario file; raises ScenarioError (one line) on bad input."""
+    """Load, override and validate a scenario file, planner options included (every default filled in);
+    raises ScenarioError (one line) on bad input."""
     data = load_raw(path)
     if overrides:
         data = apply_overrides(data, overrides)
-    return parse(data, str(path))
+    return resolve_planner_options(parse(data, str(path)), str(path))
+
+
+def resolve_planner_options(scn: Scenario, source: str = "<scenario>") -> Scenario:
+    """The scenario with ``planner.options`` validated by the planner's Options model and every default
+    filled in; ScenarioError naming the key and the allowed values otherwise."""
+    from planners.base import UnknownPlannerError, resolve_planner, validate_options
+
+    try:
+        cls = resolve_planner(scn.planner.name)
+    except UnknownPlannerError as exc:
+        raise ScenarioError(f"{source}: planner.name: {exc}") from None
+    try:
+        opts = validate_options(cls, scn.planner.options)
+    except ValueError as exc:
+        raise ScenarioError(f"{source}: planner.{exc}") from None
+    return scn.model_copy(update={"planner": scn.planner.model_copy(update={"options": opts})})
 
 
 def dump(scn: Scenario) -> str:
