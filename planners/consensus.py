@@ -2,12 +2,13 @@
 
 The coordination variable of vehicle i is xi_i, the team arrival time it currently believes in (s of
 simulated time). It is exchanged as an ETA with a time stamp, ``(t_sent, from, to, eta = xi - t_sent)``,
-so the receiver recovers ``xi_j = t_sent + eta`` exactly however long the message travelled: that is the
-delay compensation term ``theta_j(t - tau_ij) + v_ij`` of the seed's eq. 12 (an absolute arrival time
-does not age). With ``compensate=False`` the receiver treats the ETA as current (``t_recv + eta``), the
-uncompensated case the seed warns about (each delay biases the team later by tau).
+so the receiver recovers ``xi_j = t_sent + eta`` exactly however long the message travelled: the delay
+compensation of Ren & Beard style consensus with communication delays, ``theta_j(t - tau_ij) + v_ij``
+(an absolute arrival time does not age). With ``compensate=False`` the receiver treats the ETA as current
+(``t_recv + eta``): each delay then biases the team later by that delay.
 
-Update (seed eq. 15/16 with eq. 12's weights; Nedic-Ozdaglar-Parrilo projected consensus):
+Update (a weighted average with a positive self weight, the weights a_ij a receiver's trust in each
+sender; projected as in Nedic-Ozdaglar-Parrilo constrained consensus):
 
     xi_i <- P_[lo_i, hi_i]( xi_i + gain * sum_j a_ij (xi_j - xi_i) / (1 + sum_j a_ij) )
 

@@ -1,4 +1,5 @@
-"""Decentralized information filter (seed section 2.1, eq. 7-10) for a 2-D constant-velocity vehicle.
+"""Decentralized information filter (information-form Kalman filter, fused by adding contributions) for
+a 2-D constant-velocity vehicle.
 
 State x = (x, y, vx, vy) in m and m/s. The filter carries the information state y = P^-1 x and the
 Fisher information Y = P^-1. Every source that reports on the vehicle (its own navigation, neighbours
@@ -40,8 +41,9 @@ def report_covariance(sigma_pos_m: float, sigma_vel_mps: float) -> np.ndarray:
 
 @dataclass
 class InformationFilter:
-    """Information-form Kalman filter. Starts with (almost) no information: Y0 = eps I, y0 = 0, the small
-    non-zero initial value the seed recommends (robust to the unknown initial statistics)."""
+    """Information-form Kalman filter. Starts with (almost) no information: Y0 = eps I, y0 = 0: a small
+    non-zero Y0 keeps Y invertible for the first prediction while assuming nothing about the unknown
+    initial statistics (the first reports then dominate)."""
 
     q_mps2: float
     y: np.ndarray

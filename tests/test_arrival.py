@@ -1,10 +1,11 @@
 """The arrival planner: consensus, drop-outs, speed limits, the information filter, paths, metrics.
 
-Closed-loop tests fly the point-mass driver in tests/test_arrival_driver.py (same limits as the planner).
+Closed-loop tests fly the point-mass driver in tests/arrival_driver.py (same limits as the planner).
 """
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -15,9 +16,11 @@ import harness.scenario as scenario_mod
 from harness.arrival_report import arrival_metrics, side_by_side
 from harness.result import PlannerStep, Track, WorldResult
 from planners.arrival import (
-    DEFAULT_OPTIONS,
     AlongProfile,
+    ArrivalOptions,
     ArrivalPlanner,
+    effective_exchange,
+    parse_options,
     Path,
     build_path,
     lengthen,
@@ -25,10 +28,11 @@ from planners.arrival import (
     turns_long_way,
     zoh_track,
 )
-from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState, resolve_planner
+from planners.base import (Capabilities, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
+                           resolve_planner, validate_options)
 from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
 from planners.info_filter import InformationFilter, contribution, report_covariance
-from test_arrival_driver import fly, setup_from_scenario
+from tests.arrival_driver import fly, setup_from_scenario
 
 SCEN = "scenarios/arrival4.yaml"
 
@@ -52,25 +56,141 @@ def test_selectable_by_name_and_scenarios_load():
 
 def test_unknown_option_is_a_clear_error():
     setup = setup_from_scenario(_scn(), {"gian": 0.5})
-    with pytest.raises(ValueError, match=r"unknown option\(s\) gian; allowed: coordination, topology"):
+    with pytest.raises(ValueError, match=r"^arrival planner: options.gian: unknown option; allowed: coordination, topology"):
         ArrivalPlanner(setup)
 
 
 @pytest.mark.parametrize(
     "opts, msg",
     [
-        ({"gain": 0.0}, "gain"),
-        ({"topology": "star"}, "unknown topology 'star'"),
-        ({"topology": [["uav1", "uavX"]]}, "unknown vehicle 'uavX'"),
-        ({"delay_s": {"uav1-uav2": 1.0}}, "from->to"),
-        ({"speed_min_mps": 260.0}, "empty speed band"),
-        ({"threats": [{"x_m": 0, "y_m": 0}]}, "threat"),
-        ({"lengthening": "spiral"}, "lengthening"),
+        ({"gain": 0.0}, r"options.gain: Input should be greater than 0"),
+        ({"gain": 1.5}, r"options.gain: Input should be less than or equal to 1"),
+        ({"topology": "star"}, r"options.topology: unknown topology 'star'; allowed: complete, ring, bidirectional_ring, line"),
+        ({"topology": [["uav1", "uavX"]]}, r"options: topology edge .* unknown vehicle 'uavX'; known: uav1"),
+        ({"topology_schedule": [{"t_s": 5.0, "topology": "mesh"}]}, r"options.topology_schedule.0.topology: unknown topology 'mesh'"),
+        ({"topology_schedule": [{"t_s": 5.0, "topology": "ring", "when": 1}]},
+         r"options.topology_schedule.0.when: unknown option; allowed: t_s, topology$"),
+        ({"threats": [{"x_m": 0, "y_m": 0, "radius_m": 5.0, "z_m": 0}]},
+         r"options.threats.0.z_m: unknown option; allowed: x_m, y_m, radius_m$"),
+        ({"delay_s": {"uav1-uav2": 1.0}}, r"options.delay_s: delay_s key 'uav1-uav2' must be 'from->to'"),
+        ({"delay_s": {"uav1->uav9": 1.0}}, r"options: delay_s key 'uav1->uav9' must be 'from->to' with known ids"),
+        ({"delay_s": -0.5}, r"options.delay_s: delays must be >= 0 s"),
+        ({"delay_s": "fast"}, r"options.delay_s: must be a number \(s\) or a mapping"),
+        ({"delay_jitter_s": -1.0}, r"options.delay_jitter_s: Input should be greater than or equal to 0"),
+        ({"message_loss": 1.0}, r"options.message_loss: Input should be less than 1"),
+        ({"weights": {"uav1->uav2": 0.0}}, r"options.weights.uav1->uav2: Input should be greater than 0"),
+        ({"speed_min_mps": 260.0}, r"vehicle uav1: empty speed band \[260, 250\] m/s"),
+        ({"accel_min_mps2": 2.0}, r"options.accel_min_mps2: Input should be less than 0"),
+        ({"lateral_accel_mps2": 0.0}, r"options.lateral_accel_mps2: Input should be greater than 0"),
+        ({"threats": [{"x_m": 0, "y_m": 0}]}, r"options.threats.0.radius_m: Field required"),
+        ({"threats": [{"x_m": 0, "y_m": 0, "radius_m": -5.0}]}, r"options.threats.0.radius_m: Input should be greater than 0"),
+        ({"lengthening": "spiral"}, r"options.lengthening: Input should be 'auto', 'loiter', 'sturn' or 'none'"),
+        ({"exchange": "radio"}, r"options.exchange: Input should be 'auto', 'internal' or 'link'"),
+        ({"observers": "some"}, r"options.observers: Input should be 'in_neighbours', 'none' or 'all'"),
+        ({"report_noise_m": 10.0, "report_noise_mps": 0.0}, r"options: report_noise_mps must be > 0 when report_noise_m > 0"),
+        ({"plan_dt_s": 0.0}, r"options.plan_dt_s: Input should be greater than 0"),
     ],
 )
-def test_bad_options_are_rejected(opts, msg):
-    with pytest.raises(ValueError, match=msg):
+def test_bad_options_are_rejected_in_one_line_naming_the_option(opts, msg):
+    with pytest.raises(ValueError, match=msg) as exc:
         ArrivalPlanner(setup_from_scenario(_scn(), opts))
+    assert "\n" not in str(exc.value)
+
+
+def test_options_model_states_every_default_with_a_description():
+    resolved = validate_options(ArrivalPlanner, {})
+    assert resolved == ArrivalOptions().model_dump()
+    assert resolved["exchange"] == "auto" and resolved["gain"] == 1.0 and resolved["topology"] == "complete"
+    assert resolved["settle_tol_s"] == 2.0 and resolved["neighbour_timeout_s"] is None
+    for name, f in ArrivalOptions.model_fields.items():
+        assert f.description, name
+    # What a scenario file holds survives the harness's validate -> resolved-scenario round trip.
+    opts = _scn("scenarios/arrival_threat.yaml").planner.options
+    once = validate_options(ArrivalPlanner, opts)
+    assert validate_options(ArrivalPlanner, once) == once
+    assert once["threats"] == [{"x_m": 9500.0, "y_m": 4000.0, "radius_m": 2000.0}] and once["threat_margin_m"] == 300.0
+    # The harness's one-line message (without the vehicle ids, which only the planner knows).
+    with pytest.raises(ValueError, match=r"^options.gain: Input should be greater than 0"):
+        validate_options(ArrivalPlanner, {"gain": -1.0})
+
+
+def test_vehicle_ids_are_checked_when_the_context_names_them():
+    assert parse_options({"topology": [["a", "b"]]}, ("a", "b")).topology == [["a", "b"]]
+    with pytest.raises(ValueError, match=r"unknown vehicle 'c'"):
+        parse_options({"topology": [["a", "c"]]}, ("a", "b"))
+    with pytest.raises(ValueError, match=r"weights key 'a->c'"):
+        parse_options({"weights": {"a->c": 2.0}}, ("a", "b"))
+
+
+def test_capabilities_declare_no_separation_claim_and_the_coordination_off_baseline():
+    caps = capabilities_of(ArrivalPlanner)
+    assert caps == Capabilities(
+        claims_separation=False,
+        baseline={"coordination": False},
+        baseline_label="each aircraft on its own path at its own speed (coordination off)",
+        exchanges_messages=True,
+        arrival_metrics=True,
+    )
+    # The baseline overrides are valid options and do change them (so the harness flies the baseline).
+    assert validate_options(ArrivalPlanner, dict(caps.baseline)) != validate_options(ArrivalPlanner, {})
+
+
+@pytest.mark.parametrize(
+    "exchange, link_available, expected",
+    [("auto", True, "link"), ("auto", False, "internal"), ("link", True, "link"), ("link", False, "internal"),
+     ("internal", True, "internal"), ("internal", False, "internal")],
+)
+def test_exchange_resolves_from_the_link_availability(exchange, link_available, expected):
+    assert effective_exchange(exchange, link_available) == expected
+    setup = replace(setup_from_scenario(_scn(), {"exchange": exchange}), link_available=link_available)
+    pl = ArrivalPlanner(setup)
+    out = pl.step(_first_input(_scn()))
+    assert out.info["exchange"] == expected and "broadcast" not in out.info
+    if expected == "link":
+        assert set(out.broadcast) == set(setup.vehicles) and out.info["messages"] == []
+        assert all(x == out.info["consensus_s"][v] for v, x in out.broadcast.items())
+    else:
+        assert out.broadcast == {} and {m[1] for m in out.info["messages"]} == set(setup.vehicles)
+
+
+def _first_input(scn) -> PlannerInput:
+    states = {a.id: VehicleState(np.array([a.start.x_m, a.start.y_m]), 180.0 * np.array([math.sin(math.radians(a.heading_deg)), math.cos(math.radians(a.heading_deg))])) for a in scn.aircraft}
+    goals = {a.id: np.array([a.goal.x_m, a.goal.y_m]) for a in scn.aircraft}
+    return PlannerInput(0.0, 0, states, goals, {}, tuple(states))
+
+
+def _open_loop(setup: PlannerSetup, scn, n_steps: int, feed_back: bool) -> list:
+    """Step the planner n_steps with perfect tracking (each plan flown exactly for one step). feed_back:
+    hand the broadcast values back as an ideal link would (to every other vehicle, sent at the step's
+    time, delivered by the next step). Returns per step (consensus values, plan positions)."""
+    pl = ArrivalPlanner(setup)
+    inp = _first_input(scn)
+    states = dict(inp.states)
+    messages: tuple = ()
+    rec = []
+    for k in range(n_steps):
+        t = float(k) * setup.T_s
+        out = pl.step(PlannerInput(t, k, states, inp.goals, {}, inp.active, messages=messages))
+        rec.append((dict(out.info["consensus_s"]), {v: p.positions_m.tolist() for v, p in out.plans.items()}))
+        if feed_back:
+            messages = tuple((t, s, r, x) for s, x in out.broadcast.items() for r in setup.vehicles if r != s)
+        for v, plan in out.plans.items():
+            p, vel, _ = plan.reference(t + setup.T_s)
+            states[v] = VehicleState(p, vel, t + setup.T_s)
+    return rec
+
+
+def test_messages_from_the_link_drive_the_consensus_like_the_internal_channel():
+    # With an ideal link (every value delivered by the next step) the link mode is the internal delay
+    # channel exactly: same agreed times, same plans. Without deliveries the vehicles never agree.
+    scn = _scn()
+    opts = {"delay_s": 0.0}
+    internal = _open_loop(replace(setup_from_scenario(scn, opts), link_available=False), scn, 15, feed_back=False)
+    linked = _open_loop(replace(setup_from_scenario(scn, opts), link_available=True), scn, 15, feed_back=True)
+    deaf = _open_loop(replace(setup_from_scenario(scn, opts), link_available=True), scn, 15, feed_back=False)
+    assert linked == internal
+    assert np.ptp(list(internal[-1][0].values())) < 1.0 < np.ptp(list(internal[0][0].values()))
+    assert np.ptp(list(deaf[-1][0].values())) > 10.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -105,7 +225,7 @@ def test_consensus_converges_to_the_average_on_a_fixed_directed_ring():
     x0 = np.array([80.0, 40.0, 100.0, 65.0, 90.0, 71.0])
     h = _run_network(ins, x0, 200)
     assert np.ptp(h[-1]) < 1e-6
-    # Directed ring with eq. 16 weights (1/2 self, 1/2 neighbour) is doubly stochastic: the average stays.
+    # Directed ring with unit weights (1/2 self, 1/2 neighbour) is doubly stochastic: the average stays.
     assert h[-1].mean() == pytest.approx(x0.mean(), abs=1e-6)
     assert np.ptp(h[0]) > 1.0  # it did have to converge
 
@@ -123,7 +243,7 @@ def test_consensus_converges_under_delays(delay_steps):
 
 
 def test_uncompensated_delay_biases_the_team_late():
-    """Without the time stamp (eq. 12's compensation) each hop adds its delay: the value drifts."""
+    """Without the time stamp (the delay compensation) each hop adds its delay: the value drifts."""
     ids = ["a", "b", "c"]
     ins = parse_topology("complete", ids)
     final = {}
@@ -149,8 +269,10 @@ def test_projection_reaches_a_point_every_vehicle_can_meet():
     ins = parse_topology("line", ids)
     lo = {"a": 0.0, "b": 0.0, "c": 95.0, "d": 0.0}  # c cannot arrive before 95 s
     h = _run_network(ins, np.array([50.0, 60.0, 70.0, 80.0]), 300, lo=lo)
-    # 'line' has a as root: the root never hears c, so projected consensus needs a spanning-tree
-    # path from the constrained node; use the ring for the check and keep the line as a non-example.
+    # 'line' has a as root: the root never hears c, so the constraint cannot travel up to it. The
+    # team splits: a keeps its own value, b follows a, c is held at its bound and d follows c.
+    assert h[-1] == pytest.approx([50.0, 50.0, 95.0, 95.0], abs=1e-6)
+    # On the ring every vehicle hears c through the others: the team agrees on a time c can meet.
     ins = parse_topology("ring", ids)
     h = _run_network(ins, np.array([50.0, 60.0, 70.0, 80.0]), 300, lo=lo)
     assert np.ptp(h[-1]) < 1e-3 and h[-1][2] >= 95.0 - 1e-9
@@ -197,7 +319,7 @@ def test_arrival4_coordinated_spread_far_below_baseline():
 
 
 def test_nearest_vehicle_lengthens_its_path_and_stays_in_band():
-    # Table 2's +-8 m/s^2: uav2 slows within a few seconds, so an S-turn sized for the preferred speed
+    # A fighter's nominal +-8 m/s^2: uav2 slows within a few seconds, so an S-turn sized for the preferred speed
     # fits before its goal. With the f16's own -2 (the scenario's value) it needs 30 s to slow and only
     # v_min's tighter turns fit: it then flies at v_min, without the margin checked here.
     w = fly(_scn(), {"accel_min_mps2": -8.0, "accel_max_mps2": 8.0})
@@ -205,13 +327,13 @@ def test_nearest_vehicle_lengthens_its_path_and_stays_in_band():
     assert kinds & {"sturn", "loiter"}
     last = [s for s in w.steps if "uav2" in s.info["speed_cmd_mps"]][-1]
     lo, hi = last.info["speed_limits_mps"]["uav2"]
-    # Lengthened so that it is back off the lower limit with margin (seed 2.3).
+    # Lengthened so that it is back off the lower limit with margin: room to slow for the next change.
     assert last.info["speed_cmd_mps"]["uav2"] > lo + 0.1 * (hi - lo)
 
 
 def test_consensus_under_larger_delays_and_jitter_still_arrives_together():
     # 1-2 s delays, 20 % loss, directed ring: gain 0.5 (a full gain rings for long under delays).
-    # Table 2's +-8 m/s^2: with the f16's -2 the team agrees only after 9 s, when uav2 (still
+    # A fighter's nominal +-8 m/s^2: with the f16's -2 the team agrees only after 9 s, when uav2 (still
     # slowing from 212 m/s) no longer finds a lengthened path that fits before its goal.
     w = fly(_scn(), {"delay_s": 1.0, "delay_jitter_s": 1.0, "message_loss": 0.2, "gain": 0.5,
                      "accel_min_mps2": -8.0, "accel_max_mps2": 8.0})
@@ -254,11 +376,30 @@ def test_threat_detour_keeps_out_and_arrives_together():
     assert first > np.hypot(12000.0, 7000.0) + 200.0
 
 
+def _world_record(w: WorldResult) -> list:
+    """Everything a run produced, as plain values: tracks, arrivals, and per step the states, the plans
+    (every sample), the solve statistics (except their wall time) and the info."""
+    rec: list = [w.arrivals_s]
+    for v, tr in sorted(w.tracks.items()):
+        rec.append((v, tr.t_s.tolist(), tr.pos_m.tolist(), tr.vel_mps.tolist(), tr.active.tolist()))
+    for s in w.steps:
+        plans = {v: (p.t0_s, p.dt_s, p.positions_m.tolist(), p.velocities_mps.tolist(), p.accels_mps2.tolist(),
+                     p.arrival_step) for v, p in s.plans.items()}
+        stats = [(st.vehicle, st.step, st.status, st.fallback, st.infeasible, st.extra) for st in s.stats]
+        rec.append((s.k, s.t_s, {v: x.tolist() for v, x in s.states.items()}, plans, stats, repr(s.info)))
+    return rec
+
+
 def test_same_seed_same_run():
+    # Every random part at once: noisy reports (the information filter), jittered delays, lost messages.
     opts = {"report_noise_m": 30.0, "delay_jitter_s": 0.5, "message_loss": 0.1}
-    a = arrival_metrics(fly(_scn(), opts, duration_s=40.0))
-    b = arrival_metrics(fly(_scn(), opts, duration_s=40.0))
-    assert a["convergence"]["consensus_spread_s"] == b["convergence"]["consensus_spread_s"]
+    a = _world_record(fly(_scn(), opts, duration_s=40.0))
+    b = _world_record(fly(_scn(), opts, duration_s=40.0))
+    assert len(a) > 40  # 4 tracks and about 40 planner steps
+    assert a == b
+    # And the record does tell runs apart: another planner seed draws other noise, other plans.
+    other = _world_record(fly(_scn(overrides=["seed=8"]), opts, duration_s=40.0))
+    assert other != a
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -269,7 +410,7 @@ def test_same_seed_same_run():
 def test_speed_commands_never_leave_their_limits(n, data):
     ids = [f"v{i}" for i in range(n)]
     vmin, vmax = 150.0, 250.0
-    a_dn = data.draw(st.floats(1.5, 8.0))  # an f16 at idle (1.9) up to Table 2's 8
+    a_dn = data.draw(st.floats(1.5, 8.0))  # an f16 at idle (1.9) up to a fighter's nominal 8
     a_up = data.draw(st.floats(2.0, 8.0))
     setup = PlannerSetup(
         vehicles=tuple(ids),
