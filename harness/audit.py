@@ -154,7 +154,7 @@ def planner_health(world: WorldResult) -> dict[str, Any]:
     stats = [s for step in world.steps for s in step.stats]
     work = [s.work for s in stats]
     return {
-        "steps": len(world.steps),
+        "steps": sum(1 for s in world.steps if not s.final),
         "steps_skipped": sum(1 for s in world.steps if s.skipped),
         "subproblems": len(stats),
         "timeouts": sum(1 for s in stats if s.timed_out),

@@ -105,7 +105,10 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
         for v in meas.predicted:
             events.append(Event(t, "predicted_plan", v, f"{v}: planner used an older plan's continuation"))
         missing = [v for v in active if v not in meas.states]
-        if missing:
+        if n == tl.end_tick:
+            # the run ends here: no plan made now would be flown; the truth closes the audit of the last step
+            steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, active=tuple(active), final=True))
+        elif missing:
             events.append(Event(t, "step_skipped", None,
                                 f"planner step {k} skipped: no state yet from {', '.join(missing)}"))
             steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, skipped=True,
@@ -148,6 +151,5 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
     return WorldResult(
         world=world.name, tracks=out.tracks, steps=steps, events=sorted(events, key=lambda e: e.t_s),
         arrivals_s=arrivals, diverged=diverged, link=out.link, segments=out.segments,
-        info={**out.info, "sim_time_s": end / hz, "unfinished": list(active) + list(waiting),
-              "planner_steps_skipped": sum(1 for s in steps if s.skipped)},
+        info={**out.info, "sim_time_s": end / hz, "unfinished": list(active) + list(waiting)},
     )

@@ -40,7 +40,8 @@ class PlannerStep:
     at t_s (the analysis channel: the disturbance audit reads it). skipped: the step was skipped (an
     active aircraft had never been heard); active: the aircraft in the problem at this step; stale /
     predicted: aircraft whose state was stale / whose plan was an older one's continuation; arrived:
-    aircraft the planner reported arrived (they leave the problem after this step).
+    aircraft the planner reported arrived (they leave the problem after this step). final: the run's
+    last tick, where the planner is not called (only the truth is recorded, to audit the step before).
     """
 
     k: int
@@ -55,6 +56,7 @@ class PlannerStep:
     stale: tuple[str, ...] = ()
     predicted: tuple[str, ...] = ()
     arrived: tuple[str, ...] = ()
+    final: bool = False
 
 
 @dataclass

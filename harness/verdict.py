@@ -92,7 +92,7 @@ def broken_assumptions(world: WorldResult, audit: Mapping[str, Any], T_s: float)
     if skipped:
         out.append(BrokenAssumption(
             "every planner step runs", len(skipped), skipped[0].t_s, None, None,
-            sentence=f"{len(skipped)} of {len(world.steps)} planner steps were skipped (an active aircraft had never "
+            sentence=f"{len(skipped)} of {sum(1 for s in world.steps if not s.final)} planner steps were skipped (an active aircraft had never "
                      f"been heard), the first at {_t(skipped[0].t_s)}."))
     for name, attr, what in (("fresh states", "stale", "a stale state (dead-reckoned past the staleness limit)"),
                              ("plans exchanged every step", "predicted", "an older plan's continuation")):

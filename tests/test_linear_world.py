@@ -50,7 +50,8 @@ def test_dense_tracks_are_the_exact_zoh_trajectory():
     assert np.allclose(tr.pos_m[:, 0], 1.0 * t + 0.5 * 0.1 * t**2)
     assert np.allclose(tr.vel_mps[:, 0], 1.0 + 0.1 * t)
     assert np.all(tr.pos_m[:, 2] == 100.0) and np.all(res.tracks["b"].pos_m[:, 2] == 200.0)
-    assert len(res.steps) == 3 and [st.k for st in res.steps] == [0, 1, 2]
+    # planner steps at 0, 2, 4; at 6 s (the end) only the truth is recorded, to audit the step at 4 s
+    assert [(st.k, st.final) for st in res.steps] == [(0, False), (1, False), (2, False), (3, True)]
 
 
 def test_disturbance_bounds_and_worst_case_vertices():
@@ -66,12 +67,12 @@ def test_disturbance_bounds_and_worst_case_vertices():
         if mode == "worst_case":
             assert np.allclose(np.abs(w), 0.1)
             assert np.all(w[0] > 0)  # first push: towards b, which is up and to the right
-    with pytest.raises(ValueError, match="disturbance must be"):
+    with pytest.raises(ValueError, match="disturbance mode"):
         run_linear_world(s, ConstantAccel(s), x0, goals, altitudes_m={"a": 0, "b": 0}, goal_changes={},
                          disturbance="gusty", fraction=1.0, rng=np.random.default_rng(0), duration_s=1, truth_hz=1)
 
 
-def test_arrival_makes_track_inactive_and_stops_when_all_arrived():
+def test_arrival_ends_the_track_at_the_arrival_instant_and_stops_when_all_arrived():
     s = setup2()
     x0 = {"a": np.array([0.0, 0.0, 1.0, 0.0]), "b": np.array([0.0, 5.0, 1.0, 0.0])}
     pl = ConstantAccel(s, arrive_at={"a": 1, "b": 3})
@@ -81,8 +82,9 @@ def test_arrival_makes_track_inactive_and_stops_when_all_arrived():
                            rng=np.random.default_rng(0), duration_s=100.0, truth_hz=2.0, progress=seen.append)
     assert res.arrivals_s == {"a": 2.0, "b": 6.0}
     ta = res.tracks["a"]
-    assert ta.active[ta.t_s < 2.0].all() and not ta.active[ta.t_s >= 2.0].any()
-    assert seen == [2.0, 4.0, 6.0]
+    # the arrival instant is the track's last sample, still in the problem: it counts for separation
+    assert ta.t_s[-1] == 2.0 and ta.active.all()
+    assert seen == [0.0, 2.0, 4.0, 6.0]
     kinds = [e.kind for e in res.events]
     assert kinds.count("arrival") == 2 and "goal_change" in kinds
 
@@ -103,3 +105,29 @@ def test_min_separation_exact_against_dense_sampling():
         assert 0 <= tm <= T
         d_tm = xa[:2] - xb[:2] + (xa[2:] - xb[2:]) * tm + 0.5 * (aa - ab) * tm**2
         assert np.isclose(np.max(np.abs(d_tm)), m)
+
+
+def test_exact_separation_covers_the_last_interval_before_arrival():
+    """Two aircraft converge during the interval that ends with one's arrival: the exact minimum of
+    that interval must be in the analysis (it used to be dropped with the arrival step)."""
+    from harness.linear_world import exact_min_separation
+
+    s = setup2()
+    x0 = {"a": np.array([0.0, 0.0, 1.0, 0.0]), "b": np.array([4.0, 0.05, -1.0, 0.0])}
+    res = run_linear_world(s, ConstantAccel(s, (0.0, 0.0), arrive_at={"a": 1, "b": 1}), x0,
+                           {"a": np.zeros(2), "b": np.zeros(2)}, altitudes_m={"a": 0, "b": 0}, disturbance="none",
+                           duration_s=10.0, truth_hz=1.0)
+    m, tm = exact_min_separation(res)[("a", "b")]
+    # they meet at t = 2 (x = 2 each), 0.05 m apart in y: the arrival instant itself
+    assert np.isclose(m, 0.05) and np.isclose(tm, 2.0)
+
+
+def test_non_finite_state_is_divergence_not_held():
+    from harness.analysis import AnalysisContext, analyse
+
+    s = setup2()
+    x0 = {"a": np.array([np.nan, 0.0, 1.0, 0.0]), "b": np.array([0.0, 5.0, 1.0, 0.0])}
+    res = run_linear_world(s, ConstantAccel(s), x0, {"a": np.zeros(2) + 50, "b": np.zeros(2) + 50},
+                           altitudes_m={"a": 0, "b": 0}, disturbance="none", duration_s=10.0, truth_hz=1.0)
+    an = analyse(res, AnalysisContext(1.0, 300.0, s.T_s, s.limits, {"a": 0, "b": 0}))
+    assert "a" in res.diverged and an.verdict.verdict == "diverged"

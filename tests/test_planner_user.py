@@ -52,4 +52,5 @@ def test_user_planner_by_import_path_runs_in_the_linear_world():
     assert res.world == "linear"
     assert all(t is not None for t in res.arrivals_s.values())
     assert np.all(res.tracks["u2"].pos_m[:, 2] == 20.0)
-    assert not res.tracks["u1"].active[-1]
+    # the track ends at the arrival instant: the aircraft leaves the sector
+    assert res.tracks["u1"].t_s[-1] == res.arrivals_s["u1"] and res.tracks["u1"].active.all()
