@@ -317,7 +317,7 @@ def resolve_planner_options(scn: Scenario, source: str = "<scenario>") -> Scenar
     except UnknownPlannerError as exc:
         raise ScenarioError(f"{source}: planner.name: {exc}") from None
     try:
-        opts = validate_options(cls, scn.planner.options)
+        opts = validate_options(cls, scn.planner.options, scn.ordered_ids())
     except ValueError as exc:
         raise ScenarioError(f"{source}: planner.{exc}") from None
     return scn.model_copy(update={"planner": scn.planner.model_copy(update={"options": opts})})

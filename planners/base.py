@@ -174,7 +174,7 @@ class PlannerInput:
     plans it last heard from each vehicle (may be older than one step when the link lost them; evaluate
     them by their time base). active: vehicles still in the problem (not arrived, not dropped).
     messages: coordination messages the link delivered since the last step, for planners that exchange
-    their own (the arrival planner with ``exchange: link``): tuples (t_sent_s, sender, receiver, value).
+    their own (Capabilities.exchanges_messages, over a world's link): tuples (t_sent_s, sender, receiver, value).
     """
 
     t_s: float
@@ -279,17 +279,18 @@ def capabilities_of(cls: type) -> Capabilities:
     return caps
 
 
-def validate_options(cls: type, options: Mapping[str, Any]) -> dict[str, Any]:
+def validate_options(cls: type, options: Mapping[str, Any], vehicles: tuple[str, ...] | None = None) -> dict[str, Any]:
     """Validate ``options`` with the planner's ``Options`` model and return every field with its default
     filled in (a plain dict). Raises ValueError with one line naming the bad key and the allowed ones.
-    A planner without an ``Options`` model gets its options back unchanged."""
+    vehicles: the aircraft ids, for options that name them (validation context ``vehicles``). A planner
+    without an ``Options`` model gets its options back unchanged."""
     model = getattr(cls, "Options", None)
     if model is None:
         return dict(options)
     from pydantic import ValidationError
 
     try:
-        validated = model.model_validate(dict(options))
+        validated = model.model_validate(dict(options), context={"vehicles": tuple(vehicles)} if vehicles else None)
     except ValidationError as exc:
         e = exc.errors()[0]
         loc = ".".join(str(p) for p in e["loc"])

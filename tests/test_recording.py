@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rerun.chunk import RrdReader
 
-from harness.analysis import pair_series
+from harness.separation import pair_series
 from harness.recording import RecordingError, attitude_quaternions, blueprint, write_recording
 from harness.result import Event, PlannerStep, RunResult, Track, WorldResult
 from harness.scenario import parse
@@ -128,10 +128,18 @@ def _steps(tracks: dict[str, Track]) -> list[PlannerStep]:
                               velocities_mps=np.tile(v0, (HORIZON + 1, 1)), accels_mps2=np.zeros((HORIZON, 2)))
             status = "Time limit reached" if (k, vid) == (2, "A2") else "optimal"
             stats.append(SolveStats(vehicle=vid, step=k, time_s=0.01 * (k + 1), status=status,
-                                    fallback=(k, vid) == (3, "A1")))
-        steps.append(PlannerStep(k=k, t_s=tk, states={v: np.r_[tracks[v].pos_m[j, :2], tracks[v].vel_mps[j, :2]] for v in plans},
-                                 plans=plans, stats=stats))
+                                    fallback=(k, vid) == (3, "A1"), timed_out=(k, vid) == (2, "A2"), work=100 * (k + 1)))
+        states = {v: np.r_[tracks[v].pos_m[j, :2], tracks[v].vel_mps[j, :2]] for v in plans}
+        steps.append(PlannerStep(k=k, t_s=tk, states=states, plans=plans, stats=stats, truth=dict(states),
+                                 active=tuple(plans)))
     return steps
+
+
+def _loop_events() -> list[Event]:
+    """What the loop logs for the steps above (harness/loop.py writes these kinds)."""
+    return [Event(2 * T_S, "timeout", "A2", "A2: sub-problem stopped on its solve budget"),
+            Event(3 * T_S, "fallback", "A1", "A1 flew its candidate"),
+            Event(10.0, "goal_change", "A1", "goal of A1 moved")]
 
 
 @pytest.fixture(scope="module")
@@ -139,9 +147,9 @@ def run_result():
     jsb = _fly_jsbsim()
     lin = _linear_twin()
     worlds = {
-        "linear": WorldResult(world="linear", tracks=lin, steps=_steps(lin)),
+        "linear": WorldResult(world="linear", tracks=lin, steps=_steps(lin), events=_loop_events()),
         "jsbsim": WorldResult(world="jsbsim", tracks=jsb, steps=_steps(jsb),
-                              events=[Event(12.0, "link_loss", "A2", "A2: 9 packets lost in 2 s")]),
+                              events=_loop_events() + [Event(12.0, "link_loss", "A2", "A2: 9 packets lost in 2 s")]),
     }
     limits = {vid: VehicleLimits(v_max_mps=70.0, f_max_mps2=3.0, f_w_mps2=0.3, v_min_mps=35.0) for vid, _, _ in FLEET}
     return RunResult(scenario=_scenario(), worlds=worlds), limits
@@ -236,7 +244,8 @@ def test_separation_series_have_the_expected_samples(recording, run_result):
         assert rows[f"/plots/{w}/disturbance/bound"] == 2
         for vid in world.tracks:
             assert rows[f"/plots/{w}/disturbance/{vid}"] >= 1
-        assert rows[f"/plots/{w}/solve_time_s/step"] == len(world.steps)
+        assert rows[f"/plots/{w}/solve_work/step"] == len(world.steps)
+        assert not any(e.startswith(f"/plots/{w}/solve_time") for e in rows)  # no wall clock in the recording
     # A3 left the linear problem at 15 s: its pairs have only the samples before.
     assert rows["/plots/linear/separation/A1-A3"] == 150
 
@@ -271,8 +280,11 @@ def test_blueprint_is_stored_with_the_recording(recording):
 
 
 def test_blueprint_builds_without_aircraft():
-    assert blueprint() is not None
-    assert blueprint(["A 1", "B/2"], grid_spacing_m=500.0, scene_center_m=[0, 0, 600], scene_size_m=5000.0) is not None
+    import rerun.blueprint as rrb
+
+    assert isinstance(blueprint(), rrb.Blueprint)
+    assert isinstance(blueprint(["A 1", "B/2"], grid_spacing_m=500.0, scene_center_m=[0, 0, 600], scene_size_m=5000.0),
+                      rrb.Blueprint)
 
 
 def test_missing_limits_is_a_clear_error(run_result, tmp_path):
@@ -347,3 +359,17 @@ def test_has_display():
     assert has_display({"DISPLAY": ":0"}, "linux")
     assert has_display({"WAYLAND_DISPLAY": "wayland-0"}, "linux")
     assert has_display({}, "darwin")
+
+
+def test_summary_carries_each_world_s_verdict(recording, run_result):
+    """The recording's /summary shows the verdict and explanation of the run's analysis."""
+    from harness.analysis import analyse_run
+
+    path, _ = recording
+    result, limits = run_result
+    _, _, batches = _chunks(path)
+    text = " ".join(str(t) for rb in batches["/summary"] if "TextDocument:text" in rb.schema.names
+                    for t in rb.column("TextDocument:text").to_pylist())
+    for w, an in analyse_run(result, limits).items():
+        assert f"`{an.verdict.verdict}`" in text, w
+        assert an.verdict.explanation[0] in text

@@ -30,7 +30,10 @@ def test_override_changes_value_and_is_typed():
         ("planner.bogus=1", "planner.bogus: unknown key; allowed: name, T_s"),
         ("planner.order=fastest", "planner.order: bad value 'fastest'"),
         ("simulation.autopilot_hz=50", "does not divide simulation.fdm_hz"),
-        ("planner.init=magic", "planner.init: bad value 'magic'"),
+        ("planner.options.init=magic", "planner.options.init"),
+        ("planner.options.polygon_sides=oops", "planner.options.polygon_sides"),
+        ("planner.options.bogus=1", "planner.options.bogus: unknown option; allowed: init"),
+        ("simulation.truth_hz=5", "simulation.truth_hz"),
         ("aircraft.0.altitude_m=-5", "aircraft.0.altitude_m"),
         ("planner.T_s=0.0013", "not a whole number of FDM ticks"),
         ("simulation.turbulence.severity=9", "simulation.turbulence.severity"),
@@ -61,3 +64,14 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path):
         assert p.returncode == 2, p.stderr
         assert "Traceback" not in p.stderr
         assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_planner_defaults_are_written_to_the_resolved_scenario():
+    """options: {} used to hide every default (e.g. the initialising solve's budget)."""
+    import yaml
+
+    s = sc.load(ROOT / "scenarios/cross5.yaml")
+    dumped = yaml.safe_load(sc.dump(s))
+    opts = dumped["planner"]["options"]
+    assert opts["init"] == "sequential" and "polygon_sides" in opts and len(opts) >= 10
+    assert sc.parse(dumped) == s  # the resolved scenario re-loads to the same one
