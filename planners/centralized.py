@@ -50,7 +50,7 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
     """One MILP over all vehicles in ``names``; returns (trajectories or None, stats)."""
     t0 = time.perf_counter()
     G_tol = plan_tolerance(setup, opts)
-    bd = Build()
+    bd = Build(tol=tol)
     vvs = {}
     for p in names:
         H = cands[p].arrival if cands else models[p].N

@@ -145,7 +145,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     tl = setup.time_limit_s if time_limit_s is None else time_limit_s
     gap = setup.mip_rel_gap if mip_rel_gap is None else mip_rel_gap
     H = cand.arrival if (cand is not None and cand_ok) else vm.N
-    bd = Build()
+    bd = Build(tol=tol)
     extra: dict[str, Any] = {"horizon": H}
     vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight)
     res = None
@@ -158,7 +158,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
         if repaired is not None and repaired[1]:
             # the candidate's combinatorial choices still work once the continuous part is re-optimised
             H = repaired[0].arrival
-            bd = Build()
+            bd = Build(tol=tol)
             vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight)
             cand, cand_ok = repaired[0], True
             extra["horizon"] = H
@@ -208,7 +208,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
         # every tightened constraint, priced so physics is given up last), started from the candidate (or
         # a constant-velocity plan) with just enough slack to be feasible, so it always has an incumbent.
         infeasible = True
-        bd2 = Build()
+        bd2 = Build(tol=tol)
         vv2 = add_vehicle(bd2, vm, x0, goal, G_tol, vm.N, input_weight=opts.input_weight, soft=True)
         if vv2 is not None:
             for o in others:
@@ -254,7 +254,7 @@ def _lp_repair(vm: VehicleModel, x0, goal, G_tol, others: list[Other], cand: Tra
     Cheap (one LP); when the state error is beyond the disturbance bound (6-DOF) it usually finds a plan
     close to the old one that satisfies every constraint again, so DMPC stays on its guarantee path."""
     H = cand.arrival
-    bd = Build()
+    bd = Build(tol=tol)
     vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight, soft=True)
     if vv is None:
         return None

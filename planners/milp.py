@@ -31,7 +31,10 @@ NO_HEURISTICS = ("mip_heuristic_run_rins", "mip_heuristic_run_rens", "mip_heuris
 
 @dataclass
 class MilpResult:
-    """Result of one solve. x is None unless HiGHS holds a primal-feasible solution."""
+    """Result of one solve. x is None unless HiGHS holds a primal-feasible solution.
+
+    start_accepted: None without a start; True only when HiGHS assessed the start as feasible and took it
+    as its incumbent (an infeasible start is merely a hint HiGHS may repair, and is False here)."""
 
     status: str
     x: np.ndarray | None
@@ -150,12 +153,17 @@ class Milp:
             A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float), integrality,
         )
         accepted = None
+        verdicts: list[str] = []
         if start is not None:
             st = np.asarray(start, float).copy()
             st[integ] = np.round(st[integ])
             status = h.setSolution(self.n_cols, np.arange(self.n_cols, dtype=np.int32), st)
-            accepted = status == highspy.HighsStatus.kOk
+            accepted = False
+            if status == highspy.HighsStatus.kOk:
+                _listen_for_start_verdict(h, verdicts)
         h.run()
+        if verdicts:
+            accepted = verdicts[0] == "feasible"
         ms = h.getModelStatus()
         info = h.getInfo()
         feasible = info.primal_solution_status == int(highspy.SolutionStatus.kSolutionStatusFeasible)
@@ -167,6 +175,25 @@ class Milp:
             time_s=time.perf_counter() - t0, timed_out=ms == highspy.HighsModelStatus.kTimeLimit,
             start_accepted=accepted,
         )
+
+
+# HiGHS says whether it takes a MIP start only in its log ("Assessing feasibility of MIP solution ...:
+# feasible", or WARNING lines listing the infeasibilities); setSolution itself returns kOk either way.
+_START_ASSESSMENT = "Assessing feasibility of MIP solution"
+
+
+def _listen_for_start_verdict(h: "highspy.Highs", verdicts: list[str]) -> None:
+    """Route HiGHS's log to a callback (never to the console) and record its verdict on the MIP start:
+    'feasible' or 'infeasible' appended to ``verdicts``."""
+    h.setOptionValue("log_to_console", False)
+    h.setOptionValue("output_flag", True)
+
+    def on_log(event) -> None:
+        msg = event.message
+        if _START_ASSESSMENT in msg and not verdicts:
+            verdicts.append("feasible" if msg.rstrip().endswith(": feasible") else "infeasible")
+
+    h.cbLogging.subscribe(on_log)
 
 
 def _quiet_highs() -> "highspy.Highs":

@@ -159,6 +159,11 @@ class Build:
     n_bin_speed: int = 0
     n_pairs_pruned: int = 0
     n_intervals: int = 0
+    # Pruning tolerance (m, m/s), the numeric check's: a face, arrival step or minimum-speed face is
+    # dropped as impossible only when it misses its bound by more than tol, and reach boxes are widened
+    # by tol. Worst-case disturbances put the realised separation exactly on the tightened bound; without
+    # it one rounding error prunes every face and the MILP is infeasible although the check passes.
+    tol: float = 0.0
 
     # cost per unit of slack (a fraction of the row's own scale: V, F, V_min, G or L' + b); all far above
     # the arrival cost, ordered so that physics (force) is given up last and the goal box first
@@ -188,7 +193,10 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     mg = vm.margins
     x0 = np.asarray(x0, float)
     goal = np.asarray(goal, float)
+    tol = bd.tol
     lo, hi = reach_boxes(vm, x0, H, loose=soft)
+    lo[1:] -= tol
+    hi[1:] += tol
     jmax = H if jmax is None else min(H, jmax)
     # arrival steps that the reach boxes allow
     js = []
@@ -196,7 +204,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
         gt = G_tol - mg.a_at(j)
         if gt <= 0:
             continue
-        if np.all(lo[j] <= goal + gt) and np.all(hi[j] >= goal - gt):
+        if np.all(lo[j] <= goal + gt + tol) and np.all(hi[j] >= goal - gt - tol):
             js.append(j)
     if not js and soft:
         js = list(range(1, jmax + 1))  # the terminal box is softened: any arrival step, at a price
@@ -279,7 +287,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             gmax = np.minimum(gmax, vm.G_in @ v0 + rj)
             if np.any(gmin >= thr):
                 continue  # some face holds for every reachable velocity: no binary needed
-            faces = [i for i in range(vm.G_in.shape[0]) if gmax[i] >= thr]
+            faces = [i for i in range(vm.G_in.shape[0]) if gmax[i] >= thr - tol]
             if not faces and s is None:
                 bd.infeasible_reason = f"{vm.name}: minimum speed unreachable at step {j}"
                 return None
@@ -358,9 +366,9 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
                 mn = dlo if sg > 0 else -dhi  # for big-M: every value the variables can take
                 pmn, pmx = (plo, phi) if sg > 0 else (-phi, -plo)  # while the interval is flown
                 mins[(f, t)] = mn
-                if pmn < Lb[t]:
+                if pmn < Lb[t]:  # (no tolerance: a face is taken as certain only when it is)
                     ok_all = False
-                if pmx < Lb[t]:
+                if pmx < Lb[t] - bd.tol:
                     poss_all = False
             if ok_all:
                 guaranteed = f

@@ -55,3 +55,18 @@ def test_reproduce_paper_small_run(tmp_path):
     x = rows["v1"]
     pred = x[:-1, 1:3] + x[:-1, 3:5] * T + 0.5 * x[:-1, 5:7] * T**2
     assert np.allclose(pred, x[1:, 1:3])
+
+
+def test_worst_case_disturbance_needs_no_fallback(tmp_path):
+    """Worst-case vertices put the realised separation exactly on the tightened bound: every sub-problem
+    must still solve (no fallback, no infeasibility) and the run must say so in its exit code."""
+    tool = load_tool()
+    out = tmp_path / "wc.json"
+    rc = tool.main(["--teams", "4", "--instances", "2", "--seed", "0", "--centralized-max", "0",
+                    "--disturbance", "worst_case", "--out", str(out)])
+    doc = json.loads(out.read_text())
+    assert doc["parameters"]["disturbance"] == "worst_case"
+    t = doc["summary"]["totals"]
+    assert (t["fallbacks"], t["infeasible"], t["candidate_infeasible"], t["separation_losses"]) == (0, 0, 0, 0)
+    assert all(r["reached_all"] for r in doc["records"])
+    assert rc == 0

@@ -7,6 +7,8 @@ segment (-5, 5)-(-5, -5) flying +x, goals uniform on (5, 5)-(5, -5); disturbance
 per-axis bound F_w = 10 % of F. DMPC for every size, centralized MPC for P <= --centralized-max, on the
 same instances, from the same initial solution (computed once per instance, centralized for P <= 3,
 sequential above; recorded as ``init``). Both run to the goals in harness.linear_world.
+``--disturbance worst_case`` replaces the random disturbance by the bound's vertex that pushes each
+vehicle towards its nearest neighbour (the realised separation then meets the tightened bound exactly).
 
 The paper's lost parameters, chosen here (units are the paper's non-dimensional ones, treated as m, s):
   T = 1 s, V = 0.8 m/s, F = 0.2 m/s^2 (so F_w = 0.02 m/s^2), L = 0.6 m, goal tolerance G = 0.3 m,
@@ -120,13 +122,13 @@ def min_sep_from_rows(rows: dict[str, np.ndarray], T: float) -> float:
 
 
 def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used: str, rng_seed: int,
-            duration_s: float):
+            duration_s: float, disturbance: str = PARAMS["disturbance"]):
     opts = {"initial_plans": plans0, **setup.options}
     s = replace(setup, options=opts)
     pl = DMPCPlanner(s) if planner_name == "dmpc" else CentralizedPlanner(s)
     names = list(setup.vehicles)
     res = run_linear_world(s, pl, x0, goals, altitudes_m={n: 0.0 for n in names}, goal_changes={},
-                           disturbance=PARAMS["disturbance"], fraction=1.0,
+                           disturbance=disturbance, fraction=1.0,
                            rng=np.random.default_rng(rng_seed), duration_s=duration_s, truth_hz=1.0 / setup.T_s)
     rows = {v: trajectory_rows(res, setup, v) for v in names}
     step_times = [float(st.info.get("solve_time_s", sum(x.time_s for x in st.stats))) for st in res.steps]
@@ -181,6 +183,10 @@ def main(argv=None) -> int:
     ap.add_argument("--abs-gap", type=float, default=0.99,
                     help="mip_abs_gap in arrival steps (< 1: optimal, the cost is a whole number of steps)")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run (upper bound)")
+    ap.add_argument("--disturbance", choices=("random", "worst_case"), default=PARAMS["disturbance"],
+                    help="random: uniform in the bound (the paper); worst_case: a vertex of the bound pushing "
+                         "each vehicle towards its nearest neighbour, so the realised separation meets the "
+                         "tightened bound exactly")
     args = ap.parse_args(argv)
     teams = parse_teams(args.teams)
     rng = np.random.default_rng(args.seed)
@@ -199,7 +205,7 @@ def main(argv=None) -> int:
             planners = ["dmpc"] + (["centralized"] if P <= args.centralized_max else [])
             for pn in planners:
                 s = setup if pn == "dmpc" else replace(setup, time_limit_s=args.centralized_time_limit)
-                rec, rows = run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration)
+                rec, rows = run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration, args.disturbance)
                 prefix = f"P{P}/i{inst}/{pn}"
                 rec.update(instance=inst, trajectory_prefix=prefix, init_time_s=t_init,
                            goals={v: goals[v].tolist() for v in names}, x0={v: x0[v].tolist() for v in names})
@@ -213,6 +219,7 @@ def main(argv=None) -> int:
     summary = summarize(records, teams)
     out = Path(args.out)
     params = dict(PARAMS, F_w_mps2=PARAMS["Fw_fraction"] * PARAMS["F_mps2"], seed=args.seed,
+                  disturbance=args.disturbance,
                   instances=args.instances, teams=teams, time_limit_s=args.time_limit,
                   centralized_time_limit_s=args.centralized_time_limit, mip_rel_gap=args.gap,
                   mip_abs_gap=args.abs_gap,
@@ -227,7 +234,9 @@ def main(argv=None) -> int:
     print_summary(summary)
     print(f"wrote {out} and {npz}")
     bad = summary["totals"]
-    return 0 if (bad["not_reached"] == 0 and bad["separation_losses"] == 0 and bad["infeasible"] == 0) else 1
+    # the guarantee: every goal reached, no loss, no infeasible sub-problem or candidate, no fallback
+    return 0 if all(bad[k] == 0 for k in ("not_reached", "separation_losses", "infeasible", "fallbacks",
+                                          "candidate_infeasible")) else 1
 
 
 def summarize(records, teams):
