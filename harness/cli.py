@@ -16,13 +16,14 @@ def _build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scenario: linear twin + JSBSim, report, recording, tlog")
     r.add_argument("scenario")
-    r.add_argument("--out", default=None, help="run directory (default: <outputs.dir>/<name>-<time>)")
+    r.add_argument("--out", default=None, help="run directory, new or empty (default: <outputs.dir>/<name>-<time>-<id>)")
     r.add_argument("--world", choices=["linear", "jsbsim", "both"], default="both")
     r.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a scenario value, e.g. --set planner.T_s=3 (value parsed as YAML)")
     r.add_argument("--mavlink", default=None, metavar="udpout:HOST:PORT", help="mirror the link to a ground station")
     r.add_argument("--realtime", action="store_true", help="pace the JSBSim world to the wall clock")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--overwrite", action="store_true", help="clear a non-empty --out directory first")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
     v = sub.add_parser("view", help="open a run's rerun recording")
@@ -50,46 +51,22 @@ class _Progress:
 
 
 def cmd_run(args) -> int:
-    from harness import report as rpt
-    from harness.analysis import analyse_run
-    from harness.run import load_profiles, run_scenario, vehicle_limits
-    from harness.scenario import dump, load
+    from harness.execute import default_run_dir, execute, prepare_run_dir
+    from harness.run import load_profiles
+    from harness.scenario import load
 
     scn = load(args.scenario, args.set)
     if args.mavlink:
         _check_mirror(args.mavlink)
-    profiles = load_profiles(scn)  # fails early, with a one-line error, on a bad profile
-    limits = vehicle_limits(profiles)
+    load_profiles(scn)  # fails early, with a one-line error, on a bad profile
     worlds = ("linear", "jsbsim") if args.world == "both" else (args.world,)
-    run_dir = Path(args.out) if args.out else Path(scn.outputs.dir) / f"{scn.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    run_dir.mkdir(parents=True, exist_ok=True)
-    partial = run_dir / "PARTIAL"
-    rpt.atomic_write(partial, "this run did not finish: its outputs are incomplete\n")
-    rpt.atomic_write(run_dir / "scenario.resolved.yaml", dump(scn))
-    t0 = time.perf_counter()
-    result = run_scenario(scn, worlds=worlds, run_dir=run_dir,
-                          progress_factory=None if args.quiet else _Progress,
-                          mirror=args.mavlink, realtime=args.realtime)
-    for name, w in result.worlds.items():
-        rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
-    analyses = analyse_run(result, limits)
-    base = analyse_run(type(result)(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
-    rep = rpt.build_report(result, analyses, limits, base)
-    result.report = rep
-    rec = None
-    if scn.outputs.recording:
-        from harness.recording import write_recording
-
-        rec = write_recording(result, run_dir / "recording.rrd", limits, analyses)
-    plots = rpt.plot(result, analyses, run_dir) if scn.outputs.plots else []
-    from harness.audit import solve_timing
-
-    rep["timing"] = {"wall_time_s": time.perf_counter() - t0,
-                     "per_world": {n: solve_timing(w) for n, w in result.worlds.items()},
-                     "recording": rec}
-    rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
-    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
-    partial.unlink()
+    run_dir = prepare_run_dir(Path(args.out) if args.out else default_run_dir(scn), overwrite=args.overwrite)
+    try:
+        rep = execute(scn, run_dir, worlds=worlds, progress_factory=None if args.quiet else _Progress,
+                      mirror=args.mavlink, realtime=args.realtime)
+    except KeyboardInterrupt:
+        print(f"harness run: interrupted; the partial run is in {run_dir} (marked PARTIAL)", file=sys.stderr)
+        return 130
     _summary(rep, run_dir)
     return 0
 

@@ -1,0 +1,99 @@
+"""Run a validated scenario into a run directory: the worlds, the analysis, report.json, report.md, the
+plots, truth.csv, the recording and the tlog. Used by ``harness run`` and by campaigns.
+
+The directory holds one run only: it must be new or empty (``overwrite`` clears it first), so a re-run
+never leaves an old run's files beside a new report. ``PARTIAL`` marks it from creation until the last
+output is in place; every file is written atomically.
+"""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import time
+import uuid
+from pathlib import Path
+from typing import Any, Callable
+
+from harness.scenario import Scenario, ScenarioError, dump
+
+PARTIAL = "PARTIAL"
+
+
+def label_for_path(name: str) -> str:
+    """A scenario name is a label, not a path: the characters that are safe in one path component."""
+    safe = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "run"
+    return safe[:64]
+
+
+def default_run_dir(scn: Scenario) -> Path:
+    """<outputs.dir>/<name>-<date>-<time>-<6 hex>: unique even for runs started in the same second."""
+    return Path(scn.outputs.dir) / f"{label_for_path(scn.name)}-{time.strftime('%Y%m%d-%H%M%S')}-{uuid.uuid4().hex[:6]}"
+
+
+def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
+    """Create run_dir (new, or empty; or cleared when overwrite) and mark it PARTIAL.
+    Raises ScenarioError (one line) when it cannot be used."""
+    run_dir = Path(run_dir)
+    try:
+        if run_dir.exists() and not run_dir.is_dir():
+            raise ScenarioError(f"--out {run_dir}: exists and is not a directory")
+        if run_dir.is_dir() and any(run_dir.iterdir()):
+            if not overwrite:
+                raise ScenarioError(f"--out {run_dir}: directory is not empty; choose another or pass --overwrite")
+            for p in run_dir.iterdir():
+                shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+        run_dir.mkdir(parents=True, exist_ok=True)
+        probe = run_dir / f".probe-{uuid.uuid4().hex[:6]}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except ScenarioError:
+        raise
+    except OSError as exc:
+        raise ScenarioError(f"--out {run_dir}: cannot write there ({exc.strerror or exc})") from None
+    from harness.report import atomic_write
+
+    atomic_write(run_dir / PARTIAL, "this run did not finish: its outputs are incomplete\n")
+    return run_dir
+
+
+def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear", "jsbsim"),
+            progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
+            keep: str = "full") -> dict[str, Any]:
+    """Fly the scenario into an already prepared run_dir and return report.json's content.
+
+    keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only)."""
+    from harness import report as rpt
+    from harness.analysis import analyse_run
+    from harness.audit import solve_timing
+    from harness.result import RunResult
+    from harness.run import load_profiles, run_scenario, vehicle_limits
+
+    full = keep == "full"
+    t0 = time.perf_counter()
+    rpt.atomic_write(run_dir / "scenario.resolved.yaml", dump(scn))
+    limits = vehicle_limits(load_profiles(scn))
+    outs = scn.outputs
+    if not full or not outs.tlog:
+        scn = scn.model_copy(update={"outputs": outs.model_copy(update={"tlog": False})})
+    result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
+                          mirror=mirror, realtime=realtime)
+    if full:
+        for name, w in result.worlds.items():
+            rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
+    analyses = analyse_run(result, limits)
+    base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
+    rep = rpt.build_report(result, analyses, limits, base)
+    result.report = rep
+    rec = None
+    if full and outs.recording:
+        from harness.recording import write_recording
+
+        rec = write_recording(result, run_dir / "recording.rrd", limits, analyses)
+    plots = rpt.plot(result, analyses, run_dir) if (full and outs.plots) else []
+    rep["timing"] = {"wall_time_s": time.perf_counter() - t0,
+                     "per_world": {n: solve_timing(w) for n, w in result.worlds.items()}, "recording": rec}
+    rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
+    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
+    (run_dir / PARTIAL).unlink()
+    return rep
