@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from harness.link import G2V, V2G, ChannelImpairments, MavLinkNetwork, codec
+from harness.link import DEFAULT_GCS_SYSTEM_ID, G2V, V2G, Channel, ChannelImpairments, MavLinkNetwork, codec
 from harness.link import mavlink_dialect as mav2
 from harness.link.bench import straight_plan, straight_states
 from harness.scenario import Link, Origin
@@ -46,6 +46,7 @@ def fly(net: MavLinkNetwork, ids, t_end_s: float, plan_every_s: float | None = 5
 
 
 def make(tmp_path=None, ids=("A1", "A2", "A3"), seed=0, **link):
+    link.setdefault("gcs_system_id", DEFAULT_GCS_SYSTEM_ID)  # the link's default, whatever the schema says
     cfg = Link(**link)
     tlog = None if tmp_path is None else tmp_path / "link.tlog"
     return MavLinkNetwork(cfg, list(ids), ORIGIN, np.random.default_rng(seed), tlog)
@@ -160,8 +161,9 @@ def test_plan_goes_down_as_setpoint_and_chunks_and_comes_back_as_echo():
     heard = net.heard_plans()
     assert set(heard) == set(ids) and heard["A2"].arrival_step == 7 and heard["A1"].arrival_step is None
     s = net.stats()["plans"]
-    assert s["A1"] == {"sent": 1, "decoded_by_vehicle": 1, "heard_back": 1, "vehicle_plan_stale_calls": 0,
-                       "vehicle_plan_missing_calls": 0, "heard_plan_stale_calls": 0, "retransmissions": 0}
+    # Zero latency: flown and heard back in the tick it was sent, so no time behind.
+    assert s["A1"] == {"sent": 1, "decoded_by_vehicle": 1, "heard_back": 1, "retransmissions": 0,
+                       "vehicle_plan_stale_s": 0.0, "vehicle_plan_missing_s": 0.0, "echo_wait_s": 0.0}
 
 
 plan_arrays = st.integers(min_value=1, max_value=60).flatmap(
@@ -216,10 +218,10 @@ def test_lost_plans_leave_the_vehicle_on_its_last_plan_and_are_counted():
     net.advance(2.0)
     assert net.vehicle_plan("A1") is not None
     # Cut the uplink: every later plan is lost, the vehicle keeps flying the first one.
-    net._model.channel(1).imp = ChannelImpairments(loss=1.0)
-    net._model.channel(1).clean = False
+    net.transport.set_impairments(Channel(0, G2V), ChannelImpairments(loss=1.0))
     net.send_plans(7.0, {"A1": straight_plan("A1", 0, 7.0)})
     fly(net, ids, 9.0, plan_every_s=None, t_start_s=7.0)
+    before = net.stats()
     for _ in range(3):
         got = net.vehicle_plan("A1")
     assert got.t0_s == pytest.approx(2.0)
@@ -228,9 +230,12 @@ def test_lost_plans_leave_the_vehicle_on_its_last_plan_and_are_counted():
     np.testing.assert_allclose(p, first.reference(9.0)[0], atol=1e-2)
     heard = net.heard_plans()
     assert heard["A1"].t0_s == pytest.approx(2.0)
+    assert net.stats() == before  # the getters count nothing
     s = net.stats()["plans"]["A1"]
-    assert s["vehicle_plan_stale_calls"] == 3 and s["heard_plan_stale_calls"] == 1
-    assert s["retransmissions"] >= 1  # the ground kept trying
+    # Behind from the lost send at 7 s to the last tick at 9 s, however often anyone asked.
+    assert s["vehicle_plan_stale_s"] == pytest.approx(2.0) and s["echo_wait_s"] == pytest.approx(2.0)
+    assert s["vehicle_plan_missing_s"] == 0.0
+    assert s["retransmissions"] == 2  # the ground kept trying, once per PLAN_RETRY_S (at 8 and 9 s)
 
 
 def test_planner_input_counters():
@@ -336,9 +341,10 @@ def test_same_seed_same_bytes_other_seed_other_bytes(tmp_path):
 
 # ---- signing --------------------------------------------------------------------------------------
 
-def _foreign_chunk_bytes(key: bytes | None, t_s: float, plan_id: int, sysid: int = 1, timestamp=None) -> bytes:
-    """A plan chunk from another transmitter claiming to be the GCS (sysid 255)."""
-    m = mav2.MAVLink(None, 255, mav2.MAV_COMP_ID_MISSIONPLANNER)
+def _foreign_chunk_bytes(key: bytes | None, t_s: float, plan_id: int, sysid: int = 1, timestamp=None,
+                         src: int = DEFAULT_GCS_SYSTEM_ID) -> bytes:
+    """A plan chunk from another transmitter claiming to be system ``src`` (by default the GCS)."""
+    m = mav2.MAVLink(None, src, mav2.MAV_COMP_ID_MISSIONPLANNER)
     if key is not None:
         m.signing.secret_key = key
         m.signing.sign_outgoing = True
@@ -366,14 +372,15 @@ def test_signing_rejects_unsigned_wrong_key_and_replayed_commands(tmp_path):
     # Replay: a genuine signed plan chunk recorded earlier on the uplink, sent again.
     m = mav2.MAVLink(None)
     replay = next(p for _, p in tlog_packets(tmp_path / "link.tlog.partial")
-                  if m.decode(bytearray(p)).get_type() == "HARNESS_PLAN_CHUNK" and p[5] == 255)
+                  if m.decode(bytearray(p)).get_type() == "HARNESS_PLAN_CHUNK" and p[5] == DEFAULT_GCS_SYSTEM_ID)
     net.inject(6.0, "A1", replay)
     net.advance(6.0)
     assert net.vehicle_plan("A1") is good  # nothing forged or replayed was flown
     c = net.stats()[G2V]["A1"]
     assert (c["rejected_unsigned"], c["rejected_wrong_key"], c["rejected_replayed"]) == (1, 2, 1)
     assert net.stats()["signing"]["commands_rejected"] == {
-        "rejected_unsigned": 1, "rejected_wrong_key": 2, "rejected_replayed": 1}
+        "rejected_unsigned": 1, "rejected_wrong_key": 2, "rejected_replayed": 1, "rejected_wrong_link": 0,
+        "rejected_sysid": 0}
 
     # The genuine ground is still heard after the forged future timestamp.
     net.send_plans(7.0, {"A1": straight_plan("A1", 0, 7.0)})
@@ -388,11 +395,18 @@ def test_signing_rejects_unsigned_wrong_key_and_replayed_commands(tmp_path):
     assert (tmp_path / "link.tlog").exists() and not (tmp_path / "link.tlog.partial").exists()
 
 
-def test_unsigned_network_accepts_unsigned_commands():
+def test_unsigned_network_accepts_unsigned_commands_from_the_gcs_id_only():
     net = make(ids=("A1",))
-    net.inject(0.0, "A1", _foreign_chunk_bytes(None, 0.0, 5))
+    # MAVProxy's and QGroundControl's system id: not the configured GCS, so not obeyed (SYSID_MYGCS).
+    net.inject(0.0, "A1", _foreign_chunk_bytes(None, 0.0, 5, src=255))
     net.advance(0.0)
-    assert net.vehicle_plan("A1") is not None
+    assert net.vehicle_plan("A1") is None
+    assert net.stats()[G2V]["A1"]["rejected_sysid"] == 1
+    assert net.stats()["signing"]["commands_rejected"]["rejected_sysid"] == 1
+    net.inject(0.1, "A1", _foreign_chunk_bytes(None, 0.1, 6))
+    net.advance(0.1)
+    assert net.vehicle_plan("A1") is not None and net.vehicle_plan("A1").positions_m[0, 0] == pytest.approx(9999.0)
+    assert net.stats()[G2V]["A1"]["rejected_sysid"] == 1
 
 
 def test_key_file_and_bad_keys(tmp_path):
@@ -440,7 +454,7 @@ def test_tlog_is_time_ordered_in_simulated_time_and_atomic(tmp_path):
     # Both directions: everything the ground sent, everything it received.
     assert len(recs) == s["tlog"]["packets"] == s[G2V]["total"]["sent"] + s[V2G]["total"]["received"]
     srcs = {p[5] for _, p in recs}
-    assert srcs == {1, 2, 255}
+    assert srcs == {1, 2, DEFAULT_GCS_SYSTEM_ID}
 
 
 def test_v2_even_if_mavutil_was_imported_first_in_v1_mode():
@@ -454,9 +468,7 @@ def test_v2_even_if_mavutil_was_imported_first_in_v1_mode():
         "net = MavLinkNetwork(Link(), ['A'], Origin(lat_deg=0, lon_deg=0), np.random.default_rng(0), None)\n"
         "net.send_plans(0.0, {})\n"
         "assert os.environ['MAVLINK20'] == '1'\n"
-        "g = net._ground[0]\n"
-        "from harness.link import codec\n"
-        "b = g.ep.encode(0.0, g.ep.mav.heartbeat_encode(6, 8, 0, 0, 4))\n"
+        "b = net._ground[0].heartbeat(0.0)\n"
         "assert b[0] == 0xFD, b\n"
         "print('ok')\n"
     )
@@ -476,7 +488,8 @@ def test_stats_are_json_and_have_the_report_keys():
                 assert k in s[direction][a]
             assert set(s[direction][a]["latency_s"]) == {"n", "mean", "p95", "max"}
     assert {"signing", "plans", "planner_inputs", "impairments", "system_ids"} <= set(s)
-    assert s["system_ids"] == {"aircraft": {"A1": 1, "A2": 2}, "gcs": 255}
+    assert s["system_ids"] == {"aircraft": {"A1": 1, "A2": 2}, "gcs": DEFAULT_GCS_SYSTEM_ID}
+    assert DEFAULT_GCS_SYSTEM_ID == 245  # MAVSDK's GCS id: not MAVProxy's or QGroundControl's 255
 
 
 def test_geodesy_matches_pymap3d_round_trip():
@@ -495,11 +508,11 @@ def test_geodesy_matches_pymap3d_round_trip():
 def test_check_without_unpacking_agrees_with_pymavlink_decode(data):
     """The ground checks messages it does not use without unpacking them: it must accept and reject
     exactly what pymavlink's full decode does, for the same reason, for any damage to any byte."""
-    from harness.link.network import VERIFIED, _Endpoint
+    from harness.link.endpoint import VERIFIED, Endpoint
 
     signed = data.draw(st.booleans(), label="signed")
     key = bytes.fromhex(KEY) if signed else None
-    tx = _Endpoint(1, 1, 0, data.draw(st.sampled_from([key, bytes(32), None]), label="tx key"))
+    tx = Endpoint(1, 1, 0, data.draw(st.sampled_from([key, bytes(32), None]), label="tx key"))
     s0 = straight_states(ORIGIN, 0, np.array([0.0]))[0]
     msg = data.draw(st.sampled_from([
         lambda m: codec.attitude(m, 1.0, s0), lambda m: codec.vfr_hud(m, s0),
@@ -514,7 +527,7 @@ def test_check_without_unpacking_agrees_with_pymavlink_decode(data):
         return  # not a MAVLink 2 start byte: the ground always fully decodes those
     outcomes = []
     for full in (True, False):
-        rx = _Endpoint(255, 190, 0, key)
+        rx = Endpoint(DEFAULT_GCS_SYSTEM_ID, 190, 0, key, {1: 0})
         got = rx.decode(2.0, bytes(pkt), full)
         outcomes.append((got is not None, {k: v for k, v in rx.rx.as_dict().items() if v}))
         if full and got is not None:

@@ -1,16 +1,20 @@
-"""The link's byte sinks: the .tlog file and the live UDP mirror to a real ground station.
+"""The ground station's record of the link: the .tlog file, fed in time order.
 
 A tlog is what QGroundControl and MAVProxy write: per packet, an 8-byte big-endian timestamp (us since
 the Unix epoch) followed by the raw MAVLink bytes. Stamps are simulated time mapped to a fixed epoch
-(codec.SIM_EPOCH_UNIX_S), so the same run gives the same file.
+(codec.SIM_EPOCH_UNIX_S), so the same run gives the same file. Read it with
+``mavlogdump.py --dialect harness_link link.tlog`` once the dialect is installed
+(``python -m harness.link.dialect install``).
 """
 from __future__ import annotations
 
+import math
 import os
-import socket
 import struct
-import time
 from pathlib import Path
+
+from . import codec
+from .mirror import UdpMirror
 
 _STAMP = struct.Struct(">Q")
 
@@ -48,59 +52,49 @@ class TlogWriter:
         os.replace(self.partial, self.path)
 
 
-def parse_udpout(spec: str) -> tuple[str, int]:
-    """``udpout:HOST:PORT`` -> (host, port); anything else is a one-line error."""
-    parts = spec.split(":")
-    if len(parts) != 3 or parts[0] != "udpout" or not parts[1]:
-        raise ValueError(f"link mirror {spec!r}: expected udpout:HOST:PORT (e.g. udpout:127.0.0.1:14550)")
-    try:
-        port = int(parts[2])
-    except ValueError:
-        raise ValueError(f"link mirror {spec!r}: port {parts[2]!r} is not a number") from None
-    if not 0 < port < 65536:
-        raise ValueError(f"link mirror {spec!r}: port {port} out of range 1..65535")
-    return parts[1], port
+class GroundRecord:
+    """Every packet the ground sent (stamped on sending) or received (stamped on arrival), to the tlog
+    and the mirror, in time order.
 
+    A plan sent at t is recorded before the telemetry that arrived just before t is delivered, so
+    records are buffered and written in stamp order up to the time the link has reached.
+    """
 
-class UdpMirror:
-    """Sends every tlog'd packet as one UDP datagram to a ground station listening with ``udpin``."""
+    def __init__(self, tlog: TlogWriter | None, mirror: UdpMirror | None) -> None:
+        self.tlog = tlog
+        self.mirror = mirror
+        self._records: list[tuple[int, int, bytes]] = []  # (usec, n, bytes)
+        self._n = 0
 
-    def __init__(self, spec: str) -> None:
-        host, port = parse_udpout(spec)
-        try:
-            self._addr = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)[0][4]
-        except socket.gaierror as exc:
-            raise ValueError(f"link mirror {spec!r}: cannot resolve host {host!r} ({exc})") from None
-        self.spec = spec
-        self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.datagrams = 0
-        self.errors = 0
+    def add(self, t_s: float, data: bytes) -> None:
+        if self.tlog is None and self.mirror is None:
+            return
+        self._records.append((codec.tlog_usec(t_s), self._n, data))
+        self._n += 1
 
-    def write(self, data: bytes) -> None:
-        try:
-            self._sock.sendto(data, self._addr)
-            self.datagrams += 1
-        except OSError:
-            # Nobody listening (ICMP port unreachable) must not stop a run: the mirror is for watching.
-            self.errors += 1
+    def flush(self, upto_s: float, to_disk: bool = False) -> None:
+        """Write the records stamped up to ``upto_s`` (s; inf: all); ``to_disk`` flushes the file so
+        ``mavlogdump.py -f link.tlog.partial`` can follow."""
+        r = self._records
+        if r:
+            upto = math.inf if upto_s == math.inf else codec.tlog_usec(upto_s)
+            r.sort()  # nearly sorted already: cheap
+            k = len(r)
+            if r[-1][0] > upto:
+                k = next(i for i, rec in enumerate(r) if rec[0] > upto)
+            tl, mi = self.tlog, self.mirror
+            for usec, _, data in r[:k]:
+                if tl is not None:
+                    tl.write(usec, data)
+                if mi is not None:
+                    mi.write(data)
+            del r[:k]
+        if to_disk and self.tlog is not None:
+            self.tlog.flush()
 
     def close(self) -> None:
-        self._sock.close()
-
-
-class WallClockPacer:
-    """Holds simulated time back to the wall clock (for --realtime): sim time t_s is reached no earlier
-    than t_s - t_first seconds after the first call."""
-
-    def __init__(self) -> None:
-        self._t0_sim: float | None = None
-        self._t0_wall = 0.0
-
-    def pace(self, t_s: float) -> None:
-        now = time.monotonic()
-        if self._t0_sim is None:
-            self._t0_sim, self._t0_wall = t_s, now
-            return
-        ahead = (t_s - self._t0_sim) - (now - self._t0_wall)
-        if ahead > 0.0:
-            time.sleep(ahead)
+        self.flush(math.inf)
+        if self.tlog is not None:
+            self.tlog.close()
+        if self.mirror is not None:
+            self.mirror.close()

@@ -1,0 +1,127 @@
+"""What an aircraft sends when: its telemetry schedule, and rate requests answered as ArduPilot does.
+
+The schedule starts from the scenario's ``link.rates``. A ground station may change it, with the two
+requests ground stations send (MAVProxy sends both on connecting):
+
+- REQUEST_DATA_STREAM (66, deprecated but what MAVProxy and Mission Planner send) sets the rate of a
+  stream *group*. The groups are ArduPlane's: EXTENDED_STATUS holds SYS_STATUS, POSITION holds
+  GLOBAL_POSITION_INT and LOCAL_POSITION_NED, EXTRA1 holds ATTITUDE, EXTRA2 holds VFR_HUD;
+  MAV_DATA_STREAM_ALL sets every group. HEARTBEAT is in no group. ``start_stop`` 0 stops the group,
+  1 starts it at ``req_message_rate`` Hz (0 Hz also stops), anything else is ignored. ArduPilot sends
+  no reply, and neither does this.
+- COMMAND_LONG MAV_CMD_SET_MESSAGE_INTERVAL (511) sets one message's interval: param1 the message id,
+  param2 the interval in us (0: back to the configured rate, -1: stop; below 1 ms is 1 ms, above 60 s
+  is 60 s, as ArduPilot clamps). A message this aircraft does not send is MAV_RESULT_FAILED.
+  MAV_CMD_GET_MESSAGE_INTERVAL (510) answers MESSAGE_INTERVAL (interval_us -1 when off, 0 when the
+  message is not sent at all). Both are acknowledged with COMMAND_ACK, as every COMMAND_LONG is.
+
+A change applies from the tick it arrives: a message turned on or sped up is sent at the next tick.
+"""
+from __future__ import annotations
+
+import math
+
+from . import mavlink_dialect as mav2
+from .settings import TELEMETRY
+
+# Message id of each scheduled telemetry message, in TELEMETRY's order.
+MESSAGE_IDS = (mav2.MAVLINK_MSG_ID_HEARTBEAT, mav2.MAVLINK_MSG_ID_SYS_STATUS, mav2.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+               mav2.MAVLINK_MSG_ID_LOCAL_POSITION_NED, mav2.MAVLINK_MSG_ID_ATTITUDE, mav2.MAVLINK_MSG_ID_VFR_HUD)
+assert len(MESSAGE_IDS) == len(TELEMETRY)
+# ArduPlane's stream groups (GCS_Mavlink.cpp STREAM_*_msgs), restricted to what these aircraft send.
+STREAM_GROUPS = {
+    mav2.MAV_DATA_STREAM_EXTENDED_STATUS: ("sys_status",),
+    mav2.MAV_DATA_STREAM_POSITION: ("global_position_int", "local_position_ned"),
+    mav2.MAV_DATA_STREAM_EXTRA1: ("attitude",),
+    mav2.MAV_DATA_STREAM_EXTRA2: ("vfr_hud",),
+}
+# ArduPilot's bounds on a requested interval (GCS_MAVLINK::set_message_interval), us.
+MIN_INTERVAL_US = 1_000
+MAX_INTERVAL_US = 60_000_000
+
+
+def period_us(hz: float) -> int:
+    """Period (us) of a rate (Hz); 0 means off."""
+    return int(round(1e6 / hz)) if hz > 0 else 0
+
+
+class TelemetrySchedule:
+    """Integer-microsecond schedule of the telemetry messages (index k follows ``TELEMETRY``).
+
+    A message is due at the first tick at or after its due time; the next due time advances by whole
+    periods, so the mean rate is exact whatever the tick rate, and a caller ticking slower than a rate
+    skips rather than bursts.
+    """
+
+    __slots__ = ("default_us", "period_us", "next_us", "next_due_us")
+
+    def __init__(self, periods_us: list[int]) -> None:
+        self.default_us = list(periods_us)  # from the scenario: what interval 0 goes back to
+        self.period_us = list(periods_us)  # 0 = off
+        self.next_us = [0 if p > 0 else math.inf for p in periods_us]
+        self.next_due_us = min(self.next_us)
+
+    def due(self, t_us: int) -> list[int]:
+        """Indices of the messages due at t_us (us), advancing their next due times."""
+        out = []
+        nxt, per = self.next_us, self.period_us
+        for k in range(len(nxt)):
+            if t_us < nxt[k]:
+                continue
+            out.append(k)
+            n = nxt[k] + per[k]
+            if n <= t_us:  # the caller ticks slower than this rate: skip, never burst
+                n = t_us + per[k] - (t_us - nxt[k]) % per[k]
+            nxt[k] = n
+        self.next_due_us = min(nxt)
+        return out
+
+    def set_period(self, k: int, period: int, t_us: int) -> None:
+        """Message k every ``period`` us from t_us on (0: off); a message sped up or turned on is due now."""
+        old = self.period_us[k]
+        self.period_us[k] = period
+        if period <= 0:
+            self.next_us[k] = math.inf
+        elif old <= 0 or period < old:
+            self.next_us[k] = t_us
+        self.next_due_us = min(self.next_us)
+
+    def request_data_stream(self, stream_id: int, rate_hz: int, start_stop: int, t_us: int) -> bool:
+        """REQUEST_DATA_STREAM as ArduPilot handles it; True if the schedule changed."""
+        if start_stop not in (0, 1):
+            return False
+        hz = rate_hz if start_stop == 1 else 0
+        if stream_id == mav2.MAV_DATA_STREAM_ALL:
+            names = [n for group in STREAM_GROUPS.values() for n in group]
+        else:
+            names = list(STREAM_GROUPS.get(stream_id, ()))
+        for name in names:
+            self.set_period(TELEMETRY.index(name), period_us(hz), t_us)
+        return bool(names)
+
+    def set_message_interval(self, msg_id: int, interval_us: int, t_us: int) -> int:
+        """MAV_CMD_SET_MESSAGE_INTERVAL as ArduPilot handles it; returns the MAV_RESULT."""
+        if msg_id not in MESSAGE_IDS:
+            return mav2.MAV_RESULT_FAILED
+        k = MESSAGE_IDS.index(msg_id)
+        if interval_us == 0:
+            period = self.default_us[k]
+        elif interval_us == -1:
+            period = 0
+        elif interval_us < -1:
+            return mav2.MAV_RESULT_DENIED
+        else:
+            period = min(max(interval_us, MIN_INTERVAL_US), MAX_INTERVAL_US)
+        self.set_period(k, period, t_us)
+        return mav2.MAV_RESULT_ACCEPTED
+
+    def message_interval_us(self, msg_id: int) -> int:
+        """MESSAGE_INTERVAL.interval_us: the period (us), -1 when off, 0 for a message never sent."""
+        if msg_id not in MESSAGE_IDS:
+            return 0
+        p = self.period_us[MESSAGE_IDS.index(msg_id)]
+        return p if p > 0 else -1
+
+    def rates_hz(self) -> dict[str, float]:
+        """Current rate of each message (Hz), for the report."""
+        return {f"{name}_hz": (1e6 / p if p > 0 else 0.0) for name, p in zip(TELEMETRY, self.period_us)}
