@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -24,6 +25,8 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--realtime", action="store_true", help="pace the JSBSim world to the wall clock")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--overwrite", action="store_true", help="clear a non-empty --out directory first")
+    r.add_argument("--trust-planner", action="append", default=[], metavar="MODULE",
+                   help="allow the scenario's planner.name to import MODULE:Class (a scenario file is data)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
     v = sub.add_parser("view", help="open a run's rerun recording")
@@ -55,7 +58,7 @@ def cmd_run(args) -> int:
     from harness.run import load_profiles
     from harness.scenario import load
 
-    scn = load(args.scenario, args.set)
+    scn = load(args.scenario, args.set, tuple(args.trust_planner))
     if args.mavlink:
         _check_mirror(args.mavlink)
     load_profiles(scn)  # fails early, with a one-line error, on a bad profile
@@ -160,10 +163,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"harness {args.cmd}: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - bad input from profiles/planners becomes one line, not a traceback
-        if type(exc).__name__ in ("ProfileError", "UnknownPlannerError", "ValueError"):
-            print(f"harness {args.cmd}: {exc}", file=sys.stderr)
+        if type(exc).__name__ in ("ProfileError", "UnknownPlannerError", "ValueError", "AircraftInitError"):
+            print(f"harness {args.cmd}: {' '.join(str(exc).split())}", file=sys.stderr)
             return 2
-        raise
+        if os.environ.get("HARNESS_DEBUG"):
+            raise
+        print(f"harness {args.cmd}: internal error {type(exc).__name__}: {' '.join(str(exc).split())[:300]} "
+              "(HARNESS_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -14,6 +14,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
+
+from harness.yaml_load import YamlError
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 
@@ -22,56 +24,69 @@ class ScenarioError(ValueError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # Finite numbers only: NaN and inf pass every comparison-based check and then fly.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# Physical ranges, generous but finite: a value beyond them is a typo, not a scenario.
+MAX_RANGE_M = 2_000_000.0  # local-frame coordinates (m): routes of hundreds of km
+MAX_AIRCRAFT = 64
+LABEL = r"^[A-Za-z0-9_.+-]+$"
 
 
 class Origin(_Strict):
     """Geodetic origin of the local ENU frame."""
 
-    lat_deg: float = Field(ge=-90, le=90)
+    lat_deg: float = Field(ge=-89, le=89)
     lon_deg: float = Field(ge=-180, le=180)
-    alt_m: float = 0.0  # ground elevation at the origin, m MSL (terrain is flat at this height)
+    alt_m: float = Field(default=0.0, ge=-500, le=9000)  # ground elevation, m MSL (terrain is flat at this height)
 
 
 class XY(_Strict):
     """A point in the local frame (m)."""
 
-    x_m: float
-    y_m: float
+    x_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
+    y_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
 
 
 class GoalChange(_Strict):
     """Move a vehicle's goal in flight at time t_s (s): only that vehicle re-plans."""
 
-    t_s: float = Field(ge=0)
-    x_m: float
-    y_m: float
+    t_s: float = Field(ge=0, le=86400)
+    x_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
+    y_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
 
 
 class AircraftSpec(_Strict):
-    id: str = Field(min_length=1, max_length=16)
-    profile: str = "c172p"  # name of aircraft/profiles/<profile>.yaml, or a path to a profile YAML
+    id: str = Field(min_length=1, max_length=16, pattern=LABEL)  # letters, digits, _ . + -
+    profile: str = Field(default="c172p", min_length=1, max_length=256)  # aircraft/profiles/<profile>.yaml, or a path
     start: XY
-    heading_deg: float = 0.0  # initial heading, clockwise from north
-    speed_mps: float | None = None  # initial true airspeed; None = the profile's cruise speed
-    altitude_m: float = Field(default=1000.0, gt=0)  # assigned altitude, m MSL
+    heading_deg: float = Field(default=0.0, ge=-360, le=360)  # initial heading, clockwise from north
+    speed_mps: float | None = Field(default=None, gt=0, le=600)  # initial true airspeed; None = the profile's cruise
+    altitude_m: float = Field(default=1000.0, gt=0, le=20000)  # assigned altitude, m MSL
     goal: XY
-    goal_changes: list[GoalChange] = []
-    join_s: float = 0.0  # time the vehicle enters the problem (arrival planner)
-    drop_out_s: float | None = None  # time the vehicle leaves the problem (arrival planner)
+    goal_changes: list[GoalChange] = Field(default=[], max_length=100)
+    join_s: float = Field(default=0.0, ge=0, le=86400)  # time the vehicle enters the problem
+    drop_out_s: float | None = Field(default=None, ge=0, le=86400)  # time the vehicle leaves the problem
+
+    @model_validator(mode="after")
+    def _drop_after_join(self) -> "AircraftSpec":
+        if self.drop_out_s is not None and self.drop_out_s <= self.join_s:
+            raise ValueError(f"drop_out_s={self.drop_out_s:g} must be after join_s={self.join_s:g}")
+        return self
 
 
 class PlannerSpec(_Strict):
     name: str = "dmpc"  # dmpc | centralized | arrival | package.module:Class
-    T_s: float = Field(default=5.0, gt=0)  # planner step
+    T_s: float = Field(default=5.0, gt=0, le=600)  # planner step (s)
     horizon: int = Field(default=15, ge=2, le=200)
-    separation_L_m: float = Field(default=500.0, gt=0)  # inf-norm separation L
-    goal_tolerance_m: float = Field(default=300.0, gt=0)  # terminal box half-width G
+    separation_L_m: float = Field(default=500.0, gt=0, le=100_000)  # inf-norm separation L (m)
+    goal_tolerance_m: float = Field(default=300.0, gt=0, le=100_000)  # terminal box half-width G (m)
     order: list[str] | str = "scenario"  # DMPC sub-problem order: scenario | random | a list of every id
     # Wall-clock limit per sub-problem (s), applied only under --realtime (paced to the wall clock);
     # otherwise solves are bounded by the planner's deterministic work budgets (planner.options), so a
     # seed gives the same result on a quiet or a loaded machine.
-    time_limit_s: float = Field(default=2.0, gt=0)
+    time_limit_s: float = Field(default=2.0, gt=0, le=3600)
     mip_rel_gap: float = Field(default=0.05, ge=0, le=1)
     # Planner-specific, validated by the planner's own Options model when the scenario is loaded; the
     # resolved scenario holds every default.
@@ -87,27 +102,27 @@ class PlannerSpec(_Strict):
 
 
 class Wind(_Strict):
-    north_mps: float = 0.0  # wind blowing *towards* north (JSBSim convention)
-    east_mps: float = 0.0
-    down_mps: float = 0.0
+    north_mps: float = Field(default=0.0, ge=-60, le=60)  # wind blowing *towards* north (JSBSim convention), m/s
+    east_mps: float = Field(default=0.0, ge=-60, le=60)
+    down_mps: float = Field(default=0.0, ge=-20, le=20)
 
 
 class Turbulence(_Strict):
     severity: int = Field(default=0, ge=0, le=7)  # MIL-SPEC Dryden severity (0 = off)
-    windspeed_20ft_mps: float = Field(default=0.0, ge=0)
+    windspeed_20ft_mps: float = Field(default=0.0, ge=0, le=60)
 
 
 class LinearDisturbance(_Strict):
     """The linear twin's disturbance: per-axis bound is each vehicle's F_w times `fraction`."""
 
     mode: Literal["random", "worst_case", "none"] = "random"
-    fraction: float = Field(default=1.0, ge=0)
+    fraction: float = Field(default=1.0, ge=0, le=100)
 
 
 class Simulation(_Strict):
-    duration_s: float = Field(default=600.0, gt=0)  # upper bound; the run ends when all have arrived
-    fdm_hz: float = Field(default=120.0, gt=0)
-    autopilot_hz: float = Field(default=40.0, gt=0)
+    duration_s: float = Field(default=600.0, gt=0, le=86400)  # upper bound; the run ends when all have arrived
+    fdm_hz: float = Field(default=120.0, ge=10, le=1000)
+    autopilot_hz: float = Field(default=40.0, gt=0, le=1000)
     truth_hz: float = Field(default=10.0, ge=10)  # the separation analysis assumes >= 10 Hz
     wind: Wind = Wind()
     turbulence: Turbulence = Turbulence()
@@ -166,11 +181,11 @@ class Outputs(_Strict):
 
 
 class Scenario(_Strict):
-    name: str
-    description: str = ""
-    seed: int = Field(default=0, ge=0)
+    name: str = Field(min_length=1, max_length=64, pattern=LABEL)  # a label (letters, digits, _ . + -), not a path
+    description: str = Field(default="", max_length=10_000)
+    seed: int = Field(default=0, ge=0, lt=2**63, strict=True)
     origin: Origin
-    aircraft: list[AircraftSpec] = Field(min_length=1)
+    aircraft: list[AircraftSpec] = Field(min_length=1, max_length=MAX_AIRCRAFT)
     planner: PlannerSpec = PlannerSpec()
     simulation: Simulation = Simulation()
     link: Link = Link()
@@ -199,6 +214,18 @@ class Scenario(_Strict):
         steps = self.planner.T_s * sim.fdm_hz
         if abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"planner.T_s={self.planner.T_s:g} is not a whole number of FDM ticks")
+        for a in self.aircraft:
+            if a.altitude_m <= self.origin.alt_m:
+                raise ValueError(f"aircraft {a.id}: altitude_m={a.altitude_m:g} is not above the ground "
+                                 f"(origin.alt_m={self.origin.alt_m:g})")
+        starts = [(a.id, a.start.x_m, a.start.y_m, a.altitude_m) for a in self.aircraft]
+        for i, (ia, xa, ya, za) in enumerate(starts):
+            for ib, xb, yb, zb in starts[i + 1:]:
+                if max(abs(xa - xb), abs(ya - yb)) < 1.0 and abs(za - zb) < 1.0:
+                    raise ValueError(f"aircraft {ia} and {ib} start at the same point")
+        for name, hz in (("autopilot_hz", sim.autopilot_hz), ("truth_hz", sim.truth_hz)):
+            if hz > sim.fdm_hz:
+                raise ValueError(f"simulation.{name}={hz:g} exceeds simulation.fdm_hz={sim.fdm_hz:g}")
         if isinstance(self.planner.order, list):
             ids = {a.id for a in self.aircraft}
             if set(self.planner.order) != ids or len(self.planner.order) != len(ids):
@@ -227,6 +254,12 @@ def _set_path(data: dict, dotted: str, value: Any) -> None:
         node[last] = value
 
 
+def yaml_loads(text: str):
+    from harness.yaml_load import loads
+
+    return loads(text)
+
+
 def apply_overrides(data: dict, overrides: list[str], source: str = "--set") -> dict:
     """Overrides ``key.path=value`` (value parsed as YAML) applied to a copy of the raw scenario."""
     out = copy.deepcopy(data)
@@ -235,9 +268,9 @@ def apply_overrides(data: dict, overrides: list[str], source: str = "--set") -> 
             raise ScenarioError(f"{source}: override {ov!r} must look like key.path=value")
         key, raw = ov.split("=", 1)
         try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError as exc:
-            raise ScenarioError(f"{source}: override {ov!r}: value is not valid YAML ({exc})") from exc
+            value = yaml_loads(raw)
+        except YamlError as exc:
+            raise ScenarioError(f"{source}: override {ov!r}: value is not valid YAML ({exc})") from None
         try:
             _set_path(out, key.strip(), value)
         except (ValueError, IndexError, TypeError, AttributeError):
@@ -255,6 +288,8 @@ def _format_error(path: str, err: ValidationError) -> str:
         msg = f"unknown key; allowed: {allowed}"
     elif e["type"] == "literal_error":
         msg = f"bad value {e.get('input')!r}; {msg.lower()}"
+    elif e["type"] == "string_pattern_mismatch":
+        msg = f"bad value {e.get('input')!r}; allowed: letters, digits and _ . + - (a label, not a path)"
     elif e["type"] == "value_error":
         msg = msg.removeprefix("Value error, ")
     extra = f" (and {len(err.errors()) - 1} more)" if len(err.errors()) > 1 else ""
@@ -278,14 +313,17 @@ def _model_at(model: type[BaseModel], loc: list) -> type[BaseModel] | None:
 
 
 def load_raw(path: str | Path) -> dict:
+    from harness.yaml_load import YamlError, load_file
+
     p = Path(path)
     if not p.is_file():
         raise ScenarioError(f"{p}: no such scenario file")
     try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        first = str(exc).splitlines()[0]
-        raise ScenarioError(f"{p}: not valid YAML: {first}") from None
+        data = load_file(p)
+    except YamlError as exc:
+        raise ScenarioError(f"{p}: not valid YAML: {exc}") from None
+    except OSError as exc:
+        raise ScenarioError(f"{p}: cannot read ({exc.strerror or exc})") from None
     if not isinstance(data, dict):
         raise ScenarioError(f"{p}: top level must be a mapping with keys: {', '.join(Scenario.model_fields)}")
     return data
@@ -298,22 +336,23 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         raise ScenarioError(_format_error(source, exc)) from None
 
 
-def load(path: str | Path, overrides: list[str] | None = None) -> Scenario:
+def load(path: str | Path, overrides: list[str] | None = None, trusted_planners: tuple[str, ...] = ()) -> Scenario:
     """Load, override and validate a scenario file, planner options included (every default filled in);
-    raises ScenarioError (one line) on bad input."""
+    raises ScenarioError (one line) on bad input. trusted_planners: modules a ``module:Class`` planner
+    name may import (the user's choice on the command line: a scenario file is data)."""
     data = load_raw(path)
     if overrides:
         data = apply_overrides(data, overrides)
-    return resolve_planner_options(parse(data, str(path)), str(path))
+    return resolve_planner_options(parse(data, str(path)), str(path), tuple(trusted_planners))
 
 
-def resolve_planner_options(scn: Scenario, source: str = "<scenario>") -> Scenario:
+def resolve_planner_options(scn: Scenario, source: str = "<scenario>", trusted_planners: tuple[str, ...] = ()) -> Scenario:
     """The scenario with ``planner.options`` validated by the planner's Options model and every default
     filled in; ScenarioError naming the key and the allowed values otherwise."""
     from planners.base import UnknownPlannerError, resolve_planner, validate_options
 
     try:
-        cls = resolve_planner(scn.planner.name)
+        cls = resolve_planner(scn.planner.name, trusted_planners)
     except UnknownPlannerError as exc:
         raise ScenarioError(f"{source}: planner.name: {exc}") from None
     try:

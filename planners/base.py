@@ -247,16 +247,34 @@ class UnknownPlannerError(ValueError):
     pass
 
 
-def resolve_planner(name: str) -> type:
-    """Map a built-in name or ``module:Class`` import path to the planner class.
+PLANNER_ENTRY_POINTS = "flight_harness.planners"
 
-    Raises UnknownPlannerError with the known names when it cannot be found.
+
+def resolve_planner(name: str, trusted_modules: tuple[str, ...] | None = None) -> type:
+    """Map a planner name to its class: a built-in name, a name registered in the entry-point group
+    ``flight_harness.planners`` by an installed package, or a ``module:Class`` import path.
+
+    Importing runs code, so a name read from a data file may only import what the user trusts:
+    trusted_modules None (code calling this directly) allows any import path; a tuple allows only those
+    modules (and their submodules). Raises UnknownPlannerError naming the known planners otherwise.
     """
-    path = BUILTIN_PLANNERS.get(name, name)
-    if ":" not in path:
-        raise UnknownPlannerError(
-            f"unknown planner {name!r}; known: {', '.join(BUILTIN_PLANNERS)} or 'package.module:Class'"
-        )
+    from importlib.metadata import entry_points
+
+    path = BUILTIN_PLANNERS.get(name)
+    if path is None:
+        eps = {ep.name: ep.value for ep in entry_points(group=PLANNER_ENTRY_POINTS)}
+        path = eps.get(name)
+        if path is None:
+            if ":" not in name:
+                known = ", ".join(list(BUILTIN_PLANNERS) + sorted(eps))
+                raise UnknownPlannerError(f"unknown planner {name!r}; known: {known}, or 'package.module:Class' "
+                                          "trusted on the command line")
+            mod = name.split(":", 1)[0]
+            if trusted_modules is not None and not any(mod == t or mod.startswith(t + ".") for t in trusted_modules):
+                raise UnknownPlannerError(
+                    f"planner {name!r}: a scenario names code to import; allow it with --trust-planner {mod} "
+                    f"or register it in the entry-point group {PLANNER_ENTRY_POINTS}")
+            path = name
     mod_name, cls_name = path.split(":", 1)
     try:
         mod = importlib.import_module(mod_name)

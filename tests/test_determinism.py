@@ -13,7 +13,8 @@ OVERRIDES = ["planner.name=tests.user_planners:GoStraight", "simulation.duration
 
 
 def _run(seed: int, out: Path) -> dict:
-    args = [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), "--quiet", "--out", str(out)]
+    args = [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), "--quiet", "--out", str(out),
+            "--trust-planner", "tests.user_planners"]
     for o in OVERRIDES + [f"seed={seed}"]:
         args += ["--set", o]
     p = subprocess.run(args, capture_output=True, text=True, cwd=ROOT)

@@ -11,10 +11,11 @@ from harness.run import load_profiles, run_scenario, vehicle_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 STRAIGHT = "planner.name=tests.user_planners:GoStraight"
+TRUST = ("tests.user_planners",)
 
 
 def _scn(*overrides):
-    return sc.load(ROOT / "scenarios/headon2.yaml", [STRAIGHT, *overrides])
+    return sc.load(ROOT / "scenarios/headon2.yaml", [STRAIGHT, *overrides], TRUST)
 
 
 @pytest.mark.parametrize("truth_hz", [24.0, 30.0, 60.0])

@@ -67,7 +67,8 @@ def main() -> int:
     res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
     print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
 
-    loop_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}"])
+    loop_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}"],
+                       ("tests.user_planners",))
     t0 = time.perf_counter()
     r = run_scenario(loop_scn, worlds=("jsbsim",))
     t_loop = time.perf_counter() - t0
