@@ -19,8 +19,10 @@ from typing import Any
 import numpy as np
 
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast, intake, plan_tolerance,
-                             pair_separation, plan_age, plan_to_traj, solve_single, traj_to_plan)
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast,
+                             init_budget, intake, online_budget, pair_separation, plan_age, plan_tolerance,
+                             plan_to_traj, solve_single, traj_to_plan)
+from planners.milp import Budget
 from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
 
 
@@ -45,9 +47,9 @@ def check_joint(setup: PlannerSetup, models, names, trajs: dict[str, Traj], goal
 
 
 def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: list[str], x: dict, goals: dict,
-                      cands: dict[str, Traj] | None, step: int, tol: float, time_limit_s: float,
+                      cands: dict[str, Traj] | None, step: int, tol: float, budget: Budget,
                       mip_rel_gap: float) -> tuple[dict[str, Traj] | None, SolveStats]:
-    """One MILP over all vehicles in ``names``; returns (trajectories or None, stats)."""
+    """One MILP over all vehicles in ``names`` within ``budget``; returns (trajectories or None, stats)."""
     t0 = time.perf_counter()
     G_tol = plan_tolerance(setup, opts)
     bd = Build(tol=tol)
@@ -65,8 +67,9 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
             n = max(vvs[p].H, vvs[q].H)
             add_avoidance(bd, vvs[p], _centralized_lb(setup, models, p, q, n), vq=vvs[q])
     start = start_vector(bd, [cands[p] for p in names]) if (cands and opts.mip_start) else None
-    res = bd.milp.solve(max(time_limit_s - (time.perf_counter() - t0), 1e-3), mip_rel_gap, start=start,
-                        seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
+    if budget.time_limit_s is not None:
+        budget = budget.with_time(max(budget.time_limit_s - (time.perf_counter() - t0), 1e-3))
+    res = bd.milp.solve(budget, mip_rel_gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
                         highs_options=opts.highs_options)
     extra: dict[str, Any] = dict(n_binaries=int(sum(bd.milp.integer)), n_bin_avoid=bd.n_bin_avoid,
                                  n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols, start_accepted=res.start_accepted,
@@ -79,7 +82,7 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
             extra["solution_violations"] = viol[:3]
             trajs = None
     st = SolveStats(vehicle="*", step=step, time_s=time.perf_counter() - t0, status=res.status,
-                    mip_gap=res.mip_gap, extra=extra)
+                    mip_gap=res.mip_gap, timed_out=res.timed_out, work=res.work, extra=extra)
     return trajs, st
 
 
@@ -104,7 +107,7 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
     stats: list[SolveStats] = []
     if opts.init == "centralized":
         trajs, st = solve_centralized(setup, opts, models, active, x, goals, None, inp.step, planner.tol,
-                                      opts.init_time_limit_s, opts.init_mip_rel_gap)
+                                      init_budget(setup, opts), opts.init_mip_rel_gap)
         st.extra["init"] = "centralized"
         stats.append(st)
         if trajs is not None:
@@ -118,7 +121,7 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
             n = models[p].N + 1
             others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
         tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False, setup,
-                              opts, inp.step, planner.tol, time_limit_s=opts.init_time_limit_s,
+                              opts, inp.step, planner.tol, budget=init_budget(setup, opts),
                               mip_rel_gap=opts.init_mip_rel_gap)
         st.extra["init"] = "sequential"
         soft = soft or st.infeasible
@@ -185,8 +188,8 @@ class CentralizedPlanner:
         viol = check_joint(setup, self.models, active, cands, cand_goals, self.tol, plan_tolerance(setup, self.opts))
         cand_ok = not viol and not changed and all(self._plans.get(v) is not None for v in active)
         trajs, st = solve_centralized(setup, self.opts, self.models, active, x, goals,
-                                      cands if cand_ok else None, inp.step, self.tol, setup.time_limit_s,
-                                      setup.mip_rel_gap)
+                                      cands if cand_ok else None, inp.step, self.tol,
+                                      online_budget(setup, self.opts), setup.mip_rel_gap)
         st.candidate_feasible = not viol
         if viol:
             st.extra["candidate_violations"] = viol[:3]

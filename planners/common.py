@@ -11,6 +11,7 @@ import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerSetup, SolveStats
 from planners.margins import sampled_separation
+from planners.milp import Budget
 from planners.options import MilpOptions
 from planners.problem import (Build, Traj, VehicleModel, add_avoidance, add_vehicle, check_pair,
                               check_vehicle, extract, make_vehicle_model, start_vector)
@@ -61,6 +62,20 @@ def pair_separation(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel) -> 
     """L' for the pair (m), see planners/margins.py:sampled_separation."""
     return sampled_separation(setup.separation_L_m, setup.T_s, vp.f_axis_mps2, vq.f_axis_mps2,
                               vp.limits.f_w_mps2, vq.limits.f_w_mps2)
+
+
+def online_budget(setup: PlannerSetup, opts: MilpOptions) -> Budget:
+    """Budget of an on-line MILP solve: the node/leaf budget, plus the run's wall-clock limit if any."""
+    return Budget(max_nodes=opts.mip_max_nodes, max_leaves=opts.mip_max_leaves, time_limit_s=setup.time_limit_s)
+
+
+def init_budget(setup: PlannerSetup, opts: MilpOptions) -> Budget:
+    """Budget of an initialising solve: its own node budget; a wall-clock limit only in a run that has
+    one (init_time_limit_s, else the run's)."""
+    wall = None
+    if setup.time_limit_s is not None:
+        wall = opts.init_time_limit_s if opts.init_time_limit_s is not None else setup.time_limit_s
+    return Budget(max_nodes=opts.init_mip_max_nodes, time_limit_s=wall)
 
 
 def check_reachable(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float) -> None:
@@ -133,16 +148,20 @@ def check_all(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, others
 
 def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, others: list[Other],
                  cand: Traj | None, cand_ok: bool, setup: PlannerSetup, opts: MilpOptions, step: int,
-                 tol: float, time_limit_s: float | None = None, mip_rel_gap: float | None = None,
+                 tol: float, budget: Budget | None = None, mip_rel_gap: float | None = None,
                  fallback: Traj | None = None, fallback_ok: bool = False) -> tuple[Traj, SolveStats]:
     """One vehicle's sub-problem: MILP with the candidate as MIP start; the candidate as anytime
     fallback; a softened re-solve when neither exists. Never raises on a bad state or disturbance.
 
-    ``fallback`` (e.g. the old-goal candidate after a goal change) is flown when the solve fails and
-    ``fallback_ok`` says it is feasible, and is the last resort otherwise.
+    ``budget``: limits of the MILP solves (default :func:`online_budget`); with a wall-clock limit the
+    hard solve gets what is left of it (half when there is no candidate, keeping the rest for the
+    softened re-solve). ``fallback`` (e.g. the old-goal candidate after a goal change) is flown when the
+    solve fails and ``fallback_ok`` says it is feasible, and is the last resort otherwise.
     """
     t0 = time.perf_counter()
-    tl = setup.time_limit_s if time_limit_s is None else time_limit_s
+    budget = online_budget(setup, opts) if budget is None else budget
+    tl = budget.time_limit_s
+    work = 0
     gap = setup.mip_rel_gap if mip_rel_gap is None else mip_rel_gap
     H = cand.arrival if (cand is not None and cand_ok) else vm.N
     bd = Build(tol=tol)
@@ -174,11 +193,15 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
             else:
                 add_avoidance(bd, vv, Lb, rq=rq, T_q=o.T_q)
         start = start_vector(bd, [cand]) if (cand is not None and cand_ok and opts.mip_start) else None
-        remaining = max(tl - (time.perf_counter() - t0), 1e-3)
-        if start is None:
-            remaining *= 0.5  # keep half of the budget for the softened re-solve
-        res = bd.milp.solve(remaining, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
-                                highs_options=opts.highs_options)
+        hard = budget
+        if tl is not None:
+            remaining = max(tl - (time.perf_counter() - t0), 1e-3)
+            if start is None:
+                remaining *= 0.5  # keep half of the time for the softened re-solve
+            hard = budget.with_time(remaining)
+        res = bd.milp.solve(hard, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
+                            highs_options=opts.highs_options)
+        work += res.work
         extra["hard_time_s"] = res.time_s
         status = res.status
         extra.update(n_binaries=bd.n_bin_avoid + bd.n_bin_speed + len(vv.bcols),
@@ -196,6 +219,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     fb = False
     infeasible = False
     timed_out = bool(res is not None and res.timed_out)
+    soft_timed_out = False
     if (tr is not None and timed_out and cand is not None and cand_ok and tr.arrival == cand.arrival
             and np.allclose(tr.us, cand.us, atol=1e-7)):
         tr = None  # the time limit left only the MIP start: that is the candidate (counted as fallback)
@@ -218,9 +242,13 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
             seed_tr = (repaired[0] if repaired is not None else cand) if cand is not None else (
                 fallback if fallback is not None else coast(x0, vm.N, vm.T_s))
             start2 = start_vector(bd2, [seed_tr]) if seed_tr.arrival <= vm.N else None
-            budget = max(tl - (time.perf_counter() - t0), 0.5 * tl, 0.05)
-            res2 = bd2.milp.solve(budget, max(gap, 0.05), start=start2, seed=setup.seed,
+            soft = budget
+            if tl is not None:
+                soft = budget.with_time(max(tl - (time.perf_counter() - t0), 0.5 * tl, 0.05))
+            res2 = bd2.milp.solve(soft, max(gap, 0.05), start=start2, seed=setup.seed,
                                   highs_options=opts.highs_options)
+            work += res2.work
+            soft_timed_out = res2.timed_out
             extra["soft_status"] = res2.status
             extra["soft_time_s"] = res2.time_s
             extra["soft_start_accepted"] = res2.start_accepted
@@ -241,8 +269,9 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     stats = SolveStats(vehicle=vm.name, step=step, time_s=time.perf_counter() - t0, status=status,
                        mip_gap=res.mip_gap if (res is not None and not fb) else float("nan"),
                        fallback=fb, candidate_feasible=(cand_ok_given if cand_given else None),
-                       infeasible=infeasible, extra=extra)
-    stats.extra["timed_out"] = timed_out
+                       infeasible=infeasible, timed_out=timed_out or soft_timed_out,
+                       work=work + int(extra.pop("repair_work", 0)), extra=extra)
+    stats.extra["timed_out"] = stats.timed_out  # (kept for readers of the former extra key)
     return tr, stats
 
 
@@ -269,8 +298,11 @@ def _lp_repair(vm: VehicleModel, x0, goal, G_tol, others: list[Other], cand: Tra
     for c in np.nonzero(np.array(m.integer, bool))[0]:
         m.lb[c] = m.ub[c] = float(round(start[c]))
         m.integer[c] = False
-    res = m.solve(max(setup.time_limit_s, 0.05), 0.0, seed=setup.seed)
+    lp = Budget(lp_iterations=opts.lp_iteration_limit,
+                time_limit_s=None if setup.time_limit_s is None else max(setup.time_limit_s, 0.05))
+    res = m.solve(lp, 0.0, seed=setup.seed)
     extra["repair_status"] = res.status
+    extra["repair_work"] = res.work
     if res.x is None:
         return None
     tr = extract(bd, res.x)[0]

@@ -12,6 +12,11 @@ from 1.4 s to 0.27 s; (3) on a time-out without an incumbent cvxpy fills the var
 highspy gives the primal solution status directly (checked below: no feasible status, no solution).
 
 Rows are accumulated as COO triplets and passed once, column-wise, per solve.
+
+Every solve runs on one thread with a fixed random seed and is bounded by a :class:`Budget` of
+deterministic work (branch-and-bound nodes and leaves, simplex iterations), so that the same model gives
+the same answer on a loaded machine as on a quiet one; a wall-clock limit is set only when the budget
+carries one (runs paced to the wall clock).
 """
 from __future__ import annotations
 
@@ -29,6 +34,27 @@ NO_HEURISTICS = ("mip_heuristic_run_rins", "mip_heuristic_run_rens", "mip_heuris
                  "mip_heuristic_run_root_reduced_cost")
 
 
+@dataclass(frozen=True)
+class Budget:
+    """Limits of one solve; None = no limit. max_nodes, max_leaves: HiGHS mip_max_nodes and
+    mip_max_leaves (MILPs); lp_iterations: simplex_iteration_limit (pure LPs: HiGHS does not apply it to
+    a MILP's total); time_limit_s: wall-clock limit (s), only for runs paced to the wall clock."""
+
+    max_nodes: int | None = None
+    max_leaves: int | None = None
+    lp_iterations: int | None = None
+    time_limit_s: float | None = None
+
+    def with_time(self, time_limit_s: float | None) -> "Budget":
+        return Budget(self.max_nodes, self.max_leaves, self.lp_iterations, time_limit_s)
+
+
+# statuses of a solve stopped by its budget rather than finished (node and leaf limits report
+# kSolutionLimit)
+_BUDGET_STATUSES = (highspy.HighsModelStatus.kTimeLimit, highspy.HighsModelStatus.kIterationLimit,
+                    highspy.HighsModelStatus.kSolutionLimit)
+
+
 @dataclass
 class MilpResult:
     """Result of one solve. x is None unless HiGHS holds a primal-feasible solution.
@@ -43,6 +69,13 @@ class MilpResult:
     time_s: float
     timed_out: bool
     start_accepted: bool | None = None
+    nodes: int = 0
+    lp_iterations: int = 0
+
+    @property
+    def work(self) -> int:
+        """Deterministic work of the solve: branch-and-bound nodes + simplex iterations."""
+        return self.nodes + self.lp_iterations
 
 
 @dataclass
@@ -121,16 +154,24 @@ class Milp:
             v = max(v, float(np.max(np.abs(x[integ] - np.round(x[integ])))))
         return v
 
-    def solve(self, time_limit_s: float, mip_rel_gap: float, start: np.ndarray | None = None,
+    def solve(self, budget: Budget, mip_rel_gap: float, start: np.ndarray | None = None,
               seed: int = 0, mip_abs_gap: float | None = None,
               highs_options: dict | None = None) -> MilpResult:
-        """Solve with HiGHS (one thread, silent). ``start``: a full MIP start (column values)."""
+        """Solve with HiGHS (one thread, silent) within ``budget``. ``start``: a full MIP start (column
+        values)."""
         t0 = time.perf_counter()
         A = self.matrix()
         lo, hi = self.row_bounds()
         h = _quiet_highs()
         h.setOptionValue("threads", 1)
-        h.setOptionValue("time_limit", float(max(time_limit_s, 1e-3)))
+        if budget.time_limit_s is not None:
+            h.setOptionValue("time_limit", float(max(budget.time_limit_s, 1e-3)))
+        if budget.max_nodes is not None:
+            h.setOptionValue("mip_max_nodes", int(budget.max_nodes))
+        if budget.max_leaves is not None:
+            h.setOptionValue("mip_max_leaves", int(budget.max_leaves))
+        if budget.lp_iterations is not None:
+            h.setOptionValue("simplex_iteration_limit", int(budget.lp_iterations))
         h.setOptionValue("mip_rel_gap", float(mip_rel_gap))
         if mip_abs_gap is not None:
             h.setOptionValue("mip_abs_gap", float(mip_abs_gap))
@@ -172,8 +213,9 @@ class Milp:
         obj = float(info.objective_function_value) if feasible else float("nan")
         return MilpResult(
             status=h.modelStatusToString(ms), x=x, objective=obj, mip_gap=gap,
-            time_s=time.perf_counter() - t0, timed_out=ms == highspy.HighsModelStatus.kTimeLimit,
-            start_accepted=accepted,
+            time_s=time.perf_counter() - t0, timed_out=ms in _BUDGET_STATUSES,
+            start_accepted=accepted, nodes=max(int(info.mip_node_count), 0),
+            lp_iterations=max(int(info.simplex_iteration_count), 0),
         )
 
 

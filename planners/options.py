@@ -4,6 +4,10 @@ The harness validates a scenario's ``planner.options`` with :class:`MilpOptions`
 loaded (planners/base.py:validate_options) and writes every default into the resolved scenario; the
 planners parse ``setup.options`` with :meth:`MilpOptions.parse` again (a planner built in code gets the
 same checks). ``initial_plans`` is programmatic only (Plan objects, never in a scenario file or a dump).
+
+Solve budgets are deterministic work limits (HiGHS branch-and-bound nodes and leaves, simplex
+iterations), so that a run gives the same plans on a loaded machine as on a quiet one. A wall-clock
+limit is applied only when the run sets ``PlannerSetup.time_limit_s`` (pacing to the wall clock).
 """
 from __future__ import annotations
 
@@ -21,7 +25,14 @@ class MilpOptions(BaseModel):
       'centralized' (one MILP, first good solution; falls back to sequential if it finds none).
     initial_plans: {vehicle: Plan} to start from instead (the same initial solution for two planners);
       programmatic only, excluded from dumps.
-    init_time_limit_s, init_mip_rel_gap: limits of the initialising solve(s).
+    init_mip_rel_gap: relative MIP gap of the initialising solve(s).
+    init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
+      former wall-clock init_time_limit_s as the bound on the initialisation).
+    init_time_limit_s: wall-clock limit of each initialising solve (s) in a run with a wall-clock limit
+      (setup.time_limit_s set); None = setup.time_limit_s. Without a wall-clock limit it is ignored.
+    mip_max_nodes, mip_max_leaves: branch-and-bound budget (nodes, open leaves) of every on-line MILP
+      solve; a solve stopped by it keeps its incumbent (at worst the candidate) and counts as timed out.
+    lp_iteration_limit: simplex iteration budget of every pure LP solve (the candidate repair).
     polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
     min_speed_sides: sides of the inner polygon of the minimum speed.
     input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
@@ -41,8 +52,12 @@ class MilpOptions(BaseModel):
 
     init: Literal["sequential", "centralized"] = "sequential"
     initial_plans: Any = Field(default=None, exclude=True)
-    init_time_limit_s: float = Field(default=30.0, gt=0.0)
     init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
+    init_mip_max_nodes: int = Field(default=2000, ge=1)
+    init_time_limit_s: float | None = Field(default=None, gt=0.0)
+    mip_max_nodes: int = Field(default=500, ge=1)
+    mip_max_leaves: int = Field(default=250, ge=1)
+    lp_iteration_limit: int = Field(default=20000, ge=1)
     polygon_sides: int = Field(default=8, ge=4)
     min_speed_sides: int = Field(default=8, ge=3)
     input_weight: float = Field(default=0.0, ge=0.0, lt=1.0)

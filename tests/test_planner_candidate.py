@@ -25,7 +25,7 @@ L = 0.6
 
 
 def small_instance(n: int, goal_ys, start_speed: float, f_w_frac: float = 0.1, horizon: int = 14,
-                   time_limit_s: float = 20.0, options=None):
+                   time_limit_s: float | None = None, options=None):
     """A shrunken version of the paper's geometry: starts on x = -2.5, goals on x = +2.5."""
     names = tuple(f"v{i + 1}" for i in range(n))
     lim = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=f_w_frac * 0.2)
@@ -70,7 +70,8 @@ def test_candidate_feasible_every_step_and_separation_held(n, goal_ys, speed, di
 
 
 def test_time_out_path_completes_on_candidates_and_stays_safe():
-    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4)
+    # the initialisation keeps a real wall-clock limit (init_time_limit_s): the on-line steps time out
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4, options={"init_time_limit_s": 30.0})
     setup = dataclasses.replace(setup, time_limit_s=1e-4)
     planner = DMPCPlanner(setup)
     res = fly(setup, planner, x0, goals, "worst_case", 3)
@@ -87,7 +88,7 @@ def test_time_out_path_completes_on_candidates_and_stays_safe():
 
 
 def test_disturbance_outside_the_bound_does_not_raise_and_is_reported():
-    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4, time_limit_s=0.5)
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4)
     res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 5, fraction=25.0, duration_s=25.0)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert any(s.candidate_feasible is False for s in stats), "a 25x disturbance should break the candidate"
@@ -106,13 +107,16 @@ def test_centralized_candidate_feasible_and_safe():
 def test_infeasible_candidate_is_repaired_when_the_bound_is_exceeded():
     """Beyond the bound (as on 6-DOF) the candidate often breaks; the LP repair (its binaries kept, the
     continuous part re-optimised) should win most of those steps back, and the run must go on."""
-    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.5], 0.4, time_limit_s=2.0)
+    setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.5], 0.4)
     # the paper's polygon (as this test was designed with): the inscribed one is slower, and under 3x
-    # worst-case pushes some vehicles then need longer than the flight time the test allows
-    setup = replace(setup, options={**setup.options, "speed_polygon": "circumscribed"})
+    # worst-case pushes some vehicles then need longer than the flight time the test allows. A push
+    # beyond the bound can also undo the last step to the goal box every step (the plan aims at its
+    # tightened edge): the terminal margin is the planner's remedy for that, as on 6-DOF.
+    setup = replace(setup, options={**setup.options, "speed_polygon": "circumscribed", "terminal_margin_m": 0.05})
     res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 2, fraction=3.0)
     stats = [s for step in res.steps[1:] for s in step.stats]
     broken = [s for s in stats if s.candidate_feasible is False]
     assert broken, "a 3x worst-case disturbance should break some candidates"
-    assert any(s.extra.get("repaired") and not s.infeasible for s in broken)
+    won_back = [s for s in broken if s.extra.get("repaired") and not s.infeasible]
+    assert 2 * len(won_back) >= len(broken), f"repair won back {len(won_back)} of {len(broken)}"
     assert all(t is not None for t in res.arrivals_s.values())

@@ -25,7 +25,7 @@ def test_minimum_speed_respected_in_every_plan_and_at_every_step():
     names = ("a", "b")
     lim = VehicleLimits(v_max_mps=1.0, f_max_mps2=0.25, f_w_mps2=0.01, v_min_mps=0.6)
     setup = PlannerSetup(vehicles=names, limits={v: lim for v in names}, T_s=1.0, horizon=16,
-                         separation_L_m=0.8, goal_tolerance_m=0.3, time_limit_s=10.0)
+                         separation_L_m=0.8, goal_tolerance_m=0.3)
     # two vehicles crossing at right angles near the same point
     x0 = {"a": np.array([-4.0, 0.0, 0.8, 0.0]), "b": np.array([0.0, -4.0, 0.0, 0.8])}
     goals = {"a": np.array([4.0, 0.5]), "b": np.array([0.5, 4.0])}
@@ -47,7 +47,7 @@ def _three_far_apart():
     names = ("v1", "v2", "v3")
     lim = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)
     setup = PlannerSetup(vehicles=names, limits={v: lim for v in names}, T_s=1.0, horizon=20,
-                         separation_L_m=0.6, goal_tolerance_m=0.3, time_limit_s=10.0)
+                         separation_L_m=0.6, goal_tolerance_m=0.3)
     x0 = {v: np.array([-5.0, y, 0.5, 0.0]) for v, y in zip(names, (6.0, 0.0, -6.0))}
     goals = {v: np.array([5.0, y]) for v, y in zip(names, (6.0, 0.0, -6.0))}
     return setup, x0, goals

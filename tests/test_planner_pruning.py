@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from planners.base import PlannerSetup, VehicleLimits
 from planners.common import Other, check_all, solve_single
-from planners.milp import Milp
+from planners.milp import Budget, Milp
 from planners.options import MilpOptions
 from planners.problem import make_vehicle_model
 
@@ -20,7 +20,7 @@ N = 12
 
 def _setup():
     return PlannerSetup(vehicles=("p", "q"), limits={"p": LIM, "q": LIM}, T_s=1.0, horizon=N,
-                        separation_L_m=0.6, goal_tolerance_m=0.3, time_limit_s=30.0, mip_rel_gap=0.0)
+                        separation_L_m=0.6, goal_tolerance_m=0.3, mip_rel_gap=0.0)
 
 
 def _problem(x: float, Lb: float):
@@ -81,10 +81,10 @@ def _tiny_milp() -> Milp:
 
 def test_start_accepted_only_when_highs_takes_it_as_incumbent():
     m = _tiny_milp()
-    assert m.solve(10.0, 0.0).start_accepted is None
-    good = m.solve(10.0, 0.0, start=np.array([2.0, 0.0]))
+    assert m.solve(Budget(), 0.0).start_accepted is None
+    good = m.solve(Budget(), 0.0, start=np.array([2.0, 0.0]))
     assert good.start_accepted is True and good.objective == 2.0
     # infeasible start (row violated by 0.5): HiGHS only uses it as a hint, it is not accepted
-    bad = m.solve(10.0, 0.0, start=np.array([1.0, 0.0]))
+    bad = m.solve(Budget(), 0.0, start=np.array([1.0, 0.0]))
     assert bad.start_accepted is False
     assert bad.x is not None and bad.objective == 2.0

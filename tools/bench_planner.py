@@ -1,7 +1,7 @@
 """Planner benchmark: per-step DMPC time against team size, centralized for comparison, same instances.
 
     python tools/bench_planner.py [--sizes 2-7,10,15,20] [--centralized 2-5] [--instances 3] [--seed 0]
-                                  [--gap 0] [--abs-gap 0.99] [--time-limit 0.4] [--out bench_planner.json] [--no-fixed-wing]
+                                  [--gap 0] [--abs-gap 0.99] [--time-limit S] [--out bench_planner.json] [--no-fixed-wing]
                                   [--solver-compare]
 
 Instances: the paper's geometry (tools/reproduce_paper.py) for P <= 7; for larger teams the start segment is
@@ -75,7 +75,7 @@ def fly(planner_cls, setup, x0, goals, plans0, seed, duration_s=80.0, disturbanc
                 reached_all=all(t is not None for t in res.arrivals_s.values()),
                 min_separation=min((m for m, _ in seps.values()), default=float("inf")),
                 infeasible=sum(x.infeasible for x in stats), fallbacks=sum(x.fallback for x in stats),
-                timeouts=sum(bool(x.extra.get("timed_out")) for x in stats),
+                timeouts=sum(x.timed_out for x in stats), work=[int(sum(x.work for x in st.stats)) for st in res.steps[1:]],
                 candidate_infeasible=sum(x.candidate_feasible is False for x in stats))
 
 
@@ -91,7 +91,7 @@ def summarize(runs):
                 candidate_infeasible=sum(r["candidate_infeasible"] for r in runs))
 
 
-def fixed_wing_case(radii_km=(3.0, 3.4, 3.8, 4.2, 4.6), horizon=30, time_limit_s=1.0, gap=0.05, seed=0):
+def fixed_wing_case(radii_km=(3.0, 3.4, 3.8, 4.2, 4.6), horizon=30, time_limit_s=None, gap=0.05, seed=0):
     names = tuple(f"c{i + 1}" for i in range(len(radii_km)))
     lim = VehicleLimits(v_max_mps=58.0, f_max_mps2=2.0, f_w_mps2=0.3, v_min_mps=42.0)
     setup = PlannerSetup(vehicles=names, limits={n: lim for n in names}, T_s=5.0, horizon=horizon,
@@ -133,7 +133,7 @@ def solver_compare(seed=0):
     out = []
     for m, start in captured[-7:]:
         t = time.perf_counter()
-        r1 = m.solve(30.0, 0.05, start=start)
+        r1 = m.solve(pm.Budget(), 0.05, start=start)
         t_highspy = time.perf_counter() - t
         t = time.perf_counter()
         A = m.matrix().tocsr()
@@ -165,8 +165,9 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--gap", type=float, default=0.0, help="mip_rel_gap (0 with --abs-gap 0.99: optimal arrival)")
     ap.add_argument("--abs-gap", type=float, default=0.99, help="mip_abs_gap in arrival steps")
-    ap.add_argument("--time-limit", type=float, default=0.4, help="per DMPC sub-problem (s)")
-    ap.add_argument("--centralized-time-limit", type=float, default=60.0)
+    ap.add_argument("--time-limit", type=float, default=None,
+                    help="wall-clock limit per DMPC sub-problem (s); default none: deterministic node budgets")
+    ap.add_argument("--centralized-time-limit", type=float, default=None)
     ap.add_argument("--out", default="bench_planner.json")
     ap.add_argument("--no-fixed-wing", action="store_true")
     ap.add_argument("--solver-compare", action="store_true")

@@ -13,19 +13,22 @@ vehicle towards its nearest neighbour (the realised separation then meets the ti
 The paper's lost parameters, chosen here (units are the paper's non-dimensional ones, treated as m, s):
   T = 1 s, V = 0.8 m/s, F = 0.2 m/s^2 (so F_w = 0.02 m/s^2), L = 0.6 m, goal tolerance G = 0.3 m,
   horizon 24 steps, 8-sided speed/force polygons, initial velocity (0.5, 0) m/s.
-  L' = L + (F + F_w + F + F_w) T^2 / 8 = 0.71 m is the sampled separation the MILP enforces.
+  L' = L + (F_axis + F_w + F_axis + F_w) T^2 / 8 = 0.655 m (F_axis = 0.2 m/s^2, the force polygon's
+  per-axis extent) is the sampled separation the MILP enforces.
   Straight flights are 10-14 m at <= 0.74 m/s: about 15 steps per vehicle, as in the paper.
 
 Printed: Table I (min, mean, max, std of the second planner step's computation time per team size and
 planner: step k = 1, the first on-line step after the initialisation at k = 0; for DMPC the sum of the
 sequential sub-problems), the arrival-time differences DMPC - centralized per vehicle (Fig. 5), and the
-counts of goals reached, separation losses, infeasible sub-problems, fallbacks and time-outs.
+counts of goals reached, separation losses, infeasible sub-problems, fallbacks and time-outs (solves
+stopped by their budget: nodes by default, the wall clock only with --time-limit).
 
 Output ``--out results.json``: {"parameters": {...}, "records": [...], "summary": {...}}. One record per
 instance and planner with keys: instance, team_size, planner, step2_time_s, step_times_s (every step),
 arrival_steps ({vehicle: step k of arrival or null}), min_separation (exact continuous-time minimum of
 ||r_p - r_q||_inf over all pairs while both are active, m), reached_all, infeasible (count of infeasible
-sub-problems), fallbacks, timeouts, candidate_infeasible, init, trajectory_prefix.
+sub-problems), fallbacks, timeouts, candidate_infeasible, work (HiGHS nodes + simplex iterations over
+the run's on-line steps), step_work (per step), init, trajectory_prefix.
 
 Trajectories: ``<out without .json>_trajectories.npz`` (numpy savez_compressed, no pickles). For every
 record, one array per vehicle under the key ``"<trajectory_prefix>/<vehicle>"``, shape (n, 7), one row
@@ -67,7 +70,7 @@ def paper_instance(P: int, rng: np.random.Generator, params: dict = PARAMS) -> t
     return x0, goals
 
 
-def paper_setup(names, params: dict = PARAMS, time_limit_s: float = 30.0, mip_rel_gap: float = 0.05,
+def paper_setup(names, params: dict = PARAMS, time_limit_s: float | None = None, mip_rel_gap: float = 0.05,
                 options: dict | None = None) -> PlannerSetup:
     F = params["F_mps2"]
     lim = VehicleLimits(v_max_mps=params["V_mps"], f_max_mps2=F, f_w_mps2=params["Fw_fraction"] * F)
@@ -143,7 +146,9 @@ def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used
         reached_all=all(res.arrivals_s[v] is not None for v in names),
         infeasible=int(sum(x.infeasible for x in all_stats)),
         fallbacks=int(sum(x.fallback for x in all_stats)),
-        timeouts=int(sum(bool(x.extra.get("timed_out")) for x in all_stats)),
+        timeouts=int(sum(x.timed_out for x in all_stats)),
+        work=int(sum(x.work for x in all_stats)),
+        step_work=[int(sum(x.work for x in st.stats)) for st in res.steps],
         candidate_infeasible=int(sum(x.candidate_feasible is False for x in all_stats)),
         init=init_used, wall_time_s=res.wall_time_s,
     )
@@ -177,8 +182,13 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="results.json")
     ap.add_argument("--centralized-max", type=int, default=5, help="largest team also run centralized")
-    ap.add_argument("--time-limit", type=float, default=30.0, help="per DMPC sub-problem (s)")
-    ap.add_argument("--centralized-time-limit", type=float, default=60.0, help="per centralized solve (s)")
+    ap.add_argument("--max-nodes", type=int, default=100_000,
+                    help="branch-and-bound node budget per DMPC sub-problem (deterministic; the default "
+                         "does not bind: full solves, as the paper)")
+    ap.add_argument("--centralized-max-nodes", type=int, default=100_000, help="node budget per centralized solve")
+    ap.add_argument("--time-limit", type=float, default=None,
+                    help="wall-clock limit per DMPC sub-problem (s); default none (runs are deterministic)")
+    ap.add_argument("--centralized-time-limit", type=float, default=None, help="wall-clock limit per centralized solve (s)")
     ap.add_argument("--gap", type=float, default=0.0, help="mip_rel_gap (0: solve to optimality, as the paper)")
     ap.add_argument("--abs-gap", type=float, default=0.99,
                     help="mip_abs_gap in arrival steps (< 1: optimal, the cost is a whole number of steps)")
@@ -199,12 +209,16 @@ def main(argv=None) -> int:
             run_seed = int(rng.integers(2**31))
             names = list(x0)
             setup = paper_setup(names, time_limit_s=args.time_limit, mip_rel_gap=args.gap,
-                                options={"mip_abs_gap": args.abs_gap, "speed_polygon": "circumscribed"})
+                                options={"mip_abs_gap": args.abs_gap, "speed_polygon": "circumscribed",
+                                         "mip_max_nodes": args.max_nodes, "mip_max_leaves": args.max_nodes})
             method = "centralized" if P <= 3 else "sequential"
             plans0, used, t_init = initial_plans(setup, x0, goals, method)
             planners = ["dmpc"] + (["centralized"] if P <= args.centralized_max else [])
             for pn in planners:
-                s = setup if pn == "dmpc" else replace(setup, time_limit_s=args.centralized_time_limit)
+                s = setup if pn == "dmpc" else replace(
+                    setup, time_limit_s=args.centralized_time_limit,
+                    options={**setup.options, "mip_max_nodes": args.centralized_max_nodes,
+                             "mip_max_leaves": args.centralized_max_nodes})
                 rec, rows = run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration, args.disturbance)
                 prefix = f"P{P}/i{inst}/{pn}"
                 rec.update(instance=inst, trajectory_prefix=prefix, init_time_s=t_init,
@@ -222,6 +236,7 @@ def main(argv=None) -> int:
                   disturbance=args.disturbance,
                   instances=args.instances, teams=teams, time_limit_s=args.time_limit,
                   centralized_time_limit_s=args.centralized_time_limit, mip_rel_gap=args.gap,
+                  max_nodes=args.max_nodes, centralized_max_nodes=args.centralized_max_nodes,
                   mip_abs_gap=args.abs_gap,
                   centralized_max=args.centralized_max, wall_time_s=time.perf_counter() - t_start,
                   machine=f"{os.cpu_count()} cores")
