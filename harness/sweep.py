@@ -1,0 +1,194 @@
+"""``harness sweep CAMPAIGN``: fly every run of a campaign on local worker processes or a Dask cluster,
+record each as it finishes, and write the campaign's summary and report.
+
+The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sweep_worker.py) and
+return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
+submitted, take the first finished, record it durably, submit the next. A run's own failure is a
+record; a worker process that dies under a run is retried once (elsewhere) and then recorded as a
+failure; any other executor error (a lost scheduler, an unwritable disk) stops the sweep with the
+finished runs kept for ``--resume``.
+
+Exit codes: 0 every run finished without failure, 1 some runs failed or the sweep stopped early,
+2 bad input (campaign, --out, --dask), 130 interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import json
+import sys
+from collections import Counter, deque
+from pathlib import Path
+from typing import IO, Callable
+
+from harness.campaign import CampaignPlan, Generator
+from harness.sweep_worker import Task, failure_record, one_line, run_task
+
+
+class SweepStopped(RuntimeError):
+    """The executor failed (not a run): the sweep stops; finished runs stay recorded."""
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Add the ``sweep`` sub-command to the harness CLI's sub-parsers."""
+    s = sub.add_parser("sweep", help="fly a campaign (seeds x axes) on local workers or a Dask cluster")
+    s.add_argument("campaign", help="campaign YAML (see campaigns/)")
+    s.add_argument("--out", default=None, help="sweep directory (default: runs/sweep-<campaign name>)")
+    s.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    s.add_argument("--dask", default=None, metavar="ADDRESS|local:N",
+                   help="run on a Dask cluster: a scheduler address (tcp://127.0.0.1:8786) or local:N workers")
+    s.add_argument("--resume", action="store_true", help="continue the sweep in --out: skip finished runs")
+    s.add_argument("--quiet", action="store_true", help="no progress output")
+    return s
+
+
+def tasks_for(plan: CampaignPlan, runs_dir: Path) -> list[Task]:
+    gen = plan.campaign.base if isinstance(plan.campaign.base, Generator) else None
+    return [Task(r, plan.base_raw, gen, plan.worlds, plan.campaign.keep, str(runs_dir.resolve()),
+                 f"{plan.source}: run {r.key}", plan.task_hash(r)) for r in plan.runs]
+
+
+def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
+    """Fly tasks on the backend's executor, calling on_record(record) in the sweep process as each ends."""
+    queue = deque(tasks)
+    inflight: dict[cf.Future, Task] = {}
+    deaths: Counter[str] = Counter()
+    while queue or inflight:
+        while queue and len(inflight) < backend.window:
+            t = queue.popleft()
+            try:
+                inflight[backend.executor.submit(fn, t)] = t
+            except cf.process.BrokenProcessPool:
+                queue.appendleft(t)
+                break
+        if not inflight:
+            backend.executor = _restart(backend)
+            continue
+        finished, _ = cf.wait(inflight, return_when=cf.FIRST_COMPLETED)
+        died = False
+        for fut in finished:
+            t = inflight.pop(fut)
+            try:
+                rec = fut.result()
+            except Exception as exc:  # noqa: BLE001 - sorted into run failures and executor failures below
+                from harness.sweep_backends import is_worker_death
+
+                if not is_worker_death(exc):
+                    raise SweepStopped(f"the executor failed on run {t.run.key}: {one_line(exc)}") from exc
+                died = True
+                deaths[t.run.key] += 1
+                # Dask has already retried the run on other workers before it reports a killed worker
+                if deaths[t.run.key] >= 2 or backend.restart is None:
+                    rec = failure_record(t, f"the worker process died while flying this run ({one_line(exc)})", 0.0)
+                else:
+                    queue.append(t)  # last, so that it is unlikely to run beside the same neighbour again
+                    continue
+            on_record(rec)
+        if died and backend.restart is not None:
+            for fut, t in list(inflight.items()):  # a broken pool fails every run it held
+                if fut.done() and fut.exception() is not None:
+                    inflight.pop(fut)
+                    queue.appendleft(t)
+            backend.executor = _restart(backend)
+
+
+def _restart(backend) -> cf.Executor:
+    if backend.restart is None:
+        raise SweepStopped("the executor has no workers left")
+    backend.executor.shutdown(wait=False, cancel_futures=True)
+    return backend.restart()
+
+
+def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1, dask: str | None = None,
+          resume: bool = False, quiet: bool = False, stream: IO[str] | None = None) -> int:
+    """Run a campaign into out; returns the exit code. Bad input raises ScenarioError (one line)."""
+    from harness import campaign as cmp
+    from harness.campaign_report import write_report
+    from harness.campaign_summary import summarize
+    from harness.execute import label_for_path
+    from harness.report import atomic_write
+    from harness.sweep_backends import open_backend
+    from harness.sweep_progress import RunProgress
+    from harness.sweep_store import open_out_dir
+
+    stream = stream or sys.stderr
+    plan = cmp.load(campaign)
+    out = Path(out) if out else Path("runs") / f"sweep-{label_for_path(plan.campaign.name)}"
+    if workers < 1:
+        raise cmp.CampaignError(f"--workers {workers}: needs at least 1")
+    log, done, warnings = open_out_dir(out, plan, resume)
+    for w in warnings:
+        print(f"harness sweep: {w}", file=stream)
+    pending = [t for t in tasks_for(plan, out / "runs") if t.run.key not in done]
+    records = list(done.values())
+    progress = RunProgress(len(plan.runs), len(done), sum(1 for r in records if r.get("failure")), stream, quiet)
+    code = 0
+    backend = None
+    try:
+        if pending:
+            backend = open_backend(workers, dask)
+            progress.note(f"harness sweep: {plan.campaign.name}: {len(pending)} of {len(plan.runs)} runs to fly on "
+                          f"{backend.description}; output in {out}")
+
+            def on_record(rec: dict) -> None:
+                log.append(rec)
+                records.append(rec)
+                progress.update(rec)
+
+            drive(backend, pending, on_record)
+    except KeyboardInterrupt:
+        code = 130
+    except SweepStopped as exc:
+        print(f"harness sweep: stopped: {exc}; the finished runs are kept: continue with --resume", file=stream)
+        code = 1
+    finally:
+        progress.close()
+        if backend is not None:
+            backend.close(cancel=code != 0)
+    summary = summarize(plan, records, str(out))
+    atomic_write(out / "summary.json", json.dumps(summary, indent=1))
+    write_report(out, summary, [r for r in records if r["key"] in {x.key for x in plan.runs}])
+    if not quiet:
+        print_summary(summary, out, stream=sys.stdout)
+    if code == 130:
+        print(f"harness sweep: interrupted; {summary['runs_done']} of {summary['runs_total']} runs are recorded in "
+              f"{out}: continue with --resume", file=stream)
+        return 130
+    return code or (1 if summary["runs_failed"] or summary["runs_pending"] else 0)
+
+
+def print_summary(summary: dict, out: Path, stream: IO[str]) -> None:
+    s = summary
+    print(f"{s['campaign']}: {s['runs_done']}/{s['runs_total']} runs, {s['runs_failed']} failed", file=stream)
+    for g in s["groups"]:
+        label = ", ".join(f"{k.rsplit('.', 1)[-1]}={json.dumps(v)}" for k, v in g["axes"].items()) or "all"
+        parts = []
+        for w, st in g["worlds"].items():
+            ci = st["held_wilson95"]
+            rate = "n/a" if st["held_rate"] is None else f"{st['held_rate']:.0%} [{ci[0]:.0%}, {ci[1]:.0%}]"
+            parts.append(f"{w} held {st['held']}/{st['n']} {rate}")
+        print(f"  {label:<32} " + "; ".join(parts), file=stream)
+    print(f"report: {out / 'report.md'}", file=stream)
+
+
+def cmd_sweep(args) -> int:
+    """The CLI handler: ``harness sweep`` arguments to :func:`sweep`."""
+    return sweep(args.campaign, args.out, args.workers, args.dask, args.resume, args.quiet)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Stand-alone entry (``python -m harness.sweep``) until the harness CLI wires the sub-command."""
+    from harness.scenario import ScenarioError
+
+    p = argparse.ArgumentParser(prog="harness")
+    add_parser(p.add_subparsers(dest="cmd", required=True))
+    args = p.parse_args(argv)
+    try:
+        return cmd_sweep(args)
+    except ScenarioError as exc:
+        print(f"harness sweep: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,123 @@
+"""One campaign run, as a worker executes it (a local process or a Dask worker): build the scenario, fly
+it into a private directory, move the finished directory under its key, return the run's record.
+
+The function is the whole contract between the sweep and its executors: a picklable :class:`Task` in, a
+JSON-ready record out; it never raises for a run that fails (the record carries the error), so one bad
+run does not stop a campaign. The directory appears under ``runs/<key>/`` only when it is complete
+(rename of a finished directory), so a sweep killed mid-run leaves only ``.partial-*`` directories,
+which ``--resume`` clears.
+"""
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import time
+import traceback
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from harness.campaign import Generator, RunSpec
+
+RECORD = "record.json"
+
+
+@dataclass(frozen=True)
+class Task:
+    """Everything a worker needs: no file but the output directory is read, so a worker on another
+    machine needs only the installed package and a path to runs_dir that it can write (shared disk)."""
+
+    run: RunSpec
+    base_raw: dict | None
+    generator: Generator | None
+    worlds: tuple[str, ...]
+    keep: str
+    runs_dir: str
+    source: str
+    task_hash: str  # what fixes the result (CampaignPlan.task_hash): resume refuses to mix settings
+
+
+def _num(x: Any) -> float | None:
+    if x is None:
+        return None
+    f = float(x)
+    return f if math.isfinite(f) else None
+
+
+def world_record(w: dict, timing: dict) -> dict[str, Any]:
+    """The per-world line of runs.jsonl from report.json's world entry and its timing (s)."""
+    audit, health = w.get("disturbance_audit", {}), w.get("planner_health", {})
+    arrivals = w.get("arrivals", {})
+    step = timing.get("step_time_s", {}) or {}
+    return {
+        "verdict": w["verdict"],
+        "min_separation_m": _num(w.get("min_separation_m")),
+        "max_ratio": _num(audit.get("max_ratio")),
+        "steps_exceeding": int(audit.get("steps_exceeding", 0)),
+        "infeasible": int(health.get("infeasible", 0)),
+        "timeouts": int(health.get("timeouts", 0)),
+        "work": int(health.get("work_total", 0)),  # the planner's deterministic work count (HiGHS)
+        "arrived": sum(1 for a in arrivals.values() if a.get("reached")),
+        "aircraft": len(arrivals),
+        # wall-clock figures: they vary with the machine's load, everything above does not
+        "step_time_mean_s": _num(step.get("mean")),
+        "step_time_max_s": _num(step.get("max")),
+        "wall_s": _num(timing.get("wall_time_s")),
+    }
+
+
+def record_from_report(task: Task, rep: dict, wall_s: float) -> dict[str, Any]:
+    """runs.jsonl's line for a finished run (wall_s: the whole run, s)."""
+    per_world = rep.get("timing", {}).get("per_world", {})
+    run = task.run
+    return {"key": run.key, "axes": run.axes, "seed": run.seed, "task": task.task_hash,
+            "separation_L_m": _num(rep.get("separation_L_m")),
+            "worlds": {n: world_record(w, per_world.get(n, {})) for n, w in rep["worlds"].items()},
+            "failure": None, "wall_s": wall_s}
+
+
+def failure_record(task: Task, error: str, wall_s: float) -> dict[str, Any]:
+    """runs.jsonl's line for a run that failed: error is one line (the traceback is in error.txt)."""
+    run = task.run
+    return {"key": run.key, "axes": run.axes, "seed": run.seed, "task": task.task_hash, "separation_L_m": None,
+            "worlds": {}, "failure": error, "wall_s": wall_s}
+
+
+def one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def publish(tmp: Path, final: Path) -> None:
+    """Move a finished run directory to its key: readers see no directory or the whole one."""
+    if final.exists():
+        # a run finished before a kill but never reached runs.jsonl: this one replaces it
+        shutil.rmtree(final)
+    os.replace(tmp, final)
+
+
+def run_task(task: Task) -> dict[str, Any]:
+    """Fly one run; return its record (failure set, never raised, when the run fails)."""
+    import json
+
+    from harness.campaign import build_scenario
+    from harness.execute import execute, prepare_run_dir
+    from harness.report import atomic_write
+
+    run = task.run
+    runs_dir = Path(task.runs_dir)
+    tmp = runs_dir / f".partial-{run.key}-{uuid.uuid4().hex[:6]}"
+    t0 = time.perf_counter()
+    prepare_run_dir(tmp)
+    try:
+        scn = build_scenario(task.base_raw, task.generator, run, task.source)
+        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep)
+        rec = record_from_report(task, rep, time.perf_counter() - t0)
+    except Exception as exc:  # noqa: BLE001 - a failing run is recorded and the campaign goes on
+        atomic_write(tmp / "error.txt", traceback.format_exc())
+        rec = failure_record(task, one_line(exc), time.perf_counter() - t0)
+    atomic_write(tmp / RECORD, json.dumps(rec, indent=1))
+    publish(tmp, runs_dir / run.key)
+    return rec
