@@ -69,17 +69,19 @@ class Endpoint:
     """One pymavlink MAVLink object plus its receive bookkeeping.
 
     link_id: the signing link id this endpoint signs with. source_links: {source system id: the link
-    id its signed packets must carry}; sources not in it are not link-checked.
+    id its signed packets must carry}; other sources' packets must carry ``default_link`` (None: not
+    checked).
     """
 
-    __slots__ = ("mav", "rx", "key", "source_links")
+    __slots__ = ("mav", "rx", "key", "source_links", "default_link")
 
     def __init__(self, system_id: int, component_id: int, link_id: int, key: bytes | None,
-                 source_links: Mapping[int, int] | None = None) -> None:
+                 source_links: Mapping[int, int] | None = None, default_link: int | None = None) -> None:
         self.mav = mav2.MAVLink(None, system_id, component_id)
         self.rx = RxCounters()
         self.key = key
         self.source_links = dict(source_links or {})
+        self.default_link = default_link
         if key is not None:
             s = self.mav.signing
             s.secret_key = key
@@ -136,7 +138,7 @@ class Endpoint:
                 return None
             src, seq = (data[5], data[6]), data[4]
             result = VERIFIED
-        if stream_key is not None and self.source_links.get(src[0], stream_key[0]) != stream_key[0]:
+        if stream_key is not None and self.source_links.get(src[0], self.default_link) not in (None, stream_key[0]):
             rx.rejected_wrong_link += 1
             self._restore_stream(stream_key, old_ts)
             return None

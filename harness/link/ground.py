@@ -34,7 +34,8 @@ class GroundLink:
                  origin: tuple[float, float, float], transport: Transport) -> None:
         self.index = index
         self.vehicle_sysid = vehicle_sysid
-        self.ep = Endpoint(gcs_sysid, GCS_COMPONENT, index, key, {vehicle_sysid: index})
+        # One transmitter on this radio link, the aircraft: every signed packet must carry its link id.
+        self.ep = Endpoint(gcs_sysid, GCS_COMPONENT, index, key, default_link=index)
         self.up = Channel(index, G2V)
         self._transport = transport
         self._origin = origin

@@ -15,7 +15,8 @@ requests ground stations send (MAVProxy sends both on connecting):
   MAV_CMD_GET_MESSAGE_INTERVAL (510) answers MESSAGE_INTERVAL (interval_us -1 when off, 0 when the
   message is not sent at all). Both are acknowledged with COMMAND_ACK, as every COMMAND_LONG is.
 
-A change applies from the tick it arrives: a message turned on or sped up is sent at the next tick.
+A changed rate counts from the last message sent (one new period after it); a message that was off
+is sent at the next tick.
 """
 from __future__ import annotations
 
@@ -77,13 +78,16 @@ class TelemetrySchedule:
         return out
 
     def set_period(self, k: int, period: int, t_us: int) -> None:
-        """Message k every ``period`` us from t_us on (0: off); a message sped up or turned on is due now."""
+        """Message k every ``period`` us (0: off) from t_us (us) on: the next one is a new period after
+        the last one sent (due at once if that is past), or now for a message that was off."""
         old = self.period_us[k]
         self.period_us[k] = period
         if period <= 0:
             self.next_us[k] = math.inf
-        elif old <= 0 or period < old:
+        elif old <= 0:
             self.next_us[k] = t_us
+        else:
+            self.next_us[k] = self.next_us[k] - old + period
         self.next_due_us = min(self.next_us)
 
     def request_data_stream(self, stream_id: int, rate_hz: int, start_stop: int, t_us: int) -> bool:
