@@ -20,8 +20,12 @@ from harness.linear_world import exact_min_separation, run_linear_world
 from planners.base import PlannerSetup, VehicleLimits
 from planners.centralized import CentralizedPlanner
 from planners.dmpc import DMPCPlanner
+from planners.margins import sampled_separation
 
 L = 0.6
+# L' for two of these vehicles: per-axis force extent 0.2 m/s^2 (8-gon) and F_w = 0.02 m/s^2 each
+L_SAMPLED = sampled_separation(L, 1.0, 0.2, 0.2, 0.02, 0.02)
+CHECK_TOL = 1e-6  # the planners' check tolerance here (1e-6 of the 1 m length scale)
 
 
 def small_instance(n: int, goal_ys, start_speed: float, f_w_frac: float = 0.1, horizon: int = 14,
@@ -56,17 +60,21 @@ def test_candidate_feasible_every_step_and_separation_held(n, goal_ys, speed, di
     bad = [(s.step, s.vehicle, s.extra.get("candidate_violations")) for s in stats if s.candidate_feasible is False]
     assert not bad, f"candidate infeasible with the disturbance in bounds (margins wrong?): {bad[:3]}"
     assert not [s for s in stats if s.infeasible], "infeasible sub-problem"
+    assert not [(s.step, s.vehicle, s.status) for s in stats if s.fallback], "a sub-problem fell back"
+    assert all(s.status == "Optimal" and not s.timed_out for s in stats), {s.status for s in stats}
     assert all(s.candidate_feasible is not None for s in stats), "a vehicle had no candidate"
     assert all(t is not None for t in res.arrivals_s.values()), f"goal not reached: {res.arrivals_s}"
     seps = exact_min_separation(res, setup)
     worst = min(v[0] for v in seps.values())
     assert worst >= L - 1e-9, f"separation lost: {worst} < {L}"
-    # the sampled separation L' > L is what the MILP enforced at the samples
+    # the sampled separation L' > L is what the MILP enforced at the samples: every pair of measured
+    # states at a planner step is >= L' apart (the margins b absorb the disturbance since the last plan)
+    assert L_SAMPLED > L + 0.05
     for step in res.steps:
         xs = list(step.states.values())
         for i in range(len(xs)):
             for j in range(i + 1, len(xs)):
-                assert np.max(np.abs(xs[i][:2] - xs[j][:2])) >= L - 1e-9
+                assert np.max(np.abs(xs[i][:2] - xs[j][:2])) >= L_SAMPLED - CHECK_TOL
 
 
 def test_time_out_path_completes_on_candidates_and_stays_safe():
@@ -91,8 +99,14 @@ def test_disturbance_outside_the_bound_does_not_raise_and_is_reported():
     setup, x0, goals = small_instance(3, [-2.0, 2.0, 0.0], 0.4)
     res = fly(setup, DMPCPlanner(setup), x0, goals, "worst_case", 5, fraction=25.0, duration_s=25.0)
     stats = [s for step in res.steps[1:] for s in step.stats]
-    assert any(s.candidate_feasible is False for s in stats), "a 25x disturbance should break the candidate"
-    assert len(res.steps) >= 2
+    broken = [s for s in stats if s.candidate_feasible is False]
+    assert broken, "a 25x disturbance should break the candidate"
+    # reported: which constraint the candidate broke, and every active vehicle still got a plan each step
+    assert all(s.extra.get("candidate_violations") for s in broken)
+    for step in res.steps:
+        arrived_now = {v for v in step.states if res.arrivals_s[v] == step.t_s}
+        assert set(step.plans) == set(step.states) - arrived_now
+    assert len(res.steps) >= 10
 
 
 def test_centralized_candidate_feasible_and_safe():
@@ -100,6 +114,7 @@ def test_centralized_candidate_feasible_and_safe():
     res = fly(setup, CentralizedPlanner(setup), x0, goals, "worst_case", 11)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert stats and all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
+    assert not any(s.fallback for s in stats) and all(s.status == "Optimal" for s in stats)
     assert all(t is not None for t in res.arrivals_s.values())
     assert min(v[0] for v in exact_min_separation(res, setup).values()) >= L - 1e-9
 

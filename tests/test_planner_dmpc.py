@@ -38,9 +38,36 @@ def test_minimum_speed_respected_in_every_plan_and_at_every_step():
         for v, x in step.states.items():
             assert np.linalg.norm(x[2:]) >= 0.6 - 1e-9
     assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.8 - 1e-9
-    # without the minimum speed the same problem would slow down (sanity: the constraint is active)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
+    assert not any(s.fallback for s in stats) and all(s.status == "Optimal" for s in stats)
+
+
+def test_minimum_speed_is_active_on_a_turn_back():
+    """A goal behind the vehicle: without V_min the quickest plan brakes through a near-stop and reverses;
+    with it every plan keeps |v| >= V_min + c(j) (outside the inner polygon) and turns instead."""
+    from planners.margins import robust_margins
+
+    out = {}
+    for vmin in (0.6, 0.0):
+        lim = VehicleLimits(v_max_mps=1.0, f_max_mps2=0.25, f_w_mps2=0.01, v_min_mps=vmin)
+        setup = PlannerSetup(vehicles=("a",), limits={"a": lim}, T_s=1.0, horizon=24, separation_L_m=0.8,
+                             goal_tolerance_m=0.3)
+        res = run(setup, DMPCPlanner(setup), {"a": np.array([0.0, 0.0, 0.8, 0.0])}, {"a": np.array([-4.0, 0.0])},
+                  "worst_case", 1)
+        assert res.arrivals_s["a"] is not None
+        stats = [s for step in res.steps for s in step.stats]
+        assert all(s.status == "Optimal" and not s.fallback and not s.infeasible for s in stats)
+        c = robust_margins(1.0, 0.01, 24).c
+        for step in res.steps:
+            for plan in step.plans.values():
+                speeds = np.linalg.norm(plan.velocities_mps[1:], axis=1)
+                need = vmin + np.array([c[min(j, len(c) - 1)] for j in range(1, len(speeds) + 1)])
+                if vmin > 0:
+                    assert np.all(speeds >= need - 1e-6)
+        out[vmin] = min(np.linalg.norm(x[2:]) for step in res.steps for x in step.states.values())
+    assert out[0.6] >= 0.6 - 1e-9
+    assert out[0.0] < 0.3  # the unconstrained plan does slow right down: the constraint is what held
 
 
 def _three_far_apart():
@@ -67,9 +94,18 @@ def test_goal_change_replans_only_that_vehicle():
     st = {s.vehicle: s for s in step3.stats}
     assert st["v2"].extra.get("replan_from_scratch") and not st["v1"].extra.get("replan_from_scratch")
     assert any(e.kind == "goal_change" and e.vehicle == "v2" for e in moved.events)
-    last = moved.tracks["v2"]
-    k = np.nonzero(last.active)[0][-1]
-    assert np.max(np.abs(last.pos_m[k, :2] - [4.0, 2.0])) <= 0.3 + 0.8  # arrived near the new goal
+    # arrival is judged on the measured state against G: at its arrival instant v2 is inside the new
+    # goal's box (to the check tolerance), not merely near it
+    t_arr = moved.arrivals_s["v2"]
+    assert t_arr is not None
+    tr = moved.tracks["v2"]
+    k = int(np.argmin(np.abs(tr.t_s - t_arr)))
+    assert abs(tr.t_s[k] - t_arr) < 1e-9
+    assert np.max(np.abs(tr.pos_m[k, :2] - [4.0, 2.0])) <= 0.3 + 1e-6
+    assert np.max(np.abs(tr.pos_m[k, :2] - goals["v2"])) > 0.3  # (and not in the old one)
+    stats = [s for step in moved.steps[1:] for s in step.stats]
+    assert not any(s.fallback or s.infeasible for s in stats)
+    assert all(s.status == "Optimal" for s in stats)
 
 
 def test_goal_change_with_interaction_stays_safe():
@@ -79,7 +115,13 @@ def test_goal_change_with_interaction_stays_safe():
     res = run(setup, DMPCPlanner(setup), x0, goals, "random", 4, goal_changes={"v1": [(3.0, np.array([5.0, -2.5]))]})
     assert all(t is not None for t in res.arrivals_s.values())
     assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.6 - 1e-9
-    assert not any(s.infeasible for step in res.steps for s in step.stats)
+    stats = [s for step in res.steps for s in step.stats]
+    assert not any(s.infeasible or s.fallback for s in stats)
+    assert all(s.status == "Optimal" for s in stats)
+    # the re-planned vehicle got a plan from scratch at the goal change, not its old candidate
+    step3 = next(s for s in res.steps if s.k == 3)
+    v1 = next(s for s in step3.stats if s.vehicle == "v1")
+    assert v1.extra.get("replan_from_scratch") and not v1.fallback
 
 
 @pytest.mark.parametrize("cls", [DMPCPlanner, CentralizedPlanner])

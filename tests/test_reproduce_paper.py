@@ -35,6 +35,7 @@ def test_reproduce_paper_small_run(tmp_path):
     for r in recs:
         assert keys <= set(r)
         assert r["reached_all"] and r["infeasible"] == 0 and r["min_separation"] >= doc["parameters"]["L_m"]
+        assert r["fallbacks"] == 0 and r["candidate_infeasible"] == 0 and r["timeouts"] == 0
     # the trajectory file lets anyone recompute the separation exactly
     npz = np.load(tmp_path / "results_trajectories.npz", allow_pickle=False)
     r = next(x for x in recs if x["team_size"] == 3 and x["planner"] == "dmpc")
