@@ -25,6 +25,7 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--realtime", action="store_true", help="pace the JSBSim world to the wall clock")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--overwrite", action="store_true", help="clear a non-empty --out directory first")
+    r.add_argument("--dry-run", action="store_true", help="validate the scenario (and everything it names) and exit")
     r.add_argument("--trust-planner", action="append", default=[], metavar="MODULE",
                    help="allow the scenario's planner.name to import MODULE:Class (a scenario file is data)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
@@ -55,13 +56,14 @@ class _Progress:
 
 def cmd_run(args) -> int:
     from harness.execute import default_run_dir, execute, prepare_run_dir
-    from harness.run import load_profiles
+    from harness.preflight import preflight
     from harness.scenario import load
 
     scn = load(args.scenario, args.set, tuple(args.trust_planner))
-    if args.mavlink:
-        _check_mirror(args.mavlink)
-    load_profiles(scn)  # fails early, with a one-line error, on a bad profile
+    preflight(scn, args.scenario, args.mavlink)  # nothing runs or is written before the input is known good
+    if args.dry_run:
+        print(f"{args.scenario}: valid ({len(scn.aircraft)} aircraft, planner {scn.planner.name})")
+        return 0
     worlds = ("linear", "jsbsim") if args.world == "both" else (args.world,)
     run_dir = prepare_run_dir(Path(args.out) if args.out else default_run_dir(scn), overwrite=args.overwrite)
     try:
@@ -72,13 +74,6 @@ def cmd_run(args) -> int:
         return 130
     _summary(rep, run_dir)
     return 0
-
-
-def _check_mirror(spec: str) -> None:
-    from harness.scenario import ScenarioError
-
-    if not spec.startswith("udpout:") or spec.count(":") != 2:
-        raise ScenarioError(f"--mavlink {spec!r}: expected udpout:HOST:PORT, e.g. udpout:127.0.0.1:14550")
 
 
 def _summary(rep: dict, run_dir: Path) -> None:

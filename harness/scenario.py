@@ -23,9 +23,27 @@ class ScenarioError(ValueError):
     """A bad scenario: the message is one line, ready to print."""
 
 
+def _numeric(annotation) -> bool:
+    import typing
+
+    args = typing.get_args(annotation)
+    return annotation in (int, float) or any(a in (int, float) for a in args)
+
+
 class _Strict(BaseModel):
     # Finite numbers only: NaN and inf pass every comparison-based check and then fly.
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_booleans_for_numbers(cls, data):
+        # pydantic would read `true` as 1: a boolean where a number belongs is a mistake, not a value.
+        if isinstance(data, dict):
+            for k, v in data.items():
+                f = cls.model_fields.get(k)
+                if f is not None and isinstance(v, bool) and _numeric(f.annotation):
+                    raise ValueError(f"{k}: expected a number, got {v!r}")
+        return data
 
 
 # Physical ranges, generous but finite: a value beyond them is a typo, not a scenario.
@@ -132,17 +150,17 @@ class Simulation(_Strict):
 class LinkRates(_Strict):
     """Telemetry rates (Hz) a vehicle sends; defaults are a PX4 'normal' GCS link."""
 
-    heartbeat_hz: float = Field(default=1.0, ge=0)
-    sys_status_hz: float = Field(default=1.0, ge=0)
-    global_position_int_hz: float = Field(default=5.0, ge=0)
-    local_position_ned_hz: float = Field(default=5.0, ge=0)
-    attitude_hz: float = Field(default=10.0, ge=0)
-    vfr_hud_hz: float = Field(default=4.0, ge=0)
+    heartbeat_hz: float = Field(default=1.0, ge=0, le=1000)
+    sys_status_hz: float = Field(default=1.0, ge=0, le=1000)
+    global_position_int_hz: float = Field(default=5.0, ge=0, le=1000)
+    local_position_ned_hz: float = Field(default=5.0, ge=0, le=1000)
+    attitude_hz: float = Field(default=10.0, ge=0, le=1000)
+    vfr_hud_hz: float = Field(default=4.0, ge=0, le=1000)
 
 
 class Impairments(_Strict):
-    latency_s: float = Field(default=0.0, ge=0)
-    jitter_s: float = Field(default=0.0, ge=0)
+    latency_s: float = Field(default=0.0, ge=0, le=60)
+    jitter_s: float = Field(default=0.0, ge=0, le=60)
     loss: float = Field(default=0.0, ge=0, le=1)
     reorder: float = Field(default=0.0, ge=0, le=1)
     duplicate: float = Field(default=0.0, ge=0, le=1)
@@ -150,8 +168,8 @@ class Impairments(_Strict):
 
 
 class Signing(_Strict):
-    key_hex: str | None = None  # 64 hex characters (32-byte MAVLink 2 secret key)
-    key_file: str | None = None  # a file holding the key (hex)
+    key_hex: str | None = Field(default=None, max_length=64)  # 64 hex characters (32-byte MAVLink 2 secret key)
+    key_file: str | None = Field(default=None, max_length=4096)  # a file holding the key (hex)
 
 
 class Link(_Strict):
@@ -161,7 +179,7 @@ class Link(_Strict):
     rates: LinkRates = LinkRates()
     impairments: Impairments = Impairments()
     signing: Signing = Signing()
-    mirror: str | None = None  # e.g. udpout:127.0.0.1:14550
+    mirror: str | None = Field(default=None, max_length=300)  # e.g. udpout:127.0.0.1:14550
     realtime: bool = False
 
 
@@ -174,7 +192,7 @@ class Analysis(_Strict):
 
 
 class Outputs(_Strict):
-    dir: str = "runs"
+    dir: str = Field(default="runs", min_length=1, max_length=1024)
     recording: bool = True
     tlog: bool = True
     plots: bool = True

@@ -17,6 +17,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationIn
 
 from planners.consensus import NAMED_TOPOLOGIES, parse_topology
 
+MAX_DELAY_S = 3600.0
+MAX_MAGNITUDE = 1e7  # no option (m, s, m/s, m/s^2) is physical beyond this
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 Negative = Annotated[float, Field(lt=0)]
@@ -58,10 +60,33 @@ def edge_map(spec: Mapping[str, float], vehicles: Sequence[str], what: str) -> d
     return out
 
 
+
+def _plain_numbers(cls, data: Any) -> Any:
+    """Before validation: a boolean where a number belongs is a mistake (pydantic would read true as 1),
+    and so is a magnitude beyond any physical value."""
+    if isinstance(data, Mapping):
+        for k, v in data.items():
+            f = cls.model_fields.get(k)
+            if f is not None and isinstance(v, bool) and "bool" not in str(f.annotation) and f.annotation is not Any:
+                raise ValueError(f"{k}: expected a number, got {v!r}")
+            try:
+                x = float(v) if isinstance(v, (int, float, str)) and not isinstance(v, bool) else None
+            except ValueError:
+                x = None  # not a number: the field's own validation speaks
+            if x is not None and abs(x) > MAX_MAGNITUDE:
+                raise ValueError(f"{k}: {v!r} is beyond any physical value here (|x| <= {MAX_MAGNITUDE:g})")
+    return data
+
 class Threat(BaseModel):
     """A circle the paths must keep out of (centre x_m, y_m and radius_m in m, local ENU)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plain(cls, data: Any) -> Any:
+        return _plain_numbers(cls, data)
+
     x_m: float
     y_m: float
     radius_m: Positive
@@ -70,7 +95,12 @@ class Threat(BaseModel):
 class TopologyChange(BaseModel):
     """From t_s (s of simulated time) on, the communication graph is ``topology``."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plain(cls, data: Any) -> Any:
+        return _plain_numbers(cls, data)
     t_s: float
     topology: Any
 
@@ -83,7 +113,12 @@ class TopologyChange(BaseModel):
 class ArrivalOptions(BaseModel):
     """Every option of the arrival planner (units in the names: _s seconds, _m metres, _mps m/s, _mps2 m/s^2)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plain(cls, data: Any) -> Any:
+        return _plain_numbers(cls, data)
 
     coordination: bool = Field(True, description="False = the baseline: each vehicle flies its own path at its own "
                                                  "initial speed and sends nothing")
@@ -156,11 +191,11 @@ class ArrivalOptions(BaseModel):
         if isinstance(v, Mapping):
             _edge_keys(v, "delay_s")
             out = {str(k): float(d) for k, d in v.items()}
-            if any(d < 0 for d in out.values()):
-                raise ValueError("delays must be >= 0 s")
+            if not all(0 <= d <= MAX_DELAY_S for d in out.values()):  # NaN fails too
+                raise ValueError(f"delays must be in 0..{MAX_DELAY_S:g} s")
             return out
-        if v < 0:
-            raise ValueError("delays must be >= 0 s")
+        if not 0 <= v <= MAX_DELAY_S:
+            raise ValueError(f"delays must be in 0..{MAX_DELAY_S:g} s")
         return float(v)
 
     @field_validator("weights")

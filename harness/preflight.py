@@ -1,0 +1,47 @@
+"""Everything about a run's input that can be checked before anything runs or is written: the
+profiles, each aircraft's start against its airframe, the link, signing and mirror settings (whatever
+the worlds flown: a scenario is valid or not, not valid for one world only). Errors are ScenarioError,
+one line naming the file and the key path."""
+from __future__ import annotations
+
+from harness.scenario import Scenario, ScenarioError
+
+
+def check_mirror(spec: str) -> None:
+    """udpout:HOST:PORT with a port 1..65535 (the live mirror towards a ground station)."""
+    parts = spec.split(":")
+    ok = len(parts) == 3 and parts[0] == "udpout" and parts[1] and parts[2].isdigit() and 0 < int(parts[2]) < 65536
+    if not ok:
+        raise ScenarioError(f"--mavlink {spec!r}: expected udpout:HOST:PORT, e.g. udpout:127.0.0.1:14550")
+
+
+def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
+    """Check the scenario against its profiles and link settings; returns the profiles by aircraft id."""
+    from harness.run import load_profiles
+
+    profiles = load_profiles(scn)
+    for i, a in enumerate(scn.aircraft):
+        p = profiles[a.id]
+        v = a.speed_mps if a.speed_mps is not None else p.cruise_mps
+        if not p.stall_mps <= v <= 1.5 * p.v_max_mps:
+            raise ScenarioError(f"{source}: aircraft.{i}.speed_mps={v:g}: outside what profile {p.name} can fly "
+                                f"({p.stall_mps:g} m/s stall .. {1.5 * p.v_max_mps:g} m/s)")
+    if mirror:
+        check_mirror(mirror)
+    if scn.link.mirror:
+        try:
+            check_mirror(scn.link.mirror)
+        except ScenarioError as exc:
+            raise ScenarioError(f"{source}: link.mirror: {str(exc).split(': ', 1)[1]}") from None
+    try:
+        from harness.link import validate_link_settings
+    except ImportError:
+        validate_link_settings = None
+    if validate_link_settings is not None:
+        try:
+            validate_link_settings(scn.link, len(scn.aircraft))
+        except TypeError:
+            validate_link_settings(scn.link)
+        except ValueError as exc:
+            raise ScenarioError(f"{source}: {exc}") from None
+    return profiles
