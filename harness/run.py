@@ -146,9 +146,20 @@ def baseline_scenario(scn: Scenario) -> Scenario | None:
     return scn.model_copy(update={"planner": scn.planner.model_copy(update={"options": opts})})
 
 
+def _linear_in_child(scn: Scenario) -> WorldResult:
+    """Entry point of the child process that flies the linear twin (module level: it is pickled by name)."""
+    return run_one_world(scn, "linear", load_profiles(scn))
+
+
 def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Path | None = None,
-                 progress_factory=None, mirror: str | None = None, realtime: bool = False) -> RunResult:
-    """Run the requested worlds of a scenario with one seed. progress_factory(world, duration_s) -> callable."""
+                 progress_factory=None, mirror: str | None = None, realtime: bool = False,
+                 parallel: bool = True) -> RunResult:
+    """Run the requested worlds of a scenario with one seed. progress_factory(world, duration_s) -> callable.
+
+    parallel: with both worlds, fly the linear twin in a child process beside the JSBSim world (the
+    worlds are independent given the scenario and each draws its own seeded streams, so the result is
+    the same as the serial run's); the JSBSim world stays in this process, with the link, the mirror
+    and the progress bar."""
     profiles = load_profiles(scn)
 
     def fly(s: Scenario, w: str, label: str, rdir: Path | None, mir: str | None, rt: bool) -> WorldResult:
@@ -159,10 +170,23 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
             if prog is not None and hasattr(prog, "close"):
                 prog.close()
 
-    out = {w: fly(scn, w, w, run_dir, mirror, realtime) for w in worlds}
+    def fly_all(s: Scenario, label_of, rdir, mir, rt) -> dict[str, WorldResult]:
+        if not (parallel and set(worlds) == set(WORLDS)):
+            return {w: fly(s, w, label_of(w), rdir, mir, rt) for w in worlds}
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        # spawn, not fork: the parent holds HiGHS and JSBSim state that a forked child must not share
+        with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as pool:
+            lin = pool.submit(_linear_in_child, s)
+            jsb = fly(s, "jsbsim", label_of("jsbsim"), rdir, mir, rt)
+            res = {"linear": lin.result(), "jsbsim": jsb}
+        return {w: res[w] for w in worlds}
+
+    out = fly_all(scn, lambda w: w, run_dir, mirror, realtime)
     baselines: dict[str, WorldResult] = {}
     base = baseline_scenario(scn)
     if base is not None:
         # The reference variant of the planner, same seed and worlds, no outputs of its own.
-        baselines = {w: fly(base, w, f"{w[:2]}-base", None, None, False) for w in worlds}
+        baselines = fly_all(base, lambda w: f"{w[:2]}-base", None, None, False)
     return RunResult(scenario=scn, worlds=out, run_dir=str(run_dir) if run_dir else None, baselines=baselines)

@@ -75,12 +75,12 @@ def broken_assumptions(world: WorldResult, audit: Mapping[str, Any], T_s: float)
             f"first {fe['vehicle']} at {_t(fe['t_s'])} ({fe['phase']}, {fe['ratio']:.2f}x), worst {wo['vehicle']} at "
             f"{_t(wo['t_s'])} ({wo['phase']}, {wo['ratio']:.2f}x)."))
     for e in audit.get("speed_excursions", []):
-        word = "below v_min" if e["kind"] == "below_v_min" else "above v_max"
+        word, way = ("below v_min", "down") if e["kind"] == "below_v_min" else ("above v_max", "up")
         out.append(BrokenAssumption(
             f"speed band ({e['kind']})", e["steps"], e["first_t_s"], e["vehicle"], e["phase"], e["vehicle"],
             e["worst_t_s"], e["worst_speed_mps"], "m/s",
             f"{e['vehicle']} flew {word} ({e['limit_mps']:.1f} m/s) on {e['steps']} steps from {_t(e['first_t_s'])} "
-            f"({e['phase']}), down/up to {e['worst_speed_mps']:.1f} m/s at {_t(e['worst_t_s'])}."))
+            f"({e['phase']}), {way} to {e['worst_speed_mps']:.1f} m/s at {_t(e['worst_t_s'])}."))
     for name, pred, what in (("sub-problem feasibility", lambda s: s.infeasible, "had no feasible plan"),
                              ("candidate feasibility", lambda s: s.candidate_feasible is False,
                               "had a candidate that failed the constraint checks")):

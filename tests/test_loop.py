@@ -68,3 +68,14 @@ def test_a_link_that_loses_everything_is_no_guarantee_at_all():
     assert an.verdict.verdict in ("held_although_assumption_broke", "lost_assumption_broke")
     names = {b.assumption for b in an.verdict.broken}
     assert {"every planner step runs", "the planner ran"} <= names
+
+
+def test_worlds_in_parallel_processes_give_the_serial_result():
+    from harness.report import truth_csv
+
+    scn = _scn("simulation.duration_s=20", "simulation.turbulence.severity=2")
+    par = run_scenario(scn, parallel=True)
+    ser = run_scenario(scn, parallel=False)
+    for w in ("linear", "jsbsim"):
+        assert truth_csv(par.worlds[w]) == truth_csv(ser.worlds[w]), w
+        assert [s.t_s for s in par.worlds[w].steps] == [s.t_s for s in ser.worlds[w].steps]

@@ -36,8 +36,9 @@ class _TrackLog:
     def __init__(self) -> None:
         self.rows: list[tuple] = []
 
-    def add(self, s: AircraftState, bank_cmd: float, active: bool) -> None:
-        self.rows.append((float(active), s.t_s, *s.pos_enu_m, *s.vel_enu_mps, s.roll_rad, s.pitch_rad, s.yaw_rad,
+    def add(self, t_s: float, s: AircraftState, bank_cmd: float, active: bool) -> None:
+        # t_s from the integer tick clock: the FDM's own time accumulates rounding (10.000000000000073)
+        self.rows.append((float(active), t_s, *s.pos_enu_m, *s.vel_enu_mps, s.roll_rad, s.pitch_rad, s.yaw_rad,
                           s.airspeed_mps, s.throttle_norm, s.aileron_norm, s.elevator_norm, s.rudder_norm,
                           bank_cmd, s.alpha_rad, s.agl_m))
 
@@ -88,7 +89,7 @@ class JSBSimWorld:
                 self._alive.remove(v)
         if m % self._n_truth == 0:
             for v in self._alive:
-                self._logs[v].add(self._states[v], self._bank_cmd[v], v in active)
+                self._logs[v].add(t, self._states[v], self._bank_cmd[v], v in active)
         if self._link is not None and m % self._n_ap == 0:
             for v in self._alive:
                 self._link.vehicle_tick(t, v, self._states[v])
