@@ -74,7 +74,7 @@ def test_unknown_option_is_a_clear_error():
          r"options.threats.0.z_m: unknown option; allowed: x_m, y_m, radius_m$"),
         ({"delay_s": {"uav1-uav2": 1.0}}, r"options.delay_s: delay_s key 'uav1-uav2' must be 'from->to'"),
         ({"delay_s": {"uav1->uav9": 1.0}}, r"options: delay_s key 'uav1->uav9' must be 'from->to' with known ids"),
-        ({"delay_s": -0.5}, r"options.delay_s: delays must be >= 0 s"),
+        ({"delay_s": -0.5}, r"options.delay_s: delays must be in 0..3600 s"),
         ({"delay_s": "fast"}, r"options.delay_s: must be a number \(s\) or a mapping"),
         ({"delay_jitter_s": -1.0}, r"options.delay_jitter_s: Input should be greater than or equal to 0"),
         ({"message_loss": 1.0}, r"options.message_loss: Input should be less than 1"),
