@@ -33,15 +33,10 @@ def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
             check_mirror(scn.link.mirror)
         except ScenarioError as exc:
             raise ScenarioError(f"{source}: link.mirror: {str(exc).split(': ', 1)[1]}") from None
+    from harness.link import validate_link_settings
+
     try:
-        from harness.link import validate_link_settings
-    except ImportError:
-        validate_link_settings = None
-    if validate_link_settings is not None:
-        try:
-            validate_link_settings(scn.link, len(scn.aircraft))
-        except TypeError:
-            validate_link_settings(scn.link)
-        except ValueError as exc:
-            raise ScenarioError(f"{source}: {exc}") from None
+        validate_link_settings(scn.link, len(scn.aircraft), scn.simulation.autopilot_hz)
+    except ValueError as exc:
+        raise ScenarioError(f"{source}: {' '.join(str(exc).split())}") from None
     return profiles

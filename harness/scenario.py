@@ -174,7 +174,9 @@ class Signing(_Strict):
 
 class Link(_Strict):
     enabled: bool = True
-    gcs_system_id: int = Field(default=255, ge=1, le=255)
+    # The harness's own ground station. Not 255: MAVProxy and QGroundControl use 255, and a ground station
+    # watching the mirror must not look like the one that commands the aircraft.
+    gcs_system_id: int = Field(default=245, ge=1, le=255)
     first_system_id: int = Field(default=1, ge=1, le=250)
     rates: LinkRates = LinkRates()
     impairments: Impairments = Impairments()
