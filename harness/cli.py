@@ -30,6 +30,8 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="allow the scenario's planner.name to import MODULE:Class (a scenario file is data)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
+    c.add_argument("--world", choices=["linear", "jsbsim"], default=None,
+                   help="with two runs: the world to compare (default jsbsim when present)")
     v = sub.add_parser("view", help="open a run's rerun recording")
     v.add_argument("run")
     return p
@@ -99,45 +101,10 @@ def _summary(rep: dict, run_dir: Path) -> None:
     print(f"run directory: {run_dir}")
 
 
-def _load_report(run: str) -> dict:
-    from harness.scenario import ScenarioError
-
-    p = Path(run) / "report.json"
-    if not p.is_file():
-        hint = " (the run did not finish: PARTIAL marker present)" if (Path(run) / "PARTIAL").exists() else ""
-        raise ScenarioError(f"{run}: no report.json{hint}")
-    return json.loads(p.read_text())
-
-
 def cmd_compare(args) -> int:
-    from harness.report import compare_worlds
-    from harness.scenario import ScenarioError
+    from harness.compare import compare
 
-    if len(args.runs) > 2:
-        raise ScenarioError("compare takes RUN (linear vs 6-DOF) or RUN_A RUN_B")
-    reps = [_load_report(r) for r in args.runs]
-    fmt = lambda x: "     n/a" if x is None else f"{x:8.1f}"  # noqa: E731
-    if len(reps) == 1:
-        rep = reps[0]
-        w = rep["worlds"]
-        if not {"linear", "jsbsim"} <= set(w):
-            raise ScenarioError(f"{args.runs[0]}: needs both worlds; has {', '.join(w)}")
-        cols = [("linear", w["linear"]), ("jsbsim", w["jsbsim"])]
-    else:
-        cols = []
-        for run, rep in zip(args.runs, reps):
-            world = "jsbsim" if "jsbsim" in rep["worlds"] else next(iter(rep["worlds"]))
-            cols.append((f"{Path(run).name}:{world}", rep["worlds"][world]))
-    (na, a), (nb, b) = cols
-    print(f"L = {reps[0]['separation_L_m']:g} m; difference = {nb} - {na}")
-    print(f"{'pair':<12}{na[-16:]:>18}{nb[-16:]:>18}{'difference':>12}")
-    for row in compare_worlds(a, b):
-        print(f"{row['a'] + '-' + row['b']:<12}{fmt(row['min_separation_a_m']):>18}{fmt(row['min_separation_b_m']):>18}"
-              f"{fmt(row['difference_m']):>12}")
-    print(f"{'minimum':<12}{fmt(a['min_separation_m']):>18}{fmt(b['min_separation_m']):>18}")
-    for name, w in ((na, a), (nb, b)):
-        print(f"verdict {name}: {w['verdict']}")
-    print(f"{'max w/F_w':<12}{fmt(a['disturbance_audit']['max_ratio']):>18}{fmt(b['disturbance_audit']['max_ratio']):>18}")
+    print(compare(args.runs, args.world))
     return 0
 
 

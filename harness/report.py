@@ -81,7 +81,9 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
         "worlds": worlds,
     }
     if "linear" in worlds and "jsbsim" in worlds:
-        rep["comparison"] = compare_worlds(worlds["linear"], worlds["jsbsim"])
+        from harness.compare import pair_rows
+
+        rep["comparison"] = pair_rows(worlds["linear"], worlds["jsbsim"])
     if baselines:
         from planners.base import capabilities_of, resolve_planner
 
@@ -91,18 +93,6 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
                            "worlds": {name: {"arrival": an.arrival, "min_separation_m": an.min_separation_m,
                                              "verdict": an.verdict.verdict} for name, an in baselines.items()}}
     return _clean(rep)
-
-
-def compare_worlds(a: Mapping[str, Any], b: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """Per pair: minimum separation in world a and world b and their difference (b - a)."""
-    pb = {(p["a"], p["b"]): p for p in b["pairs"]}
-    rows = []
-    for p in a["pairs"]:
-        q = pb.get((p["a"], p["b"]))
-        sa, sb = p["min_separation_m"], q["min_separation_m"] if q else None
-        rows.append({"a": p["a"], "b": p["b"], "min_separation_a_m": sa, "min_separation_b_m": sb,
-                     "difference_m": (sb - sa) if (sa is not None and sb is not None) else None})
-    return rows
 
 
 def truth_csv(world: WorldResult) -> str:
