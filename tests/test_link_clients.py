@@ -20,7 +20,7 @@ import pymap3d
 import pytest
 
 from aircraft.state import AircraftState
-from harness.link import MavLinkNetwork, codec
+from harness.link import DEFAULT_GCS_SYSTEM_ID, MavLinkNetwork, codec
 from harness.link.bench import straight_plan, straight_states
 from harness.scenario import Link, Origin
 
@@ -79,7 +79,8 @@ class C172:
 def test_mavlogdump_reads_the_tlog_and_positions_match_jsbsim(tmp_path):
     ids = ["A1", "A2", "A3"]
     planes = [C172(-3000.0, 1500.0 * i, 1000.0 + 100 * i, 90.0 - 20 * i) for i in range(3)]
-    net = MavLinkNetwork(Link(signing={"key_hex": KEY}), ids, ORIGIN, np.random.default_rng(0), tmp_path / "link.tlog")
+    net = MavLinkNetwork(Link(signing={"key_hex": KEY}, gcs_system_id=DEFAULT_GCS_SYSTEM_ID), ids, ORIGIN,
+                         np.random.default_rng(0), tmp_path / "link.tlog")
     fed: dict[int, dict[int, AircraftState]] = {1: {}, 2: {}, 3: {}}
     dt = 1.0 / 40.0
     for k in range(int(12.0 / dt) + 1):
@@ -116,11 +117,13 @@ def test_mavlogdump_reads_the_tlog_and_positions_match_jsbsim(tmp_path):
             assert float(r["LOCAL_POSITION_NED.y"]) == pytest.approx(s.pos_enu_m[0], abs=1e-3)
             assert float(r["LOCAL_POSITION_NED.z"]) == pytest.approx(-s.pos_enu_m[2], abs=1e-3)
 
-    # Both directions are in the tlog: the ground's commands too (GCS system id 255).
+    # Both directions are in the tlog: the ground's commands too (from the GCS system id).
     out = _mavlogdump("--show-source", tlog)
-    gcs = {line.split(": ", 1)[1].split(" ", 1)[0] for line in out.splitlines() if "srcSystem=255 " in line}
+    gcs = {line.split(": ", 1)[1].split(" ", 1)[0] for line in out.splitlines()
+           if f"srcSystem={DEFAULT_GCS_SYSTEM_ID} " in line}
     assert {"HEARTBEAT", "SET_POSITION_TARGET_LOCAL_NED"} <= gcs
-    # The plan chunks (our dialect's 42950) are shown raw by a reader without the dialect, both ways.
+    # Without the dialect (not installed: python -m harness.link.dialect install) the plan chunks are
+    # shown raw, both ways; test_dialect_mavlogdump.py decodes them with it.
     assert sum(1 for line in out.splitlines() if "UNKNOWN_42950" in line) > 0
     assert "BAD_DATA" not in out
 
@@ -154,22 +157,41 @@ def _wait_for(path: Path, text: str, timeout_s: float) -> bool:
     return False
 
 
-@pytest.mark.skipif(shutil.which("mavproxy.py") is None, reason="mavproxy.py is not installed (pip install --no-deps MAVProxy)")
-def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
-    ids = ["A1", "A2", "A3", "A4", "A5"]
-    port = _free_udp_port()
+def _start_mavproxy(tmp_path: Path, port: int, *extra: str) -> tuple[subprocess.Popen, Path]:
     out_path = tmp_path / "mavproxy.out"
     with open(out_path, "w") as out:
         proc = subprocess.Popen(
             ["mavproxy.py", f"--master=udpin:127.0.0.1:{port}", "--daemon", "--non-interactive",
-             "--default-modules=", f"--state-basedir={tmp_path}", f"--logfile={tmp_path / 'mavproxy.tlog'}"],
+             "--default-modules=", f"--state-basedir={tmp_path}", f"--logfile={tmp_path / 'mavproxy.tlog'}", *extra],
             stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, cwd=tmp_path,
             env={**os.environ, "MAVLINK20": "1"},
         )
+    return proc, out_path
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    proc.terminate()
+    try:
+        proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+needs_mavproxy = pytest.mark.skipif(shutil.which("mavproxy.py") is None,
+                                    reason="mavproxy.py is not installed (pip install --no-deps MAVProxy)")
+
+
+@needs_mavproxy
+@pytest.mark.slow
+def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
+    ids = ["A1", "A2", "A3", "A4", "A5"]
+    port = _free_udp_port()
+    proc, out_path = _start_mavproxy(tmp_path, port)
     try:
         assert _wait_for(out_path, "Waiting for heartbeat", 30.0), out_path.read_text()
-        net = MavLinkNetwork(Link(signing={"key_hex": KEY}), ids, ORIGIN, np.random.default_rng(0), None,
-                             mirror=f"udpout:127.0.0.1:{port}", realtime=True)
+        net = MavLinkNetwork(Link(signing={"key_hex": KEY}, gcs_system_id=DEFAULT_GCS_SYSTEM_ID), ids, ORIGIN,
+                             np.random.default_rng(0), None, mirror=f"udpout:127.0.0.1:{port}", realtime=True)
         times = np.arange(0, 81) * 0.025  # 2 s, paced to the wall clock
         states = [straight_states(ORIGIN, i, times) for i in range(len(ids))]
         w0 = time.monotonic()
@@ -186,13 +208,11 @@ def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
         for sysid in range(1, len(ids) + 1):
             assert _wait_for(out_path, f"Detected vehicle {sysid}:1", 15.0), out_path.read_text()
         assert _wait_for(out_path, "GUIDED", 10.0), out_path.read_text()  # the mode after the plan arrived
+        # The mirror reads what MAVProxy sends back (its own heartbeat), and routes none of it by default.
+        assert net.stats()["mirror"]["from_watcher"].get("HEARTBEAT", 0) >= 1
+        assert net.stats()["mirror"]["routed_to_aircraft"] == 0
     finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        _stop(proc)
     # MAVProxy's own tlog has every vehicle's heartbeat and position.
     mp_tlog = tmp_path / "mavproxy.tlog"
     assert mp_tlog.exists()
@@ -200,3 +220,36 @@ def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
         out = _mavlogdump("--types", "HEARTBEAT,GLOBAL_POSITION_INT,ATTITUDE", "--source-system", str(sysid), str(mp_tlog))
         for t in ("HEARTBEAT", "GLOBAL_POSITION_INT", "ATTITUDE"):
             assert t in out, f"system {sysid}: no {t} in MAVProxy's tlog"
+
+
+@needs_mavproxy
+@pytest.mark.slow
+def test_mavproxy_as_the_configured_gcs_sets_the_stream_rates(tmp_path):
+    """MAVProxy requests its streamrate (4 Hz) with REQUEST_DATA_STREAM 15 s after it detects a vehicle;
+    started as the configured GCS (--source-system 245) on a routed mirror, the aircraft obey it."""
+    ids = ["A1", "A2"]
+    port = _free_udp_port()
+    proc, out_path = _start_mavproxy(tmp_path, port, f"--source-system={DEFAULT_GCS_SYSTEM_ID}")
+    try:
+        assert _wait_for(out_path, "Waiting for heartbeat", 30.0), out_path.read_text()
+        net = MavLinkNetwork(Link(gcs_system_id=DEFAULT_GCS_SYSTEM_ID), ids, ORIGIN, np.random.default_rng(0), None,
+                             mirror=f"udpout:127.0.0.1:{port}", realtime=True, route_watcher=True)
+        times = np.arange(0, 19 * 40 + 1) * 0.025  # 19 s, paced to the wall clock
+        states = [straight_states(ORIGIN, i, times) for i in range(len(ids))]
+        for k, t in enumerate(times):
+            for i, a in enumerate(ids):
+                net.vehicle_tick(float(t), a, states[i][k])
+            net.advance(float(t))
+            if all(net.vehicle_rates(a)["global_position_int_hz"] == 4.0 for a in ids):
+                break
+        net.close()
+        s = net.stats()
+        assert s["mirror"]["from_watcher"].get("REQUEST_DATA_STREAM", 0) >= 1, (s["mirror"], out_path.read_text())
+        for a in ids:
+            r = net.vehicle_rates(a)
+            assert (r["sys_status_hz"], r["global_position_int_hz"], r["attitude_hz"], r["vfr_hud_hz"]) == (4.0,) * 4
+            assert r["heartbeat_hz"] == 1.0  # in no stream group, as on ArduPilot
+            assert s["streams"][a]["requests"] >= 1
+        assert s["ground_to_vehicle"]["total"]["rejected_sysid"] == 0
+    finally:
+        _stop(proc)
