@@ -37,28 +37,10 @@ def _build_parser() -> argparse.ArgumentParser:
     return p
 
 
-class _Progress:
-    """A tqdm bar over simulated time."""
-
-    def __init__(self, world: str, duration_s: float) -> None:
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=round(duration_s), desc=f"{world:>6}", unit="sim s", leave=False, file=sys.stderr)
-        self.last = 0
-
-    def __call__(self, t_s: float) -> None:
-        n = int(t_s)
-        if n > self.last:
-            self.bar.update(n - self.last)
-            self.last = n
-
-    def close(self) -> None:
-        self.bar.close()
-
-
 def cmd_run(args) -> int:
     from harness.execute import default_run_dir, execute, prepare_run_dir
     from harness.preflight import preflight
+    from harness.progress import Progress
     from harness.scenario import load
 
     scn = load(args.scenario, args.set, tuple(args.trust_planner))
@@ -69,7 +51,7 @@ def cmd_run(args) -> int:
     worlds = ("linear", "jsbsim") if args.world == "both" else (args.world,)
     run_dir = prepare_run_dir(Path(args.out) if args.out else default_run_dir(scn), overwrite=args.overwrite)
     try:
-        rep = execute(scn, run_dir, worlds=worlds, progress_factory=None if args.quiet else _Progress,
+        rep = execute(scn, run_dir, worlds=worlds, progress_factory=None if args.quiet else Progress,
                       mirror=args.mavlink, realtime=args.realtime)
     except KeyboardInterrupt:
         print(f"harness run: interrupted; the partial run is in {run_dir} (marked PARTIAL)", file=sys.stderr)

@@ -117,6 +117,8 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
             inp = PlannerInput(t_s=t, step=k, states=meas.states, goals=dict(goals), plans=meas.plans,
                                active=tuple(active), messages=meas.messages)
             out = planner.step(inp)
+            if k == 0 and progress is not None and hasattr(progress, "note"):
+                progress.note("")
             for st in out.stats:
                 if st.timed_out:
                     events.append(Event(t, "timeout", st.vehicle, f"{st.vehicle}: sub-problem stopped on its solve budget"))
