@@ -20,8 +20,6 @@ from harness.result import RunResult, WorldResult
 from planners.base import VehicleLimits
 
 SCHEMA_VERSION = 2
-LINK_SUMMARY_KEYS = ("sent", "received", "lost", "corrupted", "crc_failures", "duplicated", "reordered",
-                     "rejected_unsigned", "rejected_wrong_key", "rejected_replayed")
 
 
 def atomic_write(path: Path, data: bytes | str) -> None:
@@ -145,11 +143,15 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
                 f"..{_fmt(r.get('max_airspeed_mps'))} m/s, bank max {_fmt(r.get('max_bank_deg'))} deg" for v, r in fl.items()), ""]
         if w["diverged"]:
             lines += ["Diverged: " + "; ".join(f"{k}: {v}" for k, v in w["diverged"].items()), ""]
+        if w.get("never_arrived"):
+            lines += [f"- **{v} never arrived**: {why}." for v, why in w["never_arrived"].items()] + [""]
+        ops = w.get("operational_losses") or []
+        lines += [f"Losses of separation as ATC counts them (horizontal < L and vertical < H = "
+                  f"{w.get('vertical_separation_H_m', 0):g} m): " + ("none." if not ops else "; ".join(
+                      f"{o['a']}-{o['b']} from {o['first_t_s']:.1f} s for {o['duration_s']:.1f} s "
+                      f"({o['min_horizontal_m']:.0f} m horizontal, {o['min_vertical_m']:.0f} m vertical)" for o in ops)), ""]
         if "link" in w:
-            lines += ["Link totals: " + "; ".join(
-                f"{d}: " + ", ".join(f"{k} {v}" for k, v in w["link"].get(d, {}).get("total", {}).items()
-                                     if k in LINK_SUMMARY_KEYS)
-                for d in ("vehicle_to_ground", "ground_to_vehicle")), ""]
+            lines += [link_summary(w["link"]), ""]
     if "baseline" in rep:
         lines += ["## Simultaneous arrival: coordinated against the uncoordinated baseline", "",
                   "| world | coordinated spread (s) | baseline spread (s) | coordinated arrivals (s) |", "|---|---|---|---|"]
@@ -162,6 +164,25 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
     for p in plots:
         lines += [f"![{p}]({p})", ""]
     return "\n".join(lines)
+
+
+def link_summary(link: Mapping[str, Any]) -> str:
+    """One sentence of what matters on the link: what was lost, late or rejected."""
+    parts = []
+    for d, name in (("vehicle_to_ground", "telemetry"), ("ground_to_vehicle", "commands")):
+        t = link.get(d, {}).get("total", {})
+        if not t:
+            continue
+        bits = [f"{t.get('lost', 0)} of {t.get('sent', 0)} lost"]
+        lat = t.get("latency_s") or {}
+        if lat.get("max"):
+            bits.append(f"latency mean {lat.get('mean', 0):.2f} s, max {lat['max']:.2f} s")
+        rej = sum(v for k, v in t.items() if k.startswith("rejected") and isinstance(v, (int, float)))
+        bad = t.get("crc_failures", 0)
+        if rej or bad:
+            bits.append(f"{rej} rejected, {bad} failed CRC")
+        parts.append(f"{name} {', '.join(bits)}")
+    return "Link: " + "; ".join(parts) + "." if parts else "Link: no traffic."
 
 
 def plot(result: RunResult, analyses: Mapping[str, WorldAnalysis], run_dir: Path) -> list[str]:
