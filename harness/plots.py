@@ -78,7 +78,7 @@ def figures(result: RunResult, analyses: Mapping[str, WorldAnalysis]) -> list[tu
         ax.set_ylim(max(0.0, min(lo, L) - 0.5 * L), 4 * L)
         ax.set_title(f"{name}: separation per pair, ||r_a - r_b||_inf (horizontal)")
         ax.set_ylabel("separation (m)")
-        ax.legend(fontsize=6, ncol=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+        ax.legend(fontsize=7, ncol=2 if len(an.series) > 6 else 1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[-1, 0].set_xlabel("t (s)")
     fig.tight_layout()
     out.append(("separation.png", _png(fig)))
