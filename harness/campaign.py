@@ -77,10 +77,10 @@ class Campaign(_Strict):
     @classmethod
     def _seeds(cls, v):
         if isinstance(v, int) and v < 1:
-            raise ValueError("seeds: a count >= 1 or a list of seeds")
+            raise ValueError("a count >= 1 or a list of seeds")
         if isinstance(v, list):
             if not v or any(s < 0 for s in v) or len(set(v)) != len(v):
-                raise ValueError("seeds: a list of distinct seeds >= 0, at least one")
+                raise ValueError("a list of distinct seeds >= 0, at least one")
         return v
 
     @field_validator("axes")
@@ -124,12 +124,13 @@ class RunSpec:
 @dataclass(frozen=True)
 class CampaignPlan:
     """A loaded campaign: the model, its file, the raw base scenario (None for a generator), the runs in
-    order, and the worlds to fly."""
+    order, and the modules trusted for planner code (--trust-planner)."""
 
     campaign: Campaign
     source: Path
     base_raw: dict | None
     runs: tuple[RunSpec, ...]
+    trusted_planners: tuple[str, ...] = ()
 
     @property
     def worlds(self) -> tuple[str, ...]:
@@ -240,12 +241,26 @@ def expand(c: Campaign) -> list[RunSpec]:
     return runs
 
 
+_UNION_TAGS = ("list[", "Uniform", "str", "int", "Generator", "function-")
+_HINTS = {"base": "a scenario path, or {generator: NAME, params: {...}}",
+          "axes": "a list of values, or {uniform: [lo, hi]} with 'sample: COUNT'",
+          "seeds": "a count >= 1 or a list of seeds"}
+
+
 def _format_error(path: Path, err: ValidationError) -> str:
-    e = err.errors()[0]
-    loc = ".".join(str(p) for p in e["loc"] if not str(p).startswith(("list[", "Uniform", "str", "int", "Generator")))
+    """One line: the first error that is not merely 'the other member of a union' (str | Generator,
+    list | Uniform), with a hint of the accepted shapes when only shape mismatches are left."""
+    errs = err.errors()
+    real = [e for e in errs if not e["type"].endswith("_type") and e["type"] not in ("model_type", "dict_type")]
+    e = (real or errs)[0]
+    loc = ".".join(str(p) for p in e["loc"] if not str(p).startswith(_UNION_TAGS))
     msg = e["msg"].removeprefix("Value error, ")
-    if e["type"] == "extra_forbidden":
+    if e["type"] == "extra_forbidden" and len(e["loc"]) == 1:
         msg = f"unknown key; allowed: {', '.join(Campaign.model_fields)}"
+    elif e["type"] == "extra_forbidden":
+        msg = "unknown key"
+    elif not real and str(e["loc"][0]) in _HINTS:
+        msg = f"expected {_HINTS[str(e['loc'][0])]}"
     return f"{path}: {loc + ': ' if loc else ''}{msg}"
 
 
@@ -258,18 +273,22 @@ def parse(data: Any, source: Path) -> Campaign:
         raise CampaignError(_format_error(source, exc)) from None
 
 
-def load(path: str | Path) -> CampaignPlan:
-    """Load, validate and expand a campaign file; every axis point's scenario is validated too.
-    Raises CampaignError (one line) on bad input."""
+def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> CampaignPlan:
+    """Load, validate and expand a campaign file; every axis point's scenario is validated and
+    preflighted too. trusted_planners: modules a ``module:Class`` planner may be imported from (the
+    --trust-planner of the command line). Raises CampaignError or ScenarioError (one line) on bad input."""
     from harness import scenario as scn_mod
+    from harness.yaml_load import YamlError, load_file
 
     src = Path(path)
     if not src.is_file():
         raise CampaignError(f"{src}: no such campaign file")
     try:
-        data = yaml.safe_load(src.read_text())
-    except yaml.YAMLError as exc:
-        raise CampaignError(f"{src}: not valid YAML: {str(exc).splitlines()[0]}") from None
+        data = load_file(src)
+    except YamlError as exc:
+        raise CampaignError(f"{src}: not valid YAML: {exc}") from None
+    except OSError as exc:
+        raise CampaignError(f"{src}: cannot read ({exc.strerror or exc})") from None
     c = parse(data, src)
     base_raw = None
     if isinstance(c.base, Generator):
@@ -281,7 +300,7 @@ def load(path: str | Path) -> CampaignPlan:
         if not base_path.is_file():
             raise CampaignError(f"{src}: base: no scenario file {base_path} (paths are relative to the campaign file)")
         base_raw = scn_mod.load_raw(base_path)
-    plan = CampaignPlan(c, src, base_raw, tuple(expand(c)))
+    plan = CampaignPlan(c, src, base_raw, tuple(expand(c)), tuple(trusted_planners))
     seen: set[str] = set()
     for run in plan.runs:
         point = canonical([run.axes, run.generator_params])
@@ -295,24 +314,21 @@ def load(path: str | Path) -> CampaignPlan:
 def scenario_for(plan: CampaignPlan, run: RunSpec, source: str | None = None):
     """The validated Scenario a run flies (ScenarioError, one line, if an override makes it invalid)."""
     gen = plan.campaign.base if isinstance(plan.campaign.base, Generator) else None
-    return build_scenario(plan.base_raw, gen, run, source or f"{plan.source}: run {run.key}")
+    return build_scenario(plan.base_raw, gen, run, source or f"{plan.source}: run {run.key}", plan.trusted_planners)
 
 
-def build_scenario(base_raw: dict | None, gen: Generator | None, run: RunSpec, source: str):
-    """The run's Scenario from the raw base (or the generator), the run's overrides and its seed;
-    profiles loaded once so a bad one is a one-line ScenarioError here, not a failed run."""
-    from aircraft.profile import ProfileError
+def build_scenario(base_raw: dict | None, gen: Generator | None, run: RunSpec, source: str,
+                   trusted_planners: tuple[str, ...] = ()):
+    """The run's Scenario from the raw base (or the generator), the run's overrides and its seed,
+    preflighted (profiles, starts, link settings) like ``harness run`` does before anything runs."""
     from harness import scenario as scn_mod
-    from harness.run import load_profiles
+    from harness.preflight import preflight
 
     if gen is not None:
         from harness.campaign_generators import generate
 
         base_raw = generate(gen, run.generator_params, run.seed, source)
     data = scn_mod.apply_overrides(base_raw or {}, list(run.overrides), source=source)
-    scn = scn_mod.resolve_planner_options(scn_mod.parse(data, source), source)
-    try:
-        load_profiles(scn)
-    except ProfileError as exc:
-        raise CampaignError(f"{source}: {exc}") from None
+    scn = scn_mod.resolve_planner_options(scn_mod.parse(data, source), source, tuple(trusted_planners))
+    preflight(scn, source)
     return scn

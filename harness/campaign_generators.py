@@ -44,17 +44,20 @@ def paper_crossing(params: PaperCrossing, seed: int) -> dict[str, Any]:
                  "heading_deg": 90.0, "speed_mps": p.speed_mps, "altitude_m": p.altitude_m,
                  "goal": {"x_m": p.length_m / 2, "y_m": round(float(goals_y[i]), 3)}}
                 for i in range(p.team_size)]
-    # long enough for the longest diagonal at cruise speed, plus room for the deviations
+    # the horizon reaches the farthest goal (the paper's horizon does too), the duration flies it with
+    # room for the deviations
     diag = float(np.hypot(p.length_m, p.width_m))
+    T_s = 5.0
+    horizon = int(np.ceil(1.1 * diag / (p.speed_mps * T_s)))
     return {
         "name": f"paper_crossing{p.team_size}",
         "description": "Random instance after the robust-DMPC paper's protocol, scaled to light aircraft.",
         "seed": int(seed),
         "origin": {"lat_deg": 38.0, "lon_deg": -98.0, "alt_m": 0.0},
         "aircraft": aircraft,
-        "planner": {"name": p.planner, "T_s": 5.0, "horizon": 30, "separation_L_m": p.separation_L_m,
+        "planner": {"name": p.planner, "T_s": T_s, "horizon": horizon, "separation_L_m": p.separation_L_m,
                     "goal_tolerance_m": 300.0},
-        "simulation": {"duration_s": float(np.ceil(1.5 * diag / p.speed_mps / 5.0) * 5.0)},
+        "simulation": {"duration_s": float(np.ceil(1.5 * diag / p.speed_mps / T_s) * T_s)},
     }
 
 

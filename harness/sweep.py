@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import IO, Callable
 
 from harness.campaign import CampaignPlan, Generator
-from harness.sweep_worker import Task, failure_record, one_line, run_task
+from harness.sweep_worker import Task, failure_record, one_line, publish_death, run_task
 
 
 class SweepStopped(RuntimeError):
@@ -38,6 +38,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     s.add_argument("--dask", default=None, metavar="ADDRESS|local:N",
                    help="run on a Dask cluster: a scheduler address (tcp://127.0.0.1:8786) or local:N workers")
     s.add_argument("--resume", action="store_true", help="continue the sweep in --out: skip finished runs")
+    s.add_argument("--trust-planner", action="append", default=[], metavar="MODULE",
+                   help="allow the campaign's scenarios to import planner code from MODULE (module:Class planners)")
     s.add_argument("--quiet", action="store_true", help="no progress output")
     return s
 
@@ -45,7 +47,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 def tasks_for(plan: CampaignPlan, runs_dir: Path) -> list[Task]:
     gen = plan.campaign.base if isinstance(plan.campaign.base, Generator) else None
     return [Task(r, plan.base_raw, gen, plan.worlds, plan.campaign.keep, str(runs_dir.resolve()),
-                 f"{plan.source}: run {r.key}", plan.task_hash(r)) for r in plan.runs]
+                 f"{plan.source}: run {r.key}", plan.task_hash(r), plan.trusted_planners) for r in plan.runs]
 
 
 def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
@@ -80,6 +82,7 @@ def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Cal
                 # Dask has already retried the run on other workers before it reports a killed worker
                 if deaths[t.run.key] >= 2 or backend.restart is None:
                     rec = failure_record(t, f"the worker process died while flying this run ({one_line(exc)})", 0.0)
+                    publish_death(t, rec)
                 else:
                     queue.append(t)  # last, so that it is unlikely to run beside the same neighbour again
                     continue
@@ -100,7 +103,8 @@ def _restart(backend) -> cf.Executor:
 
 
 def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1, dask: str | None = None,
-          resume: bool = False, quiet: bool = False, stream: IO[str] | None = None) -> int:
+          resume: bool = False, quiet: bool = False, stream: IO[str] | None = None,
+          trusted_planners: tuple[str, ...] = ()) -> int:
     """Run a campaign into out; returns the exit code. Bad input raises ScenarioError (one line)."""
     from harness import campaign as cmp
     from harness.campaign_report import write_report
@@ -112,7 +116,7 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     from harness.sweep_store import open_out_dir
 
     stream = stream or sys.stderr
-    plan = cmp.load(campaign)
+    plan = cmp.load(campaign, tuple(trusted_planners))
     out = Path(out) if out else Path("runs") / f"sweep-{label_for_path(plan.campaign.name)}"
     if workers < 1:
         raise cmp.CampaignError(f"--workers {workers}: needs at least 1")
@@ -173,7 +177,8 @@ def print_summary(summary: dict, out: Path, stream: IO[str]) -> None:
 
 def cmd_sweep(args) -> int:
     """The CLI handler: ``harness sweep`` arguments to :func:`sweep`."""
-    return sweep(args.campaign, args.out, args.workers, args.dask, args.resume, args.quiet)
+    return sweep(args.campaign, args.out, args.workers, args.dask, args.resume, args.quiet,
+                 trusted_planners=tuple(args.trust_planner))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import shutil
 import time
 import traceback
@@ -37,6 +38,7 @@ class Task:
     runs_dir: str
     source: str
     task_hash: str  # what fixes the result (CampaignPlan.task_hash): resume refuses to mix settings
+    trusted_planners: tuple[str, ...] = ()
 
 
 def _num(x: Any) -> float | None:
@@ -90,12 +92,38 @@ def one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
+def partial_dirs(runs_dir: Path, key: str) -> list[Path]:
+    """The directories of a run's unfinished attempts (oldest first)."""
+    pat = re.compile(rf"^\.partial-{re.escape(key)}-[0-9a-f]{{6}}$")
+    found = [d for d in runs_dir.iterdir() if pat.match(d.name)] if runs_dir.is_dir() else []
+    return sorted(found, key=lambda d: d.stat().st_mtime)
+
+
 def publish(tmp: Path, final: Path) -> None:
-    """Move a finished run directory to its key: readers see no directory or the whole one."""
+    """Move a finished run directory to its key: readers see no directory or the whole one. Attempts
+    that died under an earlier worker are removed."""
     if final.exists():
         # a run finished before a kill but never reached runs.jsonl: this one replaces it
         shutil.rmtree(final)
     os.replace(tmp, final)
+    for d in partial_dirs(final.parent, final.name):
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def publish_death(task: Task, rec: dict[str, Any]) -> None:
+    """For a run whose worker process died (the sweep process records it): its last attempt's directory
+    becomes runs/<key>/ with the record, so every recorded run has its directory."""
+    import json
+
+    from harness.report import atomic_write
+
+    runs_dir = Path(task.runs_dir)
+    attempts = partial_dirs(runs_dir, task.run.key)
+    tmp = attempts[-1] if attempts else runs_dir / f".partial-{task.run.key}-{uuid.uuid4().hex[:6]}"
+    tmp.mkdir(parents=True, exist_ok=True)
+    atomic_write(tmp / "error.txt", rec["failure"] + "\n")
+    atomic_write(tmp / RECORD, json.dumps(rec, indent=1))
+    publish(tmp, runs_dir / task.run.key)
 
 
 def run_task(task: Task) -> dict[str, Any]:
@@ -112,7 +140,7 @@ def run_task(task: Task) -> dict[str, Any]:
     t0 = time.perf_counter()
     prepare_run_dir(tmp)
     try:
-        scn = build_scenario(task.base_raw, task.generator, run, task.source)
+        scn = build_scenario(task.base_raw, task.generator, run, task.source, task.trusted_planners)
         rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep)
         rec = record_from_report(task, rep, time.perf_counter() - t0)
     except Exception as exc:  # noqa: BLE001 - a failing run is recorded and the campaign goes on
