@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 import pymap3d
@@ -28,7 +29,7 @@ _SIGNING_EPOCH_UNIX_S = 1_420_070_400  # MAVLink signing counts 10 us units from
 
 # ArduPlane's mode numbers, so ground stations that map fixed-wing modes by number (MAVProxy, QGC)
 # print a name; the vehicle does not claim to be ArduPilot (autopilot = MAV_AUTOPILOT_GENERIC).
-MODE_NUMBERS = {"MANUAL": 0, "CRUISE": 7, "AUTO": 10, "RTL": 11, "LOITER": 12, "GUIDED": 15}
+MODE_NUMBERS = MappingProxyType({"MANUAL": 0, "CRUISE": 7, "AUTO": 10, "RTL": 11, "LOITER": 12, "GUIDED": 15})
 
 _SENSORS = (
     mav2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mav2.MAV_SYS_STATUS_SENSOR_3D_ACCEL

@@ -21,6 +21,7 @@ is sent at the next tick.
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 
 from . import mavlink_dialect as mav2
 from .settings import TELEMETRY
@@ -30,12 +31,12 @@ MESSAGE_IDS = (mav2.MAVLINK_MSG_ID_HEARTBEAT, mav2.MAVLINK_MSG_ID_SYS_STATUS, ma
                mav2.MAVLINK_MSG_ID_LOCAL_POSITION_NED, mav2.MAVLINK_MSG_ID_ATTITUDE, mav2.MAVLINK_MSG_ID_VFR_HUD)
 assert len(MESSAGE_IDS) == len(TELEMETRY)
 # ArduPlane's stream groups (GCS_Mavlink.cpp STREAM_*_msgs), restricted to what these aircraft send.
-STREAM_GROUPS = {
+STREAM_GROUPS = MappingProxyType({
     mav2.MAV_DATA_STREAM_EXTENDED_STATUS: ("sys_status",),
     mav2.MAV_DATA_STREAM_POSITION: ("global_position_int", "local_position_ned"),
     mav2.MAV_DATA_STREAM_EXTRA1: ("attitude",),
     mav2.MAV_DATA_STREAM_EXTRA2: ("vfr_hud",),
-}
+})
 # ArduPilot's bounds on a requested interval (GCS_MAVLINK::set_message_interval), us.
 MIN_INTERVAL_US = 1_000
 MAX_INTERVAL_US = 60_000_000
