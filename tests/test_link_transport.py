@@ -12,7 +12,7 @@ from harness.link import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, D
                           MavLinkNetwork, Transport)
 from harness.link.transport import link_channels
 from harness.scenario import Link
-from tests.test_link import DT, KEY, ORIGIN, fly, make, tlog_packets
+from tests.test_link import DT, KEY, ORIGIN, fly, make
 
 
 class DelayLine(Transport):
