@@ -4,8 +4,8 @@ record each as it finishes, and write the campaign's summary and report.
 The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sweep_worker.py) and
 return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
 submitted, take the first finished, record it durably, submit the next. A run's own failure is a
-record; a worker process that dies under a run is retried once (elsewhere) and then recorded as a
-failure; any other executor error (a lost scheduler, an unwritable disk) stops the sweep with the
+record; a run whose worker process dies under it is flown again alone and recorded as a failure
+when it kills its process again (see drive); any other executor error (a lost scheduler, an unwritable disk) stops the sweep with the
 finished runs kept for ``--resume``.
 
 Exit codes: 0 every run finished without failure, 1 some runs failed or the sweep stopped early,
@@ -51,48 +51,63 @@ def tasks_for(plan: CampaignPlan, runs_dir: Path) -> list[Task]:
 
 
 def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
-    """Fly tasks on the backend's executor, calling on_record(record) in the sweep process as each ends."""
+    """Fly tasks on the backend's executor, calling on_record(record) in the sweep process as each ends.
+
+    A local pool whose worker process dies fails every run it held; those runs are flown again one at a
+    time, so that a run dying alone is the one that kills its process: it is recorded as failed after
+    dying alone twice. Dask retries a run whose worker died on other workers by itself and reports it
+    only when it keeps killing them: it is recorded as failed at once."""
     queue = deque(tasks)
     inflight: dict[cf.Future, Task] = {}
+    solo: set[str] = set()  # runs held by a pool that broke: flown alone until they finish
     deaths: Counter[str] = Counter()
+
+    def dead(t: Task, exc: BaseException) -> None:
+        rec = failure_record(t, f"the worker process died while flying this run ({one_line(exc)})", 0.0)
+        publish_death(t, rec)
+        on_record(rec)
+
     while queue or inflight:
         while queue and len(inflight) < backend.window:
-            t = queue.popleft()
-            try:
-                inflight[backend.executor.submit(fn, t)] = t
-            except cf.process.BrokenProcessPool:
-                queue.appendleft(t)
+            if inflight and (queue[0].run.key in solo or any(t.run.key in solo for t in inflight.values())):
                 break
-        if not inflight:
-            backend.executor = _restart(backend)
-            continue
+            t = queue.popleft()
+            inflight[backend.executor.submit(fn, t)] = t
         finished, _ = cf.wait(inflight, return_when=cf.FIRST_COMPLETED)
-        died = False
+        broken: list[tuple[Task, BaseException]] = []
         for fut in finished:
             t = inflight.pop(fut)
             try:
                 rec = fut.result()
-            except Exception as exc:  # noqa: BLE001 - sorted into run failures and executor failures below
+            except Exception as exc:  # noqa: BLE001 - sorted into worker deaths and executor failures
                 from harness.sweep_backends import is_worker_death
 
                 if not is_worker_death(exc):
                     raise SweepStopped(f"the executor failed on run {t.run.key}: {one_line(exc)}") from exc
-                died = True
-                deaths[t.run.key] += 1
-                # Dask has already retried the run on other workers before it reports a killed worker
-                if deaths[t.run.key] >= 2 or backend.restart is None:
-                    rec = failure_record(t, f"the worker process died while flying this run ({one_line(exc)})", 0.0)
-                    publish_death(t, rec)
-                else:
-                    queue.append(t)  # last, so that it is unlikely to run beside the same neighbour again
-                    continue
+                broken.append((t, exc))
+                continue
             on_record(rec)
-        if died and backend.restart is not None:
-            for fut, t in list(inflight.items()):  # a broken pool fails every run it held
-                if fut.done() and fut.exception() is not None:
-                    inflight.pop(fut)
-                    queue.appendleft(t)
-            backend.executor = _restart(backend)
+        if not broken:
+            continue
+        if backend.restart is None:
+            for t, exc in broken:
+                dead(t, exc)
+            continue
+        # the pool is gone, and with it every run it held
+        lost = broken + [(t, broken[0][1]) for t in inflight.values()]
+        inflight.clear()
+        if len(lost) == 1 and lost[0][0].run.key in solo:
+            t, exc = lost[0]
+            deaths[t.run.key] += 1
+            if deaths[t.run.key] >= 2:
+                dead(t, exc)
+            else:
+                queue.appendleft(t)
+        else:
+            for t, _ in reversed(lost):
+                solo.add(t.run.key)
+                queue.appendleft(t)
+        backend.executor = _restart(backend)
 
 
 def _restart(backend) -> cf.Executor:

@@ -35,7 +35,7 @@ class RunProgress:
             from tqdm import tqdm
 
             self.bar = tqdm(total=total, initial=done, desc="sweep", unit="run", file=self.stream,
-                            dynamic_ncols=True)
+                            )
 
     def eta_s(self) -> float | None:
         """Seconds left at this session's pace (None before the first run of the session finishes)."""

@@ -104,7 +104,6 @@ def test_local_sweep_records_every_run(reference):
     assert "plots/rates.png" in md and (out / "plots" / "separation.png").stat().st_size > 1000
 
 
-@pytest.mark.slow
 def test_dask_cluster_gives_the_same_runs(reference, tmp_path):
     distributed = pytest.importorskip("distributed")
     _, _, ref = reference
@@ -187,11 +186,17 @@ def test_failing_run_is_recorded_and_the_campaign_goes_on(tmp_path):
         sweep(camp, out, quiet=True, trusted_planners=TRUST)
 
 
-def test_dying_worker_is_retried_once_then_recorded(tmp_path):
+def test_dying_worker_is_told_apart_from_its_neighbour(tmp_path):
+    # Two workers: the dying run takes the pool down with its neighbour in flight; flown again alone,
+    # the neighbour finishes and only the run that kills its process is recorded as failed.
     camp = campaign(tmp_path, seeds=1, axes={"planner.options.mode": ["die", "fly"]},
                     set={"simulation.duration_s": 30, "planner.name": "tests.test_sweep:Exploding"})
     out = tmp_path / "out"
-    assert sweep(camp, out, workers=1, quiet=True, trusted_planners=TRUST) == 1
-    recs = {r["key"]: r for r in records(out)}
-    assert len(recs) == 2 and recs["mode=fly,rep=0"]["failure"] is None
-    assert recs["mode=die,rep=0"]["failure"].startswith("the worker process died while flying this run")
+    assert sweep(camp, out, workers=2, quiet=True, trusted_planners=TRUST) == 1
+    recs = records(out)
+    assert sorted(r["key"] for r in recs) == ["mode=die,rep=0", "mode=fly,rep=0"]
+    by = {r["key"]: r for r in recs}
+    assert by["mode=fly,rep=0"]["failure"] is None and by["mode=fly,rep=0"]["worlds"]["linear"]["verdict"]
+    assert by["mode=die,rep=0"]["failure"].startswith("the worker process died while flying this run")
+    assert (out / "runs" / "mode=die,rep=0" / "record.json").is_file()
+    assert sorted(os.listdir(out / "runs")) == ["mode=die,rep=0", "mode=fly,rep=0"]
