@@ -222,6 +222,20 @@ def _never_arrived(world: WorldResult, flight: Mapping[str, Any], dropped: set) 
     return out
 
 
+def _portable_link(link: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """The link statistics with file paths relative to the run directory: the same run written to two
+    directories gives the same report."""
+    if link is None:
+        return None
+    out = dict(link)
+    tlog = out.get("tlog")
+    if isinstance(tlog, Mapping) and tlog.get("path"):
+        from pathlib import Path
+
+        out["tlog"] = {**tlog, "path": Path(str(tlog["path"])).name}
+    return out
+
+
 def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
     """The one analysis of a world; see the module doc."""
     series = sep.pair_series(world)
@@ -261,7 +275,7 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
         arrivals={v: {"t_s": t, "reached": t is not None} for v, t in world.arrivals_s.items()},
         never_arrived=_never_arrived(world, flight, dropped), diverged=dict(world.diverged), flight=flight,
         events=[{"t_s": e.t_s, "kind": e.kind, "vehicle": e.vehicle, "text": e.text} for e in world.events],
-        sim_time_s=float(world.info.get("sim_time_s", 0.0)), link=world.link, arrival=arrival,
+        sim_time_s=float(world.info.get("sim_time_s", 0.0)), link=_portable_link(world.link), arrival=arrival,
         info={k: v for k, v in world.info.items() if k not in ("w",)}, series=series, disturbance=dseries,
     )
 
