@@ -1,18 +1,10 @@
 """Everything about a run's input that can be checked before anything runs or is written: the
 profiles, each aircraft's start against its airframe, the link, signing and mirror settings (whatever
-the worlds flown: a scenario is valid or not, not valid for one world only). Errors are ScenarioError,
-one line naming the file and the key path."""
+the worlds flown: a scenario is valid or not, not valid for one world only) and the --mavlink mirror.
+Errors are ScenarioError, one line naming the file and the key path."""
 from __future__ import annotations
 
 from harness.scenario import Scenario, ScenarioError
-
-
-def check_mirror(spec: str) -> None:
-    """udpout:HOST:PORT with a port 1..65535 (the live mirror towards a ground station)."""
-    parts = spec.split(":")
-    ok = len(parts) == 3 and parts[0] == "udpout" and parts[1] and parts[2].isdigit() and 0 < int(parts[2]) < 65536
-    if not ok:
-        raise ScenarioError(f"--mavlink {spec!r}: expected udpout:HOST:PORT, e.g. udpout:127.0.0.1:14550")
 
 
 def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
@@ -26,14 +18,14 @@ def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
         if not p.stall_mps <= v <= 1.5 * p.v_max_mps:
             raise ScenarioError(f"{source}: aircraft.{i}.speed_mps={v:g}: outside what profile {p.name} can fly "
                                 f"({p.stall_mps:g} m/s stall .. {1.5 * p.v_max_mps:g} m/s)")
-    if mirror:
-        check_mirror(mirror)
-    if scn.link.mirror:
-        try:
-            check_mirror(scn.link.mirror)
-        except ScenarioError as exc:
-            raise ScenarioError(f"{source}: link.mirror: {str(exc).split(': ', 1)[1]}") from None
     from harness.link import validate_link_settings
+    from harness.link.settings import resolve_udpout
+
+    if mirror:
+        try:
+            resolve_udpout(mirror, "--mavlink")
+        except ValueError as exc:
+            raise ScenarioError(" ".join(str(exc).split())) from None
 
     try:
         validate_link_settings(scn.link, len(scn.aircraft), scn.simulation.autopilot_hz)
