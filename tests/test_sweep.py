@@ -200,3 +200,18 @@ def test_dying_worker_is_told_apart_from_its_neighbour(tmp_path):
     assert by["mode=die,rep=0"]["failure"].startswith("the worker process died while flying this run")
     assert (out / "runs" / "mode=die,rep=0" / "record.json").is_file()
     assert sorted(os.listdir(out / "runs")) == ["mode=die,rep=0", "mode=fly,rep=0"]
+
+
+@pytest.mark.slow
+def test_both_worlds_fly_on_dask_workers(tmp_path):
+    # Dask workers are daemonic processes: a run must fly its two worlds in the worker itself, not in
+    # a child process (and gives the same records as on the local pool)
+    distributed = pytest.importorskip("distributed")
+    camp = campaign(tmp_path, seeds=1, axes={"simulation.turbulence.severity": [0, 3]},
+                    set={"simulation.duration_s": 20}, worlds="both")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        assert sweep(camp, tmp_path / "dask", dask=cl.scheduler_address, quiet=True) == 0
+    assert sweep(camp, tmp_path / "local", workers=2, quiet=True) == 0
+    got, ref = records(tmp_path / "dask"), records(tmp_path / "local")
+    assert all(set(r["worlds"]) == {"linear", "jsbsim"} for r in got)
+    assert comparable(got) == comparable(ref)
