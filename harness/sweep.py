@@ -5,8 +5,8 @@ The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sw
 return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
 submitted, take the first finished, record it durably, submit the next. A run's own failure is a
 record; a run whose worker process dies under it is flown again alone and recorded as a failure
-when it kills its process again (see drive); any other executor error (a lost scheduler, an unwritable disk) stops the sweep with the
-finished runs kept for ``--resume``.
+when it kills its process again (see drive); any other executor error (a lost scheduler, an
+unwritable disk) stops the sweep with the finished runs kept for ``--resume``.
 
 Exit codes: 0 every run finished without failure, 1 some runs failed or the sweep stopped early,
 2 bad input (campaign, --out, --dask), 130 interrupted.
@@ -19,10 +19,13 @@ import json
 import sys
 from collections import Counter, deque
 from pathlib import Path
-from typing import IO, Callable
+from typing import IO, TYPE_CHECKING, Callable
 
-from harness.campaign import CampaignPlan, Generator
+from harness.campaign import CampaignError, CampaignPlan, Generator
 from harness.sweep_worker import Task, failure_record, one_line, publish_death, run_task
+
+if TYPE_CHECKING:
+    from harness.sweep_backends import Backend
 
 
 class SweepStopped(RuntimeError):
@@ -50,7 +53,7 @@ def tasks_for(plan: CampaignPlan, runs_dir: Path) -> list[Task]:
                  f"{plan.source}: run {r.key}", plan.task_hash(r), plan.trusted_planners) for r in plan.runs]
 
 
-def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
+def drive(backend: Backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
     """Fly tasks on the backend's executor, calling on_record(record) in the sweep process as each ends.
 
     A local pool whose worker process dies fails every run it held; those runs are flown again one at a
@@ -96,12 +99,13 @@ def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Cal
         # the pool is gone, and with it every run it held
         lost = broken + [(t, broken[0][1]) for t in inflight.values()]
         inflight.clear()
-        if len(lost) == 1 and lost[0][0].run.key in solo:
+        if len(lost) == 1:  # it was flying alone: its own death
             t, exc = lost[0]
             deaths[t.run.key] += 1
             if deaths[t.run.key] >= 2:
                 dead(t, exc)
             else:
+                solo.add(t.run.key)
                 queue.appendleft(t)
         else:
             for t, _ in reversed(lost):
@@ -110,7 +114,7 @@ def drive(backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Cal
         backend.executor = _restart(backend)
 
 
-def _restart(backend) -> cf.Executor:
+def _restart(backend: Backend) -> cf.Executor:
     if backend.restart is None:
         raise SweepStopped("the executor has no workers left")
     backend.executor.shutdown(wait=False, cancel_futures=True)
@@ -126,15 +130,16 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     from harness.campaign_summary import summarize
     from harness.execute import label_for_path
     from harness.report import atomic_write
-    from harness.sweep_backends import open_backend
+    from harness.sweep_backends import check_backend_args, open_backend
     from harness.sweep_progress import RunProgress
     from harness.sweep_store import open_out_dir
 
     stream = stream or sys.stderr
     plan = cmp.load(campaign, tuple(trusted_planners))
     out = Path(out) if out else Path("runs") / f"sweep-{label_for_path(plan.campaign.name)}"
-    if workers < 1:
-        raise cmp.CampaignError(f"--workers {workers}: needs at least 1")
+    check_backend_args(workers, dask)
+    existed = out.exists()
+    fresh = not existed or (out.is_dir() and not any(out.iterdir()))
     log, done, warnings = open_out_dir(out, plan, resume)
     for w in warnings:
         print(f"harness sweep: {w}", file=stream)
@@ -145,7 +150,12 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     backend = None
     try:
         if pending:
-            backend = open_backend(workers, dask)
+            try:
+                backend = open_backend(workers, dask)
+            except CampaignError:
+                if fresh:  # nothing flown yet: leave no directory that a re-run would need --resume for
+                    _undo_fresh(out, existed)
+                raise
             progress.note(f"harness sweep: {plan.campaign.name}: {len(pending)} of {len(plan.runs)} runs to fly on "
                           f"{backend.description}; output in {out}")
 
@@ -174,6 +184,16 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
               f"{out}: continue with --resume", file=stream)
         return 130
     return code or (1 if summary["runs_failed"] or summary["runs_pending"] else 0)
+
+
+def _undo_fresh(out: Path, existed: bool) -> None:
+    """Remove what open_out_dir wrote into a directory that was new or empty."""
+    import shutil
+
+    for p in out.iterdir():
+        shutil.rmtree(p) if p.is_dir() else p.unlink()
+    if not existed:
+        out.rmdir()
 
 
 def print_summary(summary: dict, out: Path, stream: IO[str]) -> None:

@@ -41,9 +41,24 @@ class Backend:
                 fn()
 
 
-def local_backend(workers: int) -> Backend:
+def check_backend_args(workers: int, dask: str | None) -> None:
+    """The executor arguments, checked before anything is written: --workers, --dask's form, Dask."""
     if workers < 1:
         raise CampaignError(f"--workers {workers}: needs at least 1")
+    if dask is None:
+        return
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        raise CampaignError(DASK_MISSING) from None
+    if dask.startswith("local:"):
+        n = dask.removeprefix("local:")
+        if not n.isdigit() or int(n) < 1:
+            raise CampaignError(f"--dask {dask}: expected local:N with N >= 1 workers, or a scheduler address")
+
+
+def local_backend(workers: int) -> Backend:
+    check_backend_args(workers, None)
     ctx = multiprocessing.get_context("spawn")
 
     def make() -> cf.Executor:
@@ -57,18 +72,12 @@ def local_backend(workers: int) -> Backend:
 def dask_backend(address: str, connect_timeout_s: float = 20.0) -> Backend:
     """A Dask client: ``local:N`` starts a LocalCluster of N one-thread worker processes; anything else
     is a scheduler address (``tcp://127.0.0.1:8786``) of a cluster the user started."""
-    try:
-        import distributed
-    except ImportError:
-        raise CampaignError(DASK_MISSING) from None
+    check_backend_args(1, address)
+    import distributed
+
     closers: list[Callable[[], None]] = []
     if address.startswith("local:"):
-        try:
-            n = int(address.removeprefix("local:"))
-        except ValueError:
-            raise CampaignError(f"--dask {address}: expected local:N (N workers) or a scheduler address") from None
-        if n < 1:
-            raise CampaignError(f"--dask {address}: needs at least 1 worker")
+        n = int(address.removeprefix("local:"))
         cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                            dashboard_address=None)
         client = distributed.Client(cluster)

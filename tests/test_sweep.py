@@ -120,6 +120,7 @@ def test_dask_workers_with_threads_are_refused(tmp_path):
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cl:
         with pytest.raises(CampaignError, match="--nthreads 1"):
             sweep(campaign(tmp_path), tmp_path / "o", dask=cl.scheduler_address, quiet=True)
+    assert not (tmp_path / "o").exists()  # a fixed command line runs without --resume
 
 
 def test_dask_missing_is_one_line(tmp_path):
@@ -129,6 +130,7 @@ def test_dask_missing_is_one_line(tmp_path):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr == "harness sweep: --dask needs Dask distributed, which is not installed: pip install -e '.[dask]'\n"
+    assert not (tmp_path / "o").exists()
 
 
 def test_kill_9_then_resume_loses_and_repeats_nothing(reference, tmp_path):
