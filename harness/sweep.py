@@ -214,21 +214,3 @@ def cmd_sweep(args) -> int:
     """The CLI handler: ``harness sweep`` arguments to :func:`sweep`."""
     return sweep(args.campaign, args.out, args.workers, args.dask, args.resume, args.quiet,
                  trusted_planners=tuple(args.trust_planner))
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry (``python -m harness.sweep``) until the harness CLI wires the sub-command."""
-    from harness.scenario import ScenarioError
-
-    p = argparse.ArgumentParser(prog="harness")
-    add_parser(p.add_subparsers(dest="cmd", required=True))
-    args = p.parse_args(argv)
-    try:
-        return cmd_sweep(args)
-    except ScenarioError as exc:
-        print(f"harness sweep: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

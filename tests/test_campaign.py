@@ -108,7 +108,7 @@ def test_bad_campaign_is_one_line(tmp_path, data, words):
 
 def test_cli_bad_campaign_exits_2_with_one_line(tmp_path):
     p = write(tmp_path, base(axes={"simulation.turbulence.severity": [0, 9]}))
-    proc = subprocess.run([sys.executable, "-m", "harness.sweep", "sweep", str(p), "--out", str(tmp_path / "o")],
+    proc = subprocess.run([sys.executable, "-m", "harness.cli", "sweep", str(p), "--out", str(tmp_path / "o")],
                           capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and proc.stderr.startswith("harness sweep: ")

@@ -125,7 +125,7 @@ def test_dask_workers_with_threads_are_refused(tmp_path):
 
 def test_dask_missing_is_one_line(tmp_path):
     code = ("import sys; sys.modules['distributed'] = None\n"
-            "from harness.sweep import main\n"
+            "from harness.cli import main\n"
             f"sys.exit(main(['sweep', {str(campaign(tmp_path))!r}, '--out', {str(tmp_path / 'o')!r}, '--dask', 'local:2']))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2
@@ -136,7 +136,7 @@ def test_dask_missing_is_one_line(tmp_path):
 def test_kill_9_then_resume_loses_and_repeats_nothing(reference, tmp_path):
     _, _, ref = reference
     camp, out = campaign(tmp_path), tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "harness.sweep", "sweep", str(camp), "--out", str(out),
+    proc = subprocess.Popen([sys.executable, "-m", "harness.cli", "sweep", str(camp), "--out", str(out),
                              "--workers", "1", "--quiet"], cwd=ROOT, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     log = out / LOG
