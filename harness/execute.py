@@ -59,10 +59,11 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
 
 def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear", "jsbsim"),
             progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
-            keep: str = "full") -> dict[str, Any]:
+            keep: str = "full", parallel: bool = True) -> dict[str, Any]:
     """Fly the scenario into an already prepared run_dir and return report.json's content.
 
-    keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only)."""
+    keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only).
+    parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs)."""
     from harness import report as rpt
     from harness.analysis import analyse_run
     from harness.audit import solve_timing
@@ -77,7 +78,7 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     if not full or not outs.tlog:
         scn = scn.model_copy(update={"outputs": outs.model_copy(update={"tlog": False})})
     result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
-                          mirror=mirror, realtime=realtime)
+                          mirror=mirror, realtime=realtime, parallel=parallel)
     if full:
         for name, w in result.worlds.items():
             rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))

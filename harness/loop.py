@@ -42,10 +42,39 @@ class Timeline:
     goals: Mapping[str, np.ndarray]
     goal_changes: Mapping[str, Sequence[tuple[float, np.ndarray]]] = field(default_factory=dict)
     membership: Mapping[str, tuple[float, float | None]] = field(default_factory=dict)
+    # Paced to the wall clock (--realtime): the planner solves beside the loop, and the world goes on in
+    # steps of hold_ticks (the autopilot period) meanwhile, the aircraft flying their last plans (which the
+    # candidate allows), so telemetry never stalls while the ground thinks.
+    realtime: bool = False
+    hold_ticks: int = 1
+
+
+def _solve_beside(pool, world: World, planner, inp: PlannerInput, n: int, tl: Timeline, active: Sequence[str]):
+    """Under --realtime: the planner step in a worker thread (HiGHS releases the GIL while it solves) while
+    the world flies on; returns the output and the tick at which it became available."""
+    fut = pool.submit(planner.step, inp)
+    m = n
+    while not fut.done():
+        m += tl.hold_ticks
+        world.advance_to(m, tuple(active))
+    return fut.result(), m
 
 
 def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], None] | None = None) -> WorldResult:
     """Fly ``planner`` (already constructed for this world) in ``world``; see the module doc."""
+    pool = None
+    if tl.realtime:
+        from concurrent.futures import ThreadPoolExecutor
+
+        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="planner")
+    try:
+        return _run(world, planner, tl, progress, pool)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+
+
+def _run(world: World, planner, tl: Timeline, progress, pool) -> WorldResult:
     hz = world.tick_hz
     goals = {v: np.asarray(g, float).copy() for v, g in tl.goals.items()}
     pending = {v: sorted(((float(t), np.asarray(g, float)) for t, g in tl.goal_changes.get(v, ())),
@@ -116,7 +145,13 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
         else:
             inp = PlannerInput(t_s=t, step=k, states=meas.states, goals=dict(goals), plans=meas.plans,
                                active=tuple(active), messages=meas.messages)
-            out = planner.step(inp)
+            t_cmd = t
+            if pool is None:
+                out = planner.step(inp)
+            else:
+                out, n_ready = _solve_beside(pool, world, planner, inp, n, tl, active)
+                t_cmd, end = n_ready / hz, n_ready
+                n = max(n, ((n_ready + tl.plan_ticks - 1) // tl.plan_ticks - 1) * tl.plan_ticks)
             if k == 0 and progress is not None and hasattr(progress, "note"):
                 progress.note("")
             for st in out.stats:
@@ -135,7 +170,7 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
                                      list(out.stats), dict(out.info), truth=truth, active=tuple(active),
                                      stale=tuple(meas.stale), predicted=tuple(meas.predicted),
                                      arrived=tuple(out.arrived)))
-            world.command(t, out, tuple(v for v in active if v not in out.arrived))
+            world.command(t_cmd, out, tuple(v for v in active if v not in out.arrived))
             for v in out.arrived:
                 if v in active:
                     arrivals[v] = t

@@ -88,9 +88,10 @@ def initial_speed(spec: AircraftSpec, profile) -> float:
     return float(spec.speed_mps if spec.speed_mps is not None else profile.cruise_mps)
 
 
-def timeline(scn: Scenario) -> Timeline:
+def timeline(scn: Scenario, realtime: bool = False) -> Timeline:
     fdm = scn.simulation.fdm_hz
     return Timeline(
+        realtime=realtime, hold_ticks=int(round(fdm / scn.simulation.autopilot_hz)),
         ids=scn.ordered_ids(),
         plan_ticks=int(round(scn.planner.T_s * fdm)),
         end_tick=int(round(scn.simulation.duration_s * fdm)),
@@ -128,7 +129,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
     else:
         raise ValueError(f"unknown world {world!r}; allowed: {', '.join(WORLDS)}")
     planner = resolve_planner(scn.planner.name)(setup)
-    res = run_world(w, planner, timeline(scn), progress)
+    res = run_world(w, planner, timeline(scn, realtime=realtime and world == "jsbsim"), progress)
     res.wall_time_s = time.perf_counter() - t0
     return res
 

@@ -126,17 +126,6 @@ def publish_death(task: Task, rec: dict[str, Any]) -> None:
     publish(tmp, runs_dir / task.run.key)
 
 
-def serial_worlds(execute) -> dict[str, Any]:
-    """Keyword arguments that make execute() fly a run's worlds one after the other in this process.
-
-    A campaign is parallel across runs already: a run that also spawned a child for its linear twin
-    would put two processes on each worker's core, and cannot at all on a Dask worker (a daemonic
-    process may not have children). Passed only when execute() takes the argument."""
-    import inspect
-
-    return {"parallel": False} if "parallel" in inspect.signature(execute).parameters else {}
-
-
 def run_task(task: Task) -> dict[str, Any]:
     """Fly one run; return its record (failure set, never raised, when the run fails)."""
     import json
@@ -152,7 +141,7 @@ def run_task(task: Task) -> dict[str, Any]:
     prepare_run_dir(tmp)
     try:
         scn = build_scenario(task.base_raw, task.generator, run, task.source, task.trusted_planners)
-        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, **serial_worlds(execute))
+        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, parallel=False)
         rec = record_from_report(task, rep, time.perf_counter() - t0)
     except Exception as exc:  # noqa: BLE001 - a failing run is recorded and the campaign goes on
         atomic_write(tmp / "error.txt", traceback.format_exc())
