@@ -255,6 +255,13 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
         lb = min(lbs)
         notes.append(f"Between truth samples the separation is bounded below by {lb:.1f} m, {lb - ctx.L_m:+.1f} m from L"
                      + ("." if lb >= ctx.L_m else ": between samples it is not proven to have held."))
+    if losses:
+        notes.append(f"As air traffic control counts it (horizontal < L and vertical < H = {ctx.H_m:g} m), "
+                     f"{len(losses)} pair(s) lost separation: " + ", ".join(
+                         f"{o['a']}-{o['b']} at {o['first_t_s']:.1f} s for {o['duration_s']:.1f} s" for o in losses) + ".")
+    elif min_sep is not None and min_sep < ctx.L_m:
+        notes.append(f"As air traffic control counts it (horizontal < L and vertical < H = {ctx.H_m:g} m), no pair "
+                     "lost separation: the aircraft that came closer than L were vertically separated.")
     broken = broken_assumptions(world, aud, ctx.T_s)
     verdict = decide(world, min_sep, ctx.L_m, broken, ctx.claims_separation, non_finite, notes)
     flight = flight_envelope(world, ctx.assigned_z_m)
