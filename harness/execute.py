@@ -85,6 +85,13 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     analyses = analyse_run(result, limits)
     base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
     rep = rpt.build_report(result, analyses, limits, base)
+    from harness.analysis import context_for
+
+    if "jsbsim" in rep["worlds"] and scn.analysis.counterfactual and context_for(scn, limits).claims_separation:
+        from harness.counterfactual import counterfactual
+
+        rep["worlds"]["jsbsim"]["counterfactual"] = rpt._clean(counterfactual(
+            scn, load_profiles(scn), limits, rep["worlds"]["jsbsim"], rep["worlds"].get("linear")))
     result.report = rep
     rec = None
     if full and outs.recording:

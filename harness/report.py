@@ -152,6 +152,8 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
                       f"({o['min_horizontal_m']:.0f} m horizontal, {o['min_vertical_m']:.0f} m vertical)" for o in ops)), ""]
         if "link" in w:
             lines += [link_summary(w["link"]), ""]
+        if w.get("counterfactual", {}).get("statement"):
+            lines += [f"Counterfactual: {w['counterfactual']['statement']}", ""]
     if "baseline" in rep:
         lines += ["## Simultaneous arrival: coordinated against the uncoordinated baseline", "",
                   "| world | coordinated spread (s) | baseline spread (s) | coordinated arrivals (s) |", "|---|---|---|---|"]

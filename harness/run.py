@@ -104,10 +104,11 @@ def timeline(scn: Scenario, realtime: bool = False) -> Timeline:
 
 def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | None = None,
                   progress: Callable[[float], None] | None = None, mirror: str | None = None,
-                  realtime: bool = False) -> WorldResult:
-    """Build one world of the scenario with fresh seeded streams and fly it through the loop."""
+                  realtime: bool = False, limits: dict[str, VehicleLimits] | None = None) -> WorldResult:
+    """Build one world of the scenario with fresh seeded streams and fly it through the loop.
+    limits: the planner's envelope per aircraft instead of the profiles' (a counterfactual bound)."""
     seeds = derive_seeds(scn.seed, len(scn.aircraft))
-    limits = vehicle_limits(profiles)
+    limits = vehicle_limits(profiles) if limits is None else limits
     sim = scn.simulation
     t0 = time.perf_counter()
     if world == "linear":

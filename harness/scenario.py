@@ -191,6 +191,9 @@ class Analysis(_Strict):
     # Vertical separation H (m): a loss of separation as air traffic control counts it is horizontal
     # distance < L and vertical < H. 300 m is the 1000 ft step of metric flight levels.
     vertical_separation_m: float = Field(default=300.0, gt=0)
+    # Fly the linear twin again with the disturbance bound that covers the JSBSim run (report.json's
+    # worlds.jsbsim.counterfactual): would this run have been guaranteed, and at what cost?
+    counterfactual: bool = True
 
 
 class Outputs(_Strict):
