@@ -42,6 +42,7 @@ class Timeline:
     goals: Mapping[str, np.ndarray]
     goal_changes: Mapping[str, Sequence[tuple[float, np.ndarray]]] = field(default_factory=dict)
     membership: Mapping[str, tuple[float, float | None]] = field(default_factory=dict)
+    routes: Mapping[str, np.ndarray] = field(default_factory=dict)  # waypoints (n, 2) m, the last the goal
     # Paced to the wall clock (--realtime): the planner solves beside the loop, and the world goes on in
     # steps of hold_ticks (the autopilot period) meanwhile, the aircraft flying their last plans (which the
     # candidate allows), so telemetry never stalls while the ground thinks.
@@ -144,7 +145,7 @@ def _run(world: World, planner, tl: Timeline, progress, pool) -> WorldResult:
                                      active=tuple(active), stale=tuple(meas.stale), predicted=tuple(meas.predicted)))
         else:
             inp = PlannerInput(t_s=t, step=k, states=meas.states, goals=dict(goals), plans=meas.plans,
-                               active=tuple(active), messages=meas.messages)
+                               active=tuple(active), messages=meas.messages, routes=tl.routes)
             t_cmd = t
             if pool is None:
                 out = planner.step(inp)

@@ -99,6 +99,7 @@ def timeline(scn: Scenario, realtime: bool = False) -> Timeline:
         goal_changes={a.id: [(g.t_s, np.array([g.x_m, g.y_m])) for g in sorted(a.goal_changes, key=lambda g: g.t_s)]
                       for a in scn.aircraft},
         membership={a.id: (a.join_s, a.drop_out_s) for a in scn.aircraft},
+        routes={a.id: np.array([[w.x_m, w.y_m] for w in a.route]) for a in scn.aircraft if a.route},
     )
 
 

@@ -75,6 +75,15 @@ class GoalChange(_Strict):
     y_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
 
 
+class Waypoint(_Strict):
+    """A route point in the local frame (m); alt_m (m MSL) and t_s (s, a time to be there) are optional."""
+
+    x_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
+    y_m: float = Field(ge=-MAX_RANGE_M, le=MAX_RANGE_M)
+    alt_m: float | None = Field(default=None, gt=0, le=20000)
+    t_s: float | None = Field(default=None, ge=0, le=86400)
+
+
 class AircraftSpec(_Strict):
     id: str = Field(min_length=1, max_length=16, pattern=LABEL)  # letters, digits, _ . + -
     profile: str = Field(default="c172p", min_length=1, max_length=256)  # aircraft/profiles/<profile>.yaml, or a path
@@ -82,10 +91,25 @@ class AircraftSpec(_Strict):
     heading_deg: float = Field(default=0.0, ge=-360, le=360)  # initial heading, clockwise from north
     speed_mps: float | None = Field(default=None, gt=0, le=600)  # initial true airspeed; None = the profile's cruise
     altitude_m: float = Field(default=1000.0, gt=0, le=20000)  # assigned altitude, m MSL
+    # The goal, or a route whose last waypoint is the goal (a goal alone means the direct route).
     goal: XY
+    route: list[Waypoint] = Field(default=[], max_length=1000)
     goal_changes: list[GoalChange] = Field(default=[], max_length=100)
     join_s: float = Field(default=0.0, ge=0, le=86400)  # time the vehicle enters the problem
     drop_out_s: float | None = Field(default=None, ge=0, le=86400)  # time the vehicle leaves the problem
+
+    @model_validator(mode="before")
+    @classmethod
+    def _goal_from_route(cls, data):
+        if isinstance(data, dict) and data.get("route") and isinstance(data["route"], list):
+            last = data["route"][-1]
+            if isinstance(last, dict) and "x_m" in last and "y_m" in last:
+                goal = {"x_m": last["x_m"], "y_m": last["y_m"]}
+                if data.get("goal") is None:
+                    data = {**data, "goal": goal}
+                elif isinstance(data["goal"], dict) and (data["goal"].get("x_m"), data["goal"].get("y_m")) != (goal["x_m"], goal["y_m"]):
+                    raise ValueError("goal must be the route's last waypoint (or leave goal out)")
+        return data
 
     @model_validator(mode="after")
     def _drop_after_join(self) -> "AircraftSpec":

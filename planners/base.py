@@ -181,6 +181,8 @@ class PlannerInput:
     them by their time base). active: vehicles still in the problem (not arrived, not dropped).
     messages: coordination messages the link delivered since the last step, for planners that exchange
     their own (Capabilities.exchanges_messages, over a world's link): tuples (t_sent_s, sender, receiver, value).
+    routes: per vehicle its route's waypoints (n, 2) in m, the last being the goal (vehicles flying direct
+    are absent): a planner may use it for a cost-to-go beyond its horizon.
     """
 
     t_s: float
@@ -190,6 +192,7 @@ class PlannerInput:
     plans: Mapping[str, Plan]
     active: tuple[str, ...]
     messages: tuple[tuple[float, str, str, float], ...] = ()
+    routes: Mapping[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass
