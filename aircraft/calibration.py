@@ -1,39 +1,44 @@
 """Measure an airframe's equivalent planner disturbance: how far JSBSim + autopilot depart from the plan.
 
-The planner's model (DESIGN section 4), per horizontal axis, ZOH over a step T:
-x = (r, v), x(k+1) = A x(k) + B (u(k) + w(k)), A = [[1, T], [0, 1]], B = [T^2/2, T]. From JSBSim truth at
-the planner steps, the equivalent disturbance is w_k = B^+ (x_{k+1} - A x_k) - u_k, B^+ = B^T / (B^T B).
+The planner's model, per horizontal axis, ZOH over a step T: x = (r, v), x(k+1) = A x(k) + B (u(k) + w(k)),
+A = [[1, T], [0, 1]], B = [T^2/2, T]. From JSBSim truth at the planner steps, the equivalent disturbance
+is w_k = B^+ (x_{k+1} - A x_k) - u_k, B^+ = B^T / (B^T B), exactly as the harness's disturbance audit
+computes it.
 
-The aircraft flies representative double-integrator plans: ZOH accelerations per step, written in the
-track frame at the start of each step (lateral to the right, along the track), chosen as a planner using
-this profile would: 90-degree turns at f_max both ways, speed changes at f_max across the speed band,
-S-turns (lateral reversals every step and every two steps, the hardest case for a banking aircraft),
-combined turn + speed change, and seeded random inputs in the disk |u| <= f_max inside the band.
+The aircraft flies the plans a planner using this profile could give it, ZOH accelerations per step
+written in the track frame at the start of each step (lateral to the right, along the track), inside the
+planner's envelope (force bound F, speed band v_min..v_max): 90-degree turns at F both ways at cruise and
+at both ends of the speed band (the tightest turns the planner can ask), speed changes at F across the
+band, reversals every step and every two steps, combined turn and speed change, and seeded random
+inputs: on the force bound |u| = F in a random direction every step (what a robust planner at its limit
+does), then inside the disk |u| <= F.
 
 Two modes:
 * ``replan`` (what the harness does): every step the plan restarts from the *measured* state, as the
-  DMPC re-plans from telemetry; the reference over the step is r_k + v_k tau + u_k tau^2 / 2.
-* ``fixed``: one plan integrated from the start state is tracked open-loop for the whole schedule.
-In ``replan`` mode w is the per-step departure from the double integrator; in ``fixed`` mode the
-tracking feedback pulls the aircraft back to the plan, so w also contains the feedback's corrections.
+  DMPC re-plans from telemetry; the reference over the step is r_k + v_k tau + u_k tau^2 / 2, and the
+  autopilot's preview sees the next step's input as the plan would predict it.
+* ``fixed``: one plan integrated from the start state is tracked for the whole schedule; the tracking
+  feedback pulls the aircraft back to the plan, so w also contains the feedback's corrections.
 
-This module imports no harness or planners code: ``harness calibrate`` and tools/calibrate_airframe.py
-call :func:`calibrate`.
+The aircraft starts settled (aircraft.settle: a straight lead-in on its autopilot), as the harness's JSBSim
+world starts it. Deterministic per seed (the schedule's randomness and the turbulence). Imports no
+harness or planners code: ``harness calibrate`` and tools/calibrate_airframe.py call :func:`calibrate`.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
 from aircraft.autopilot import Autopilot
-from aircraft.jsbsim_aircraft import JSBSimAircraft
 from aircraft.profile import Profile
+from aircraft.settle import settled_aircraft
 from aircraft.state import Reference
 
 MODES = ("replan", "fixed")
+QUANTILES = (50, 90, 95, 99)
 
 
 @dataclass(frozen=True)
@@ -46,37 +51,39 @@ class Segment:
     a_along: float
 
 
-def schedule(profile: Profile, T_s: float, rng: np.random.Generator, n_random: int = 12) -> list[Segment]:
-    """The representative manoeuvres, in steps of T_s (s)."""
-    f = profile.f_max_mps2
-    V = profile.cruise_mps
-    quarter = max(1, round(V * math.pi / 2 / (f * T_s)))  # steps for 90 degrees at f_max
-    band_up = max(1, round((profile.v_max_mps - V) * 0.9 / (f * T_s)))
-    band_dn = max(1, round((profile.v_max_mps - profile.v_min_mps) * 0.9 / (f * T_s)))
-    segs = [
-        Segment("straight", 2, 0.0, 0.0),
-        Segment("turn left 90", quarter, -f, 0.0),
-        Segment("straight", 2, 0.0, 0.0),
-        Segment("turn right 90", quarter, f, 0.0),
-        Segment("straight", 2, 0.0, 0.0),
-        Segment("speed up", band_up, 0.0, f),
-        Segment("slow down", band_dn, 0.0, -f),
-        Segment("speed up to cruise", max(1, band_dn - band_up), 0.0, f),
-        Segment("straight", 2, 0.0, 0.0),
-    ]
-    for i in range(3):
-        segs += [Segment("S-turn (2 steps)", 2, f, 0.0), Segment("S-turn (2 steps)", 2, -f, 0.0)]
-    for i in range(3):
-        segs += [Segment("S-turn (1 step)", 1, f, 0.0), Segment("S-turn (1 step)", 1, -f, 0.0)]
+def schedule(f_mps2: float, v_min_mps: float, v_max_mps: float, cruise_mps: float, T_s: float,
+             rng: np.random.Generator, n_random: int = 60) -> list[Segment]:
+    """The planner-envelope manoeuvres at force bound f_mps2 inside [v_min_mps, v_max_mps], steps of T_s."""
+    f = f_mps2
+
+    def quarter(v: float) -> int:  # steps for 90 degrees at f and speed v
+        return max(1, round(v * math.pi / 2 / (f * T_s)))
+
+    def change(dv: float) -> int:  # steps for a speed change dv at f
+        return max(1, math.ceil(abs(dv) / (f * T_s)))
+
+    segs = [Segment("straight", 2, 0.0, 0.0)]
+    for label, v, dv in (("cruise", cruise_mps, 0.0), ("v_min", v_min_mps, v_min_mps - cruise_mps),
+                         ("v_max", v_max_mps, v_max_mps - v_min_mps)):
+        if dv:
+            segs.append(Segment("speed change", change(dv), 0.0, math.copysign(f, dv)))
+        segs += [Segment(f"turn at {label}", quarter(v), -f, 0.0), Segment("straight", 1, 0.0, 0.0),
+                 Segment(f"turn at {label}", quarter(v), f, 0.0), Segment("straight", 1, 0.0, 0.0)]
+    segs.append(Segment("speed change", change(v_max_mps - cruise_mps), 0.0, -f))
+    for _ in range(3):
+        segs += [Segment("reversal every 2 steps", 2, f, 0.0), Segment("reversal every 2 steps", 2, -f, 0.0)]
+    for _ in range(3):
+        segs += [Segment("reversal every step", 1, f, 0.0), Segment("reversal every step", 1, -f, 0.0)]
     c = f / math.sqrt(2.0)
-    segs += [
-        Segment("straight", 2, 0.0, 0.0),
-        Segment("turn + speed up", max(1, band_up), c, c),
-        Segment("turn + slow down", max(1, band_up), -c, -c),
-    ]
+    n_c = change(0.5 * (v_max_mps - v_min_mps) / math.sqrt(2.0))
+    segs += [Segment("straight", 1, 0.0, 0.0), Segment("turn + speed change", n_c, c, c),
+             Segment("turn + speed change", n_c, -c, -c)]
     for _ in range(n_random):
+        ang = rng.uniform(0, 2 * math.pi)
+        segs.append(Segment("random at the force bound", 1, f * math.cos(ang), f * math.sin(ang)))
+    for _ in range(n_random // 2):
         r, ang = f * math.sqrt(rng.uniform()), rng.uniform(0, 2 * math.pi)
-        segs.append(Segment("random", 1, r * math.cos(ang), r * math.sin(ang)))
+        segs.append(Segment("random inside the force bound", 1, r * math.cos(ang), r * math.sin(ang)))
     return segs
 
 
@@ -105,8 +112,8 @@ def equivalent_disturbance(X: np.ndarray, U: np.ndarray, T_s: float) -> np.ndarr
     return W
 
 
-def _step_input(v: np.ndarray, seg: Segment, T: float, profile: Profile) -> np.ndarray:
-    """ZOH input for one step: turn by the lateral part, change speed by the along part.
+def step_input(v: np.ndarray, seg: Segment, T: float, v_min_mps: float, v_max_mps: float) -> np.ndarray:
+    """ZOH input for one step from velocity v (m/s): turn by the lateral part, change speed by the along part.
 
     A ZOH input normal to v would also raise the speed (|v + uT| > |v|), step after step, so the next
     velocity keeps the direction of v + uT but gets the speed |v| + a_along T, clipped to the band.
@@ -114,199 +121,153 @@ def _step_input(v: np.ndarray, seg: Segment, T: float, profile: Profile) -> np.n
     t_hat, n_hat = _track_frame(v)
     speed = float(np.hypot(v[0], v[1]))
     v_next = v + (seg.a_lat * n_hat + seg.a_along * t_hat) * T
-    target = min(max(speed + seg.a_along * T, profile.v_min_mps), profile.v_max_mps)
+    target = min(max(speed + seg.a_along * T, v_min_mps), v_max_mps)
     v_next = v_next / max(float(np.hypot(v_next[0], v_next[1])), 1e-9) * target
     return (v_next - v) / T
+
+
+def _stats(a: np.ndarray) -> dict[str, float]:
+    a = np.abs(np.asarray(a, float))
+    if a.size == 0:
+        return {"max": 0.0, **{f"p{q}": 0.0 for q in QUANTILES}}
+    return {"max": float(a.max()), **{f"p{q}": float(np.percentile(a, q)) for q in QUANTILES}}
 
 
 def calibrate(
     profile: Profile,
     *,
     T_s: float = 5.0,
+    f_max_mps2: float | None = None,
+    v_band_mps: Sequence[float] | None = None,
     turbulence_severity: int = 0,
     turbulence_windspeed_20ft_mps: float = 0.0,
-    wind_ned_mps: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    wind_ned_mps: Sequence[float] = (0.0, 0.0, 0.0),
     seed: int = 0,
     mode: str = "replan",
     fdm_hz: float = 120.0,
     autopilot_hz: float = 40.0,
-    n_random: int = 12,
+    settle_s: float = 10.0,
+    n_random: int = 60,
     max_steps: int | None = None,
+    segments: Sequence[Segment] | None = None,
 ) -> dict[str, Any]:
     """Fly the schedule and return the disturbance statistics (JSON-ready dict, SI units).
 
-    T_s: planner step (s), a whole number of FDM ticks. turbulence_*: MIL-SPEC Dryden severity 0..7 and
-    20-ft wind speed (m/s). wind_ned_mps: steady wind (m/s, towards). seed: schedule randomness and the
-    turbulence seed. mode: 'replan' or 'fixed' (module docstring). max_steps: cut the schedule short
-    (for quick checks).
+    T_s: planner step (s), a whole number of autopilot periods. f_max_mps2, v_band_mps: the planner's
+    force bound and (v_min, v_max) speed band to fly (default: the profile's). turbulence_*: MIL-SPEC
+    Dryden severity 0..7 and 20-ft wind speed (m/s). wind_ned_mps: steady wind (m/s, towards), known to
+    the autopilot as the harness's world knows it. seed: schedule randomness and the turbulence seed.
+    mode: 'replan' or 'fixed' (module docstring). settle_s: lead-in before the first step (s).
+    max_steps: cut the schedule short (quick checks). segments: fly these instead of :func:`schedule`.
     """
     if mode not in MODES:
         raise ValueError(f"mode={mode!r}: allowed: {', '.join(MODES)}")
     ticks_ap = fdm_hz / autopilot_hz
     ticks_T = T_s * autopilot_hz
-    if abs(ticks_ap - round(ticks_ap)) > 1e-9 or abs(ticks_T - round(ticks_T)) > 1e-6:
+    if abs(ticks_ap - round(ticks_ap)) > 1e-9 or abs(ticks_T - round(ticks_T)) > 1e-6 or ticks_T < 1:
         raise ValueError(f"T_s={T_s:g} and autopilot_hz={autopilot_hz:g} must divide into fdm_hz={fdm_hz:g} ticks")
     ticks_ap, ticks_T = int(round(ticks_ap)), int(round(ticks_T))
+    f = float(profile.f_max_mps2 if f_max_mps2 is None else f_max_mps2)
+    v_lo, v_hi = (profile.v_min_mps, profile.v_max_mps) if v_band_mps is None else map(float, v_band_mps)
+    if not (f > 0 and 0 < v_lo < v_hi):
+        raise ValueError(f"need f_max > 0 and 0 < v_min < v_max, got {f:g}, {v_lo:g}, {v_hi:g}")
+    cruise = min(max(profile.cruise_mps, v_lo), v_hi)
     rng = np.random.default_rng(seed)
-    segs = schedule(profile, T_s, rng, n_random)
+    segs = list(segments) if segments is not None else schedule(f, v_lo, v_hi, cruise, T_s, rng, n_random)
+    plan_steps = [sg for sg in segs for _ in range(sg.n_steps)]
     if max_steps is not None:
-        cut, left = [], int(max_steps)
-        for sg in segs:
-            if left <= 0:
-                break
-            cut.append(Segment(sg.name, min(sg.n_steps, left), sg.a_lat, sg.a_along))
-            left -= cut[-1].n_steps
-        segs = cut
+        plan_steps = plan_steps[: int(max_steps)]
     alt = profile.default_altitude_m
-    ac = JSBSimAircraft(
-        profile, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
-        alt_msl_m=alt, heading_deg=90.0, speed_mps=profile.cruise_mps, fdm_hz=fdm_hz, seed=seed,
-        wind_ned_mps=wind_ned_mps, turbulence_severity=turbulence_severity,
+    dt_ap = 1.0 / autopilot_hz
+    ap = Autopilot(profile, dt_ap, wind_ned_mps=wind_ned_mps)
+    ac = settled_aircraft(
+        profile, ap, settle_s=settle_s, autopilot_ticks=ticks_ap, start_enu_m=(0.0, 0.0), heading_deg=90.0,
+        speed_mps=cruise, alt_msl_m=alt, ground_alt_m=0.0, wind_ned_mps=wind_ned_mps, origin_lat_deg=47.0,
+        origin_lon_deg=8.0, fdm_hz=fdm_hz, seed=seed, turbulence_severity=turbulence_severity,
         turbulence_windspeed_20ft_mps=turbulence_windspeed_20ft_mps,
     )
-    ap = Autopilot(profile, 1.0 / autopilot_hz)
     T = T_s
+    n_preview = int(round(ap.preview_s / dt_ap))
 
     s = ac.state()
     xs: list[np.ndarray] = []
     us: list[np.ndarray] = []
-    names: list[str] = []
     plan_r, plan_v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
-    max_dh = 0.0
-    min_va, max_bank = math.inf, 0.0
+    envelope = {"max_alt_dev_m": 0.0, "min_airspeed_mps": math.inf, "max_airspeed_mps": 0.0, "max_bank_deg": 0.0,
+                "max_pitch_deg": 0.0}
     diverged = None
-    for seg in segs:
-        for _ in range(seg.n_steps):
-            s = ac.state()
-            r, v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
-            xs.append(np.concatenate([r, v]))
-            if mode == "replan":
-                plan_r, plan_v = r, v
-            u = _step_input(plan_v, seg, T, profile)
-            us.append(u)
-            names.append(seg.name)
-            t0 = s.t_s
-            for i in range(ticks_T):
-                st = ac.state()
-                tau = st.t_s - t0
-                pr = plan_r + plan_v * tau + 0.5 * u * tau * tau
-                pv = plan_v + u * tau
-                ref = Reference(np.array([pr[0], pr[1], alt]), np.array([pv[0], pv[1], 0.0]), np.array([u[0], u[1], 0.0]))
-                ac.apply(ap.step(st, ref))
-                ac.advance(ticks_ap)
-                max_dh = max(max_dh, abs(st.alt_msl_m - alt))
-                min_va = min(min_va, st.airspeed_mps)
-                max_bank = max(max_bank, abs(st.roll_rad))
-                d = ac.divergence()
-                if d:
-                    diverged = f"{d} at t={ac.t_s:.1f} s ({ac.divergence_detail})"
-                    break
-            plan_r = plan_r + plan_v * T + 0.5 * u * T * T
-            plan_v = plan_v + u * T
-            if diverged:
+    for k, seg in enumerate(plan_steps):
+        s = ac.state()
+        r, v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
+        xs.append(np.concatenate([r, v]))
+        if mode == "replan":
+            plan_r, plan_v = r, v
+        u = step_input(plan_v, seg, T, v_lo, v_hi)
+        # The next step's input as this step's plan predicts it (from the plan's own end velocity).
+        nxt = plan_steps[k + 1] if k + 1 < len(plan_steps) else Segment("straight", 1, 0.0, 0.0)
+        u_next = step_input(plan_v + u * T, nxt, T, v_lo, v_hi)
+        us.append(u)
+        for i in range(ticks_T):
+            st = ac.state()
+            tau = i * dt_ap
+            pr = plan_r + plan_v * tau + 0.5 * u * tau * tau
+            pv = plan_v + u * tau
+            ahead = u if i + n_preview < ticks_T else u_next
+            ref = Reference(np.array([pr[0], pr[1], alt]), np.array([pv[0], pv[1], 0.0]), np.array([u[0], u[1], 0.0]),
+                            np.array([ahead[0], ahead[1], 0.0]))
+            ac.apply(ap.step(st, ref))
+            ac.advance(ticks_ap)
+            envelope["max_alt_dev_m"] = max(envelope["max_alt_dev_m"], abs(st.alt_msl_m - alt))
+            envelope["min_airspeed_mps"] = min(envelope["min_airspeed_mps"], st.airspeed_mps)
+            envelope["max_airspeed_mps"] = max(envelope["max_airspeed_mps"], st.airspeed_mps)
+            envelope["max_bank_deg"] = max(envelope["max_bank_deg"], math.degrees(abs(st.roll_rad)))
+            envelope["max_pitch_deg"] = max(envelope["max_pitch_deg"], math.degrees(abs(st.pitch_rad)))
+            d = ac.divergence()
+            if d:
+                diverged = f"{d} at t={ac.t_s:.1f} s ({ac.divergence_detail})"
                 break
+        plan_r = plan_r + plan_v * T + 0.5 * u * T * T
+        plan_v = plan_v + u * T
         if diverged:
             break
     s = ac.state()
     xs.append(np.concatenate([s.pos_enu_m[:2], s.vel_enu_mps[:2]]))
 
     X = np.array(xs)
-    U = np.array(us)[: len(X) - 1]
-    x0 = X[:-1]
-    W = equivalent_disturbance(X, U, T)
-    # Along/lateral split of w in each step's track frame (for insight; the planner's box is per axis).
-    W_tf = np.array([[float(w @ _track_frame(x[2:])[0]), float(w @ _track_frame(x[2:])[1])] for w, x in zip(W, x0)])
-
-    def stats(a: np.ndarray) -> dict[str, float]:
-        a = np.abs(a)
-        return {
-            "max": float(a.max()), "p50": float(np.percentile(a, 50)), "p90": float(np.percentile(a, 90)),
-            "p95": float(np.percentile(a, 95)), "p99": float(np.percentile(a, 99)),
-        }
-
-    worst = int(np.argmax(np.abs(W).max(axis=1)))
+    n = len(X) - 1 if diverged is None else len(X) - 2  # a step cut short by divergence is not a step
+    X, U = X[: n + 1], np.array(us)[:n].reshape(-1, 2)
+    names = [sg.name for sg in plan_steps[:n]]
+    W = equivalent_disturbance(X, U, T) if n > 0 else np.zeros((0, 2))
+    frames = [_track_frame(x[2:]) for x in X[:-1]]
+    W_along = np.array([float(w @ t) for w, (t, _) in zip(W, frames)])
+    W_lat = np.array([float(w @ nrm) for w, (_, nrm) in zip(W, frames)])
+    w_inf = np.abs(W).max(axis=1) if n > 0 else np.zeros(0)
     by_seg: dict[str, float] = {}
-    for nm, w in zip(names, np.abs(W).max(axis=1)):
-        by_seg[nm] = max(by_seg.get(nm, 0.0), float(w))
+    for nm, wi in zip(names, w_inf):
+        by_seg[nm] = max(by_seg.get(nm, 0.0), float(wi))
+    worst = int(np.argmax(w_inf)) if n > 0 else None
     return {
         "profile": profile.name,
         "T_s": T_s,
         "mode": mode,
-        "turbulence_severity": turbulence_severity,
-        "turbulence_windspeed_20ft_mps": turbulence_windspeed_20ft_mps,
-        "wind_ned_mps": list(wind_ned_mps),
-        "seed": seed,
-        "f_max_mps2": profile.f_max_mps2,
-        "f_w_profile_mps2": profile.f_w_mps2,
-        "n_steps": int(len(W)),
+        "f_max_mps2": f,
+        "v_band_mps": [v_lo, v_hi],
+        "turbulence_severity": int(turbulence_severity),
+        "turbulence_windspeed_20ft_mps": float(turbulence_windspeed_20ft_mps),
+        "wind_ned_mps": [float(x) for x in wind_ned_mps],
+        "seed": int(seed),
+        "settle_s": float(settle_s),
+        "n_steps": int(n),
         "sim_time_s": float(ac.t_s),
-        "w_x": stats(W[:, 0]),
-        "w_y": stats(W[:, 1]),
-        "w_axis_max_mps2": float(np.abs(W).max()),
-        "w_along": stats(W_tf[:, 0]),
-        "w_lateral": stats(W_tf[:, 1]),
-        "w_max_by_segment": by_seg,
-        "worst_step": {"k": worst, "segment": names[worst], "w": W[worst].tolist(), "u": U[worst].tolist()},
-        "steps_exceeding_profile_f_w": int((np.abs(W) > profile.f_w_mps2).any(axis=1).sum()),
-        "max_alt_dev_m": max_dh,
-        "min_airspeed_mps": min_va,
-        "max_bank_deg": math.degrees(max_bank),
+        "w_inf": _stats(w_inf),
+        "w_x": _stats(W[:, 0]),
+        "w_y": _stats(W[:, 1]),
+        "w_along": _stats(W_along),
+        "w_lateral": _stats(W_lat),
+        "w_inf_series_mps2": [float(x) for x in w_inf],
+        "w_max_by_manoeuvre": by_seg,
+        "worst_step": None if worst is None else {"k": worst, "manoeuvre": names[worst], "w": W[worst].tolist(),
+                                                  "u": U[worst].tolist()},
+        "envelope": envelope,
         "diverged": diverged,
     }
-
-
-def summary_lines(res: dict[str, Any]) -> list[str]:
-    """Human-readable lines for a :func:`calibrate` result (for the CLI tools and ``harness calibrate``)."""
-    w = res["wind_ned_mps"]
-    lines = [
-        f"{res['profile']}: T={res['T_s']:g} s, mode={res['mode']}, turbulence severity {res['turbulence_severity']} "
-        f"(20 ft wind {res['turbulence_windspeed_20ft_mps']:g} m/s), wind N/E {w[0]:g}/{w[1]:g} m/s, seed {res['seed']}: "
-        f"{res['n_steps']} steps, {res['sim_time_s']:.0f} s simulated",
-        f"  f_max = {res['f_max_mps2']:g} m/s^2, profile f_w = {res['f_w_profile_mps2']:g} m/s^2",
-    ]
-    for key in ("w_x", "w_y", "w_along", "w_lateral"):
-        st = res[key]
-        lines.append(f"  |{key}| m/s^2: max {st['max']:.3f}  p50 {st['p50']:.3f}  p90 {st['p90']:.3f}  "
-                     f"p95 {st['p95']:.3f}  p99 {st['p99']:.3f}")
-    lines.append("  max |w| by manoeuvre: " + ", ".join(f"{k} {v:.3f}" for k, v in res["w_max_by_segment"].items()))
-    lines.append(f"  steps exceeding profile f_w: {res['steps_exceeding_profile_f_w']}/{res['n_steps']}; "
-                 f"max altitude deviation {res['max_alt_dev_m']:.1f} m; min airspeed {res['min_airspeed_mps']:.1f} m/s; "
-                 f"max bank {res['max_bank_deg']:.1f} deg; diverged: {res['diverged']}")
-    return lines
-
-
-def along_track_capability(profile: Profile, *, fdm_hz: float = 120.0, autopilot_hz: float = 40.0,
-                           window_s: tuple[float, float] = (1.0, 4.0)) -> dict[str, float]:
-    """Measured along-track acceleration (m/s^2) at the default altitude, altitude and track held by the
-    autopilot, throttle forced: full throttle from cruise and from v_max, idle from cruise and from v_min.
-
-    The mean of d(airspeed)/dt over ``window_s`` (s) after the throttle step (the first second is the
-    engine's spool-up/down). Also the lateral acceleration max bank gives at cruise (g tan(bank)).
-    """
-    from aircraft.profile import G0_MPS2
-    from aircraft.state import ControlCommands
-
-    alt = profile.default_altitude_m
-    n_ap = int(round(fdm_hz / autopilot_hz))
-    out: dict[str, float] = {}
-    for key, speed, thr in (("full_throttle_at_cruise", profile.cruise_mps, 1.0),
-                            ("full_throttle_at_v_max", profile.v_max_mps, 1.0),
-                            ("idle_at_cruise", profile.cruise_mps, 0.0),
-                            ("idle_at_v_min", profile.v_min_mps, 0.0)):
-        ac = JSBSimAircraft(profile, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0,
-                            start_enu_m=(0.0, 0.0), alt_msl_m=alt, heading_deg=0.0, speed_mps=speed,
-                            fdm_hz=fdm_hz, seed=0)
-        ap = Autopilot(profile, 1.0 / autopilot_hz)
-        v_at: dict[float, float] = {}
-        while ac.t_s < window_s[1] + 1e-9:
-            s = ac.state()
-            for tw in window_s:
-                if tw not in v_at and s.t_s >= tw - 1e-9:
-                    v_at[tw] = s.airspeed_mps
-            ref = Reference(np.array([0.0, s.pos_enu_m[1], alt]), np.array([0.0, s.vel_enu_mps[1], 0.0]), np.zeros(3))
-            c = ap.step(s, ref)
-            ac.apply(ControlCommands(c.aileron, c.elevator, c.rudder, thr))
-            ac.advance(n_ap)
-        out[key + "_mps2"] = (v_at[window_s[1]] - v_at[window_s[0]]) / (window_s[1] - window_s[0])
-    out["lateral_at_max_bank_mps2"] = G0_MPS2 * math.tan(profile.max_bank_rad)
-    return out

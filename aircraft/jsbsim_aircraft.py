@@ -291,6 +291,12 @@ class JSBSimAircraft:
         for n in self._thr_nodes:
             n.set_double_value(t)
 
+    def reset_clock(self) -> None:
+        """Set the simulated time to 0 (s) without touching the state: a lead-in flown before the
+        scenario's start ends at t = 0 (aircraft.settle)."""
+        self._fdm.set_sim_time(0.0)
+        self._last_vals = None
+
     def advance(self, n_ticks: int) -> None:
         """Integrate n_ticks FDM steps of dt_s each."""
         run = self._run

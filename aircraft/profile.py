@@ -23,11 +23,16 @@ PROFILE_DIR = Path(__file__).resolve().parent / "profiles"
 
 # Autopilot gains a profile may set (aircraft/autopilot.py documents each; its defaults fill the rest).
 GAIN_NAMES: tuple[str, ...] = (
-    "pos_wn_radps",  # horizontal tracking loop natural frequency (rad/s)
-    "pos_zeta",  # horizontal tracking loop damping ratio
-    "along_wn_radps",  # along-track part of the tracking loop: natural frequency (rad/s)
+    "pos_wn_radps",  # lateral tracking loop natural frequency (rad/s)
+    "pos_zeta",  # lateral tracking loop damping ratio
+    "along_wn_radps",  # along-track tracking loop natural frequency (rad/s)
     "along_zeta",  # along-track damping ratio
     "acc_cmd_max_mps2",  # cap on the commanded horizontal acceleration (m/s^2)
+    "along_cmd_max_mps2",  # cap on its along-track part (m/s^2)
+    "acc_tau_s",  # low-pass time constant of the measured ground acceleration (s)
+    "preview_s",  # how far ahead the plan's acceleration is fed forward (s; 0 = none)
+    "lat_acc_k",  # extra lateral acceleration per m/s^2 of lateral acceleration error (-)
+    "lat_acc_ki",  # integral of the lateral acceleration error (1/s)
     "roll_kp",  # aileron per rad of bank error
     "roll_kd",  # aileron per rad/s of roll rate
     "roll_ki",  # aileron per rad*s of integrated bank error
@@ -35,13 +40,14 @@ GAIN_NAMES: tuple[str, ...] = (
     "yaw_kr",  # rudder per rad/s of yaw-rate error against the coordinated-turn yaw rate
     "alt_kp",  # climb-rate command per metre of altitude error (1/s)
     "climb_max_mps",  # cap on the climb-rate command (m/s)
-    "hdot_kp",  # pitch command per m/s of climb-rate error, divided by airspeed (rad per rad)
-    "hdot_ki",  # integral of the same (1/s)
+    "speed_weight",  # elevator's share of the along-track acceleration, 0 (altitude hold) .. 1 (speed)
+    "alt_guard_m",  # height error beyond which that share fades out (to 0 at twice it) (m)
+    "balance_kp",  # pitch command per rad of energy-balance error (rad per rad)
+    "balance_ki",  # integral of the same (1/s)
     "pitch_turn_ff",  # extra pitch per unit of (1/cos(bank) - 1) (rad)
     "pitch_kp",  # elevator per rad of pitch error (nose-down positive, so applied with a minus)
     "pitch_kd",  # elevator per rad/s of pitch-rate error
-    "speed_tau_s",  # along-track: the acceleration command is turned into throttle over this time (s)
-    "thr_kp",  # throttle per m/s^2 of along-track acceleration command
+    "thr_kp",  # throttle per m/s^2 of total energy-rate error
     "thr_ki",  # throttle per (m/s^2 * s) of the same, integrated
     "thr_turn_ff",  # throttle per unit of (1/cos(bank) - 1)
     "throttle_min",  # throttle limits (0..1)
@@ -132,9 +138,13 @@ def _fail(src: str, key: str, msg: str) -> ProfileError:
     return ProfileError(f"{src}: {key}: {msg}")
 
 
+# `harness calibrate` writes <profile>.calibration.yaml beside a profile: those files are not profiles.
+CALIBRATION_SUFFIX = ".calibration.yaml"
+
+
 def available_profiles() -> list[str]:
     """Names of the packaged profiles."""
-    return sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
+    return sorted(p.stem for p in PROFILE_DIR.glob("*.yaml") if not p.name.endswith(CALIBRATION_SUFFIX))
 
 
 def _resolve(name_or_path: str) -> Path:

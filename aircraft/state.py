@@ -59,8 +59,15 @@ class ControlCommands:
 @dataclass(frozen=True)
 class Reference:
     """What the autopilot tracks at one instant: position (m), velocity (m/s), acceleration (m/s^2),
-    each (3,) in local ENU (z is the assigned altitude, its rates usually 0)."""
+    each (3,) in local ENU (z is the assigned altitude, its rates usually 0).
+
+    acc_ahead_mps2: the plan's acceleration ``Autopilot.preview_s`` seconds later (3,), or None when the
+    caller has no preview (the autopilot then feeds forward ``acc_mps2``). A planner's ZOH input jumps at
+    every planner step and the airframe answers a bank or pitch change only after a lag; commanding the
+    acceleration that lag ahead makes the flown acceleration switch with the plan instead of after it.
+    """
 
     pos_m: np.ndarray
     vel_mps: np.ndarray
     acc_mps2: np.ndarray
+    acc_ahead_mps2: np.ndarray | None = None

@@ -1,19 +1,20 @@
 """The inner autopilot flying real JSBSim aircraft: altitude hold in turns, speed and heading changes,
-bounded errors in MIL-SPEC turbulence, determinism. Short simulated times to stay fast."""
+bounded errors in MIL-SPEC turbulence, determinism, and the features that make it fly the planner's
+double integrator (preview, measured-acceleration loops, elevator on speed). Short simulated times."""
 from __future__ import annotations
 
+import dataclasses
 import math
+from types import MappingProxyType
 
 import numpy as np
 import pytest
 
 from aircraft.autopilot import Autopilot
-from aircraft.calibration import calibrate, equivalent_disturbance
+from aircraft.calibration import Segment, calibrate
 from aircraft.jsbsim_aircraft import JSBSimAircraft
 from aircraft.profile import load_profile
 from aircraft.state import Reference
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 FDM_HZ, AP_HZ = 120, 40
 
@@ -51,13 +52,19 @@ def turn_inputs(v0, a_lat, turn_deg, T):
     return accs, v
 
 
+def with_gains(name, **gains):
+    """The packaged profile with some autopilot gains overridden."""
+    prof = load_profile(name)
+    return dataclasses.replace(prof, gains=MappingProxyType({**prof.gains, **gains}))
+
+
 def fly(profile, ref, t_end, alt, **kw):
     """Fly ref for t_end seconds; return per-tick arrays and the aircraft."""
     args = dict(origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
                 alt_msl_m=alt, heading_deg=0.0, speed_mps=profile.cruise_mps, fdm_hz=FDM_HZ, seed=3)
     args.update(kw)
     ac = JSBSimAircraft(profile, **args)
-    ap = Autopilot(profile, 1.0 / AP_HZ)
+    ap = Autopilot(profile, 1.0 / AP_HZ, wind_ned_mps=args.get("wind_ned_mps", (0.0, 0.0, 0.0)))
     rows = []
     while ac.t_s < t_end - 1e-9:
         s = ac.state()
@@ -98,8 +105,10 @@ def test_c172p_speed_step_is_tracked():
     rows, _ = fly(prof, ref, (n + 5) * T, 1000.0)
     target = prof.cruise_mps + n * a * T
     assert abs(rows[-1, 3] - target) < 1.0, "airspeed reached the new speed"
-    assert rows[:, 2].max() < 20.0 and rows[-1, 2] < 5.0
-    assert np.abs(rows[:, 1]).max() < 3.0
+    assert rows[:, 2].max() < 5.0 and rows[-1, 2] < 2.0
+    # The elevator flies the speed change and the throttle's energy loop gives the height back.
+    assert np.abs(rows[:, 1]).max() < 10.0
+    assert abs(rows[-1, 1]) < 2.0
 
 
 def test_c172p_heading_change_from_an_offset_start_is_tracked():
@@ -111,7 +120,9 @@ def test_c172p_heading_change_from_an_offset_start_is_tracked():
     rows, _ = fly(prof, ref, 60.0, 1000.0)
     assert rows[-1, 2] < 10.0, "converged onto the plan"
     assert abs((rows[-1, 4] - 30.0 + 180) % 360 - 180) < 3.0
-    assert np.abs(rows[:, 1]).max() < 5.0
+    # A large offset asks more along-track acceleration than thrust sustains: the height traded for it is
+    # bounded by the along-track command cap and the height guard.
+    assert np.abs(rows[:, 1]).max() < 20.0
 
 
 def test_bounded_errors_in_milspec_turbulence():
@@ -162,64 +173,13 @@ def test_deterministic_and_reset_is_bumpless():
         assert ap.last_debug == {}
 
 
-def test_bad_dt_rejected():
+def test_bad_dt_and_wind_rejected():
     with pytest.raises(ValueError, match="dt_s"):
         Autopilot(load_profile("c172p"), 0.0)
-
-
-@settings(max_examples=50, deadline=None)
-@given(
-    x0=st.lists(st.floats(-1e4, 1e4), min_size=4, max_size=4),
-    u=st.lists(st.floats(-5, 5), min_size=2, max_size=2),
-    w=st.lists(st.floats(-1, 1), min_size=2, max_size=2),
-    T=st.floats(0.5, 10.0),
-)
-def test_equivalent_disturbance_inverts_the_double_integrator(x0, u, w, T):
-    x0, u, w = np.array(x0), np.array(u), np.array(w)
-    A = np.block([[np.eye(2), T * np.eye(2)], [np.zeros((2, 2)), np.eye(2)]])
-    B = np.vstack([T * T / 2 * np.eye(2), T * np.eye(2)])
-    x1 = A @ x0 + B @ (u + w)
-    got = equivalent_disturbance(np.vstack([x0, x1]), u[None, :], T)
-    assert np.allclose(got[0], w, atol=1e-6 * (1 + np.abs(x0).max() / T**2))
-
-
-def test_calibration_short_run_is_sane():
-    prof = load_profile("c172p")
-    res = calibrate(prof, T_s=5.0, seed=0, max_steps=4)
-    assert res["n_steps"] == 4 and res["diverged"] is None
-    assert list(res["w_max_by_segment"]) == ["straight", "turn left 90"]
-    # Straight and level in calm air: the aircraft is the double integrator to well within f_w.
-    assert res["w_max_by_segment"]["straight"] < prof.f_w_mps2
-    # Entering a turn at f_max costs a bank lag, but stays well inside f_max.
-    assert res["w_axis_max_mps2"] < 0.5 * prof.f_max_mps2
-    assert res["max_alt_dev_m"] < 2.0
-
-
-def _tool():
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "tools" / "calibrate_airframe.py"
-    spec = importlib.util.spec_from_file_location("calibrate_airframe", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_calibrate_tool_envelope_and_errors(tmp_path, capsys):
-    import json
-
-    tool = _tool()
-    out = tmp_path / "env.json"
-    assert tool.main(["c172p", "--envelope", "--out", str(out)]) == 0
-    cap = json.loads(out.read_text())
-    prof = load_profile("c172p")
-    # The profile's along-track bound is what the airframe measurably does (within 10 %).
-    weakest = min(cap["full_throttle_at_v_max_mps2"], -cap["idle_at_v_min_mps2"])
-    assert prof.f_along_max_mps2 == pytest.approx(weakest, rel=0.1)
-    assert prof.f_max_mps2 <= weakest
-    assert tool.main(["no_such_profile"]) == 2
-    assert "unknown profile" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="wind_ned_mps"):
+        Autopilot(load_profile("c172p"), 0.025, wind_ned_mps=(1.0, float("nan"), 0.0))
+    with pytest.raises(ValueError, match="wind_ned_mps"):
+        Autopilot(load_profile("c172p"), 0.025, wind_ned_mps=(1.0, 2.0))
 
 
 @pytest.mark.parametrize("name", ["c172p", "c182", "f16"])
@@ -236,3 +196,53 @@ def test_no_throttle_limit_cycle_in_steady_flight(name):
     late = rows[rows[:, 0] > 40.0]
     assert np.ptp(late[:, 3]) < 0.3, "airspeed settles"
     assert late[:, 2].max() < 2.0 and np.abs(late[:, 1]).max() < 2.0
+
+
+def _w_max(prof, segs, **kw):
+    res = calibrate(prof, T_s=5.0, seed=0, segments=segs, settle_s=10.0, **kw)
+    assert res["diverged"] is None
+    return res["w_inf"]["max"], res
+
+
+REVERSALS = [Segment("straight", 1, 0.0, 0.0)] + [Segment("reversal", 1, s * 0.78, 0.0) for s in (1, -1, 1, -1, 1, -1)]
+SPEED_STEPS = [Segment("straight", 1, 0.0, 0.0)] + [Segment("speed", 1, 0.0, a) for a in (0.78, 0.78, -0.78, -0.78, 0.78)]
+
+
+def test_preview_removes_the_lag_at_the_planners_input_steps():
+    # Lateral reversals at F every step, re-planned from the measured state: without preview the bank
+    # lag at each step's start (where w weighs most) shows; with it the flown acceleration switches with
+    # the plan.
+    with_preview, _ = _w_max(load_profile("c172p"), REVERSALS)
+    without, _ = _w_max(with_gains("c172p", preview_s=0.0), REVERSALS)
+    assert with_preview < 0.02
+    assert with_preview < 0.6 * without
+
+
+def test_elevator_on_speed_flies_the_planners_speed_changes():
+    # Along-track steps at F: with the elevator on speed w stays a fraction of F_w; on throttle alone
+    # (speed_weight 0, a classic altitude hold) the engine's lag and limits show as w above F_w.
+    prof = load_profile("c172p")
+    on_elevator, res = _w_max(prof, SPEED_STEPS)
+    on_throttle, _ = _w_max(with_gains("c172p", speed_weight=0.0), SPEED_STEPS)
+    assert on_elevator < 0.5 * prof.f_w_mps2 < prof.f_w_mps2 < on_throttle
+    assert res["envelope"]["max_alt_dev_m"] < 10.0
+
+
+def test_measured_acceleration_loop_rejects_gusts():
+    # Straight flight in MIL-SPEC severity 3: the lateral loop closed on the measured acceleration
+    # answers the gusts within the step.
+    straight = [Segment("straight", 12, 0.0, 0.0)]
+    kw = dict(turbulence_severity=3, turbulence_windspeed_20ft_mps=7.7)
+    closed, _ = _w_max(load_profile("c172p"), straight, **kw)
+    opened, _ = _w_max(with_gains("c172p", lat_acc_k=0.0), straight, **kw)
+    assert closed < opened
+
+
+def test_known_wind_turns_with_the_air_track():
+    # A 180-degree turn at F from east to west in a 9.4 m/s wind (towards north-west): the constant ground
+    # speed the plan holds asks the airspeed to go from 58 to 42 m/s; w stays below the profile's F_w.
+    prof = load_profile("c172p")
+    turn = [Segment("straight", 1, 0.0, 0.0), Segment("turn", 40, 0.78, 0.0)]
+    w, res = _w_max(prof, turn, wind_ned_mps=(5.0, -8.0, 0.0))
+    assert w < prof.f_w_mps2
+    assert res["envelope"]["max_airspeed_mps"] - res["envelope"]["min_airspeed_mps"] > 12.0

@@ -21,8 +21,11 @@ gains:
   alt_kp: 0.6
   pitch_kp: 6.0
   pitch_kd: 1.5
-  hdot_kp: 2.0
-  hdot_ki: 0.6
+  balance_kp: 2.0
+  balance_ki: 0.6
+  speed_weight: 0.7
+  roll_kp: 1.2
+  roll_kd: 0.25
   climb_max_mps: 10.0
   along_zeta: 1.2
   thr_kp: 0.3
