@@ -319,11 +319,36 @@ def validate_options(cls: type, options: Mapping[str, Any], vehicles: tuple[str,
     try:
         validated = model.model_validate(dict(options), context={"vehicles": tuple(vehicles)} if vehicles else None)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = ".".join(str(p) for p in e["loc"])
-        if e["type"] == "extra_forbidden":
-            msg = f"unknown option; allowed: {', '.join(model.model_fields)}"
-        else:
-            msg = e["msg"].removeprefix("Value error, ")
-        raise ValueError(f"options.{loc}: {msg}") from None
+        raise ValueError(options_error(model, exc)) from None
     return validated.model_dump()
+
+
+def _fields_at(model, loc) -> tuple[str, ...]:
+    """Field names of the (nested) model at a validation error's location, for 'allowed: ...'."""
+    import typing
+
+    from pydantic import BaseModel
+
+    for part in loc:
+        if isinstance(part, int):
+            continue  # a list index: the same item model
+        f = model.model_fields.get(part)
+        if f is None:
+            break
+        nested = [a for a in (f.annotation, *typing.get_args(f.annotation)) if isinstance(a, type) and issubclass(a, BaseModel)]
+        if not nested:
+            break
+        model = nested[0]
+    return tuple(model.model_fields)
+
+
+def options_error(model, exc) -> str:
+    """One line for a pydantic ValidationError of an Options model: 'options.<key path>: <what is wrong>'
+    (for an unknown key, the allowed ones at that level)."""
+    e = exc.errors()[0]
+    loc = ".".join(str(p) for p in e["loc"])
+    if e["type"] == "extra_forbidden":
+        msg = f"unknown option; allowed: {', '.join(_fields_at(model, e['loc'][:-1]))}"
+    else:
+        msg = " ".join(e["msg"].removeprefix("Value error, ").split())
+    return f"options.{loc}: {msg}" if loc else f"options: {msg}"

@@ -77,8 +77,9 @@ def _plain_numbers(cls, data: Any) -> Any:
                 raise ValueError(f"{k}: {v!r} is beyond any physical value here (|x| <= {MAX_MAGNITUDE:g})")
     return data
 
-class Threat(BaseModel):
-    """A circle the paths must keep out of (centre x_m, y_m and radius_m in m, local ENU)."""
+
+class _Options(BaseModel):
+    """Unknown keys forbidden, finite numbers only, no booleans or absurd magnitudes for numbers."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
@@ -86,21 +87,19 @@ class Threat(BaseModel):
     @classmethod
     def _plain(cls, data: Any) -> Any:
         return _plain_numbers(cls, data)
+
+
+class Threat(_Options):
+    """A circle the paths must keep out of (centre x_m, y_m and radius_m in m, local ENU)."""
 
     x_m: float
     y_m: float
     radius_m: Positive
 
 
-class TopologyChange(BaseModel):
+class TopologyChange(_Options):
     """From t_s (s of simulated time) on, the communication graph is ``topology``."""
 
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _plain(cls, data: Any) -> Any:
-        return _plain_numbers(cls, data)
     t_s: float
     topology: Any
 
@@ -110,15 +109,9 @@ class TopologyChange(BaseModel):
         return _topology_spec(v)
 
 
-class ArrivalOptions(BaseModel):
+class ArrivalOptions(_Options):
     """Every option of the arrival planner (units in the names: _s seconds, _m metres, _mps m/s, _mps2 m/s^2)."""
 
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _plain(cls, data: Any) -> Any:
-        return _plain_numbers(cls, data)
 
     coordination: bool = Field(True, description="False = the baseline: each vehicle flies its own path at its own "
                                                  "initial speed and sends nothing")
@@ -223,30 +216,11 @@ class ArrivalOptions(BaseModel):
         edge_map(self.weights, vehicles, "weights")
 
 
-def _fields_at(loc: Sequence[Any]) -> tuple[str, ...]:
-    """Field names of the (nested) model at ``loc`` ((), ('threats', 0), ...), for 'allowed: ...'."""
-    model: type[BaseModel] = ArrivalOptions
-    for part in loc:
-        if isinstance(part, int):
-            continue  # a list index: the same item model
-        ann = model.model_fields[part].annotation
-        item = getattr(ann, "__args__", (ann,))[0]
-        if not (isinstance(item, type) and issubclass(item, BaseModel)):
-            break
-        model = item
-    return tuple(model.model_fields)
-
-
 def parse_options(options: Mapping[str, Any], vehicles: Sequence[str]) -> ArrivalOptions:
     """Validate ``options`` for these vehicles; a bad option is a one-line ValueError naming it."""
+    from planners.base import options_error
+
     try:
         return ArrivalOptions.model_validate(dict(options), context={"vehicles": tuple(vehicles)})
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = ".".join(str(p) for p in e["loc"])
-        if e["type"] == "extra_forbidden":
-            msg = f"unknown option; allowed: {', '.join(_fields_at(e['loc'][:-1]))}"
-        else:
-            msg = e["msg"].removeprefix("Value error, ")
-        where = f"options.{loc}" if loc else "options"
-        raise ValueError(f"arrival planner: {where}: {msg}") from None
+        raise ValueError(f"arrival planner: {options_error(ArrivalOptions, exc)}") from None
