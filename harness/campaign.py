@@ -278,18 +278,10 @@ def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> CampaignPl
     preflighted too. trusted_planners: modules a ``module:Class`` planner may be imported from (the
     --trust-planner of the command line). Raises CampaignError or ScenarioError (one line) on bad input."""
     from harness import scenario as scn_mod
-    from harness.yaml_load import YamlError, load_file
+    from harness.yaml_load import read
 
     src = Path(path)
-    if not src.is_file():
-        raise CampaignError(f"{src}: no such campaign file")
-    try:
-        data = load_file(src)
-    except YamlError as exc:
-        raise CampaignError(f"{src}: not valid YAML: {exc}") from None
-    except OSError as exc:
-        raise CampaignError(f"{src}: cannot read ({exc.strerror or exc})") from None
-    c = parse(data, src)
+    c = parse(read(src, "campaign", CampaignError), src)
     base_raw = None
     if isinstance(c.base, Generator):
         from harness.campaign_generators import check_generator

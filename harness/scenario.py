@@ -360,17 +360,10 @@ def _model_at(model: type[BaseModel], loc: list) -> type[BaseModel] | None:
 
 
 def load_raw(path: str | Path) -> dict:
-    from harness.yaml_load import YamlError, load_file
+    from harness.yaml_load import read
 
     p = Path(path)
-    if not p.is_file():
-        raise ScenarioError(f"{p}: no such scenario file")
-    try:
-        data = load_file(p)
-    except YamlError as exc:
-        raise ScenarioError(f"{p}: not valid YAML: {exc}") from None
-    except OSError as exc:
-        raise ScenarioError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    data = read(p, "scenario", ScenarioError)
     if not isinstance(data, dict):
         raise ScenarioError(f"{p}: top level must be a mapping with keys: {', '.join(Scenario.model_fields)}")
     return data

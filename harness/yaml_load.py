@@ -86,3 +86,17 @@ def load_file(path: Path) -> Any:
     except UnicodeDecodeError as exc:
         raise YamlError(f"not UTF-8 text (byte {exc.start})") from None
     return loads(text)
+
+
+def read(path, what: str, error: type[Exception]) -> Any:
+    """A user's YAML file (``what``: 'scenario', 'campaign') as data; ``error`` (one line naming the file)
+    when it is missing, unreadable or not valid YAML within the limits."""
+    p = Path(path)
+    if not p.is_file():
+        raise error(f"{p}: no such {what} file")
+    try:
+        return load_file(p)
+    except YamlError as exc:
+        raise error(f"{p}: not valid YAML: {exc}") from None
+    except OSError as exc:
+        raise error(f"{p}: cannot read ({exc.strerror or exc})") from None
