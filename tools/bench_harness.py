@@ -1,4 +1,4 @@
-"""Harness speed: simulated seconds per wall second (DESIGN section 9).
+"""Harness speed: simulated seconds per wall second, against bare JSBSim stepping of the same fleet.
 
 Three figures for the same fleet and simulated time:
   bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
