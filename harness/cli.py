@@ -34,9 +34,10 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="with two runs: the world to compare (default jsbsim when present)")
     v = sub.add_parser("view", help="open a run's rerun recording")
     v.add_argument("run")
-    from harness import sweep
+    from harness import calibrate, sweep
 
     sweep.add_parser(sub)
+    calibrate.add_parser(sub)
     return p
 
 
@@ -103,9 +104,11 @@ def main(argv: list[str] | None = None) -> int:
     from harness.scenario import ScenarioError
 
     args = _build_parser().parse_args(argv)
+    from harness.calibrate import cmd_calibrate
     from harness.sweep import cmd_sweep
 
-    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": cmd_sweep}[args.cmd]
+    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": cmd_sweep,
+               "calibrate": cmd_calibrate}[args.cmd]
     try:
         return handler(args)
     except ScenarioError as exc:

@@ -191,7 +191,7 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
             seed=turbulence_seeds[i], wind_ned_mps=wind_ned, turbulence_severity=sim.turbulence.severity,
             turbulence_windspeed_20ft_mps=sim.turbulence.windspeed_20ft_mps,
         )
-        autopilots[a.id] = Autopilot(prof, n_ap / fdm_hz)
+        autopilots[a.id] = Autopilot(prof, n_ap / fdm_hz, wind_ned_mps=wind_ned)  # the steady wind is known
     link = None
     if scn.link.enabled:
         from harness.link import MavLinkNetwork
