@@ -39,6 +39,8 @@ class AnalysisContext:
     assigned_z_m: Mapping[str, float]
     claims_separation: bool = True
     arrival_metrics: bool = False
+    routes: Mapping[str, np.ndarray] = field(default_factory=dict)  # waypoints (n, 2) m, the last the goal
+    start_speed_mps: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass
@@ -63,6 +65,7 @@ class WorldAnalysis:
     health: dict[str, Any]
     verdict: Verdict
     arrivals: dict[str, dict[str, Any]]
+    path_efficiency: dict[str, dict[str, Any]]
     never_arrived: dict[str, str]
     diverged: dict[str, str]
     flight: dict[str, Any]
@@ -91,6 +94,7 @@ class WorldAnalysis:
             "operational_losses": self.operational_losses,
             "pairs": self.pairs,
             "arrivals": self.arrivals,
+            "path_efficiency": self.path_efficiency,
             "never_arrived": self.never_arrived,
             "diverged": self.diverged,
             "disturbance_audit": self.audit,
@@ -204,6 +208,30 @@ def flight_envelope(world: WorldResult, assigned_z_m: Mapping[str, float]) -> di
     return out
 
 
+def path_efficiency(world: WorldResult, ctx: AnalysisContext) -> dict[str, dict[str, Any]]:
+    """Per aircraft that arrived: the horizontal path flown while in the problem against its route (start,
+    waypoints, then the point where it arrived), in m and %, and its arrival against the unconstrained
+    flight (the route at its start speed), in s."""
+    out = {}
+    for v, t_arr in world.arrivals_s.items():
+        tr = world.tracks.get(v)
+        if t_arr is None or tr is None or not tr.active.any():
+            continue
+        xy = tr.pos_m[tr.active, :2]
+        flown = float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0
+        wps = np.asarray(ctx.routes.get(v, np.zeros((0, 2))), float).reshape(-1, 2)[:-1]  # the goal is where it arrived
+        pts = np.vstack([xy[:1], wps, xy[-1:]])
+        route = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
+        v0 = ctx.start_speed_mps.get(v)
+        t0 = float(tr.t_s[tr.active][0])
+        unconstrained = t0 + route / v0 if v0 else None
+        out[v] = {"flown_m": flown, "route_m": route, "extra_m": flown - route,
+                  "extra_pct": 100.0 * (flown - route) / route if route > 0 else None,
+                  "arrival_s": float(t_arr), "unconstrained_s": unconstrained,
+                  "delay_s": (float(t_arr) - unconstrained) if unconstrained is not None else None}
+    return out
+
+
 def _never_arrived(world: WorldResult, flight: Mapping[str, Any], dropped: set) -> dict[str, str]:
     out = {}
     for v, t in world.arrivals_s.items():
@@ -280,6 +308,7 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
         operational_losses=losses, separation_events=separation_events(series, ctx.L_m), audit=aud, health=health,
         verdict=verdict,
         arrivals={v: {"t_s": t, "reached": t is not None} for v, t in world.arrivals_s.items()},
+        path_efficiency=path_efficiency(world, ctx),
         never_arrived=_never_arrived(world, flight, dropped), diverged=dict(world.diverged), flight=flight,
         events=[{"t_s": e.t_s, "kind": e.kind, "vehicle": e.vehicle, "text": e.text} for e in world.events],
         sim_time_s=float(world.info.get("sim_time_s", 0.0)), link=_portable_link(world.link), arrival=arrival,
@@ -295,7 +324,16 @@ def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
     return AnalysisContext(
         L_m=scn.planner.separation_L_m, H_m=scn.analysis.vertical_separation_m, T_s=scn.planner.T_s, limits=limits,
         assigned_z_m={a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft},
-        claims_separation=caps.claims_separation, arrival_metrics=caps.arrival_metrics)
+        claims_separation=caps.claims_separation, arrival_metrics=caps.arrival_metrics,
+        routes={a.id: np.array([[w.x_m, w.y_m] for w in a.route]) for a in scn.aircraft if a.route},
+        start_speed_mps={a.id: float(a.speed_mps if a.speed_mps is not None else limits_cruise(a, scn)) for a in scn.aircraft})
+
+
+def limits_cruise(a, scn) -> float:
+    """An aircraft's start speed when the scenario leaves it to the profile (its cruise speed, m/s)."""
+    from aircraft.profile import load_profile
+
+    return load_profile(a.profile).cruise_mps
 
 
 def analyse_run(result, limits: Mapping[str, VehicleLimits]) -> dict[str, WorldAnalysis]:

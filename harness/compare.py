@@ -73,6 +73,12 @@ def compare(runs: list[str], world: str | None = None) -> str:
     lines.append(f"{'minimum':<16}{_f(a['min_separation_m'])}{_f(b['min_separation_m'])}")
     lines.append(f"{'max w/F_w':<16}{_f(a['disturbance_audit']['max_ratio'], 2)}{_f(b['disturbance_audit']['max_ratio'], 2)}")
     lines.append(f"{'infeasible':<16}{a['planner_health']['infeasible']:>10}{b['planner_health']['infeasible']:>10}")
+    def mean(w, key):
+        xs = [r[key] for r in (w.get("path_efficiency") or {}).values() if r.get(key) is not None]
+        return sum(xs) / len(xs) if xs else None
+
+    lines.append(f"{'extra path %':<16}{_f(mean(a, 'extra_pct'), 2)}{_f(mean(b, 'extra_pct'), 2)}  (mean per aircraft)")
+    lines.append(f"{'delay (s)':<16}{_f(mean(a, 'delay_s'))}{_f(mean(b, 'delay_s'))}  (mean, against the route at start speed)")
     if "arrival" in a or "arrival" in b:
         sa, sb = (a.get("arrival") or {}).get("spread_s"), (b.get("arrival") or {}).get("spread_s")
         lines.append(f"{'arrival spread':<16}{_f(sa, 3)}{_f(sb, 3)}  (s)")

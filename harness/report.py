@@ -136,6 +136,10 @@ def markdown(rep: Mapping[str, Any], plots: list[str]) -> str:
                       f"infeasible candidates {h['candidate_infeasible']}.",
                   "Arrivals: " + ", ".join(f"{v}: {_fmt(a['t_s'])} s" if a["reached"] else f"{v}: not reached"
                                            for v, a in w["arrivals"].items()), ""]
+        pe = w.get("path_efficiency") or {}
+        if pe:
+            lines += ["Path: " + "; ".join(f"{v}: {_fmt(r['extra_m'], 0)} m extra ({_fmt(r['extra_pct'], 2)} %), "
+                                           f"delay {_fmt(r['delay_s'])} s" for v, r in pe.items()), ""]
         fl = w.get("flight", {})
         if fl and any("min_airspeed_mps" in r for r in fl.values()):
             lines += ["Flight: " + "; ".join(
