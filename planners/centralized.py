@@ -18,12 +18,16 @@ from typing import Any
 
 import numpy as np
 
+from planners.avoidance import add_avoidance
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.checks import candidate_from
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast,
                              init_budget, intake, online_budget, pair_separation, plan_age, plan_tolerance,
-                             plan_to_traj, solve_single, traj_to_plan)
+                             plan_to_traj, traj_to_plan)
 from planners.milp import Budget
-from planners.problem import Build, Traj, add_avoidance, add_vehicle, candidate_from, extract, start_vector
+from planners.problem import Build, Traj, add_vehicle
+from planners.solution import extract, start_vector
+from planners.solve import solve_single
 
 
 def _centralized_lb(setup: PlannerSetup, models, p: str, q: str, n: int) -> np.ndarray:

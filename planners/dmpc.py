@@ -27,10 +27,11 @@ import time
 import numpy as np
 
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup
-from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake, pair_separation,
-                             plan_tolerance,
-                             plan_age, plan_grid, plan_remaining, plan_to_traj, solve_single, traj_to_plan)
-from planners.problem import candidate_from
+from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake,
+                             pair_separation, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
+                             traj_to_plan)
+from planners.checks import candidate_from
+from planners.solve import solve_single
 
 
 class DMPCPlanner:

@@ -32,6 +32,11 @@ from scipy import sparse
 INF = highspy.kHighsInf
 NO_HEURISTICS = ("mip_heuristic_run_rins", "mip_heuristic_run_rens", "mip_heuristic_run_feasibility_jump",
                  "mip_heuristic_run_root_reduced_cost")
+# Set on every MILP solve (the caller's highs_options override them). Measured on the step-1 DMPC
+# sub-problems of ten 7-vehicle paper instances (python tools/bench_planner.py --levers): a restart after
+# the root re-runs presolve and the root cuts, and symmetry detection finds nothing in these models;
+# without both the sub-problems that branch take 0.57x the time, with the same optima.
+MILP_DEFAULTS = {"mip_allow_restart": False, "mip_detect_symmetry": False}
 
 
 @dataclass(frozen=True)
@@ -90,6 +95,7 @@ class Milp:
     _rlo: list = field(default_factory=list)
     _rhi: list = field(default_factory=list)
     n_rows: int = 0
+    _csc: sparse.csc_matrix | None = field(default=None, repr=False)  # matrix() until the next row/column
 
     @property
     def n_cols(self) -> int:
@@ -98,9 +104,12 @@ class Milp:
     def add_vars(self, n: int, lb=-INF, ub=INF, cost=0.0, integer: bool = False) -> np.ndarray:
         """Add n columns; returns their indices."""
         start = len(self.lb)
-        self.lb.extend(np.broadcast_to(np.asarray(lb, float), (n,)).tolist())
-        self.ub.extend(np.broadcast_to(np.asarray(ub, float), (n,)).tolist())
-        self.cost.extend(np.broadcast_to(np.asarray(cost, float), (n,)).tolist())
+        self._csc = None
+        for dst, v in ((self.lb, lb), (self.ub, ub), (self.cost, cost)):
+            if np.ndim(v) == 0:  # (the common case, many times per model: no array round trip)
+                dst.extend([float(v)] * n)
+            else:
+                dst.extend(np.broadcast_to(np.asarray(v, float), (n,)).tolist())
         self.integer.extend([integer] * n)
         return np.arange(start, start + n)
 
@@ -111,6 +120,7 @@ class Milp:
         """One row lo <= sum vals * x[cols] <= hi."""
         cols = np.asarray(cols, dtype=np.int64).ravel()
         vals = np.asarray(vals, dtype=float).ravel()
+        self._csc = None
         self._rows.append((np.full(cols.size, self.n_rows, dtype=np.int64), cols, vals))
         self._rlo.append(float(lo))
         self._rhi.append(float(hi))
@@ -122,6 +132,7 @@ class Milp:
         lo = np.atleast_1d(np.asarray(lo, float))
         hi = np.atleast_1d(np.asarray(hi, float))
         n = max(lo.size, hi.size, int(rows_local.max()) + 1 if rows_local.size else 0)
+        self._csc = None
         self._rows.append((rows_local + self.n_rows, np.asarray(cols, np.int64).ravel(),
                            np.asarray(vals, float).ravel()))
         self._rlo.extend(np.broadcast_to(lo, (n,)).tolist())
@@ -129,6 +140,9 @@ class Milp:
         self.n_rows += n
 
     def matrix(self) -> sparse.csc_matrix:
+        """The constraint matrix (built once per model state; do not modify it)."""
+        if self._csc is not None and self._csc.shape == (self.n_rows, self.n_cols):
+            return self._csc
         if self._rows:
             r = np.concatenate([t[0] for t in self._rows])
             c = np.concatenate([t[1] for t in self._rows])
@@ -136,7 +150,8 @@ class Milp:
         else:
             r = c = np.zeros(0, np.int64)
             v = np.zeros(0)
-        return sparse.csc_matrix((v, (r, c)), shape=(self.n_rows, self.n_cols))
+        self._csc = sparse.csc_matrix((v, (r, c)), shape=(self.n_rows, self.n_cols))
+        return self._csc
 
     def row_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array(self._rlo, float), np.array(self._rhi, float)
@@ -182,6 +197,9 @@ class Milp:
             for k in NO_HEURISTICS:
                 h.setOptionValue(k, False)
             h.setOptionValue("mip_heuristic_effort", 0.0)
+        if any(self.integer):
+            for k, v in MILP_DEFAULTS.items():
+                h.setOptionValue(k, v)
         for k, v in (highs_options or {}).items():
             if h.setOptionValue(k, v) != highspy.HighsStatus.kOk:
                 raise ValueError(f"HiGHS rejected option {k}={v!r}")
@@ -217,6 +235,57 @@ class Milp:
             start_accepted=accepted, nodes=max(int(info.mip_node_count), 0),
             lp_iterations=max(int(info.simplex_iteration_count), 0),
         )
+
+
+class LpSession:
+    """The model with every column continuous in one HiGHS instance, re-solved under changing column
+    bounds (each solve warm-starts from the previous basis): the cheap LPs of the candidate-anchored path
+    (planners/anchored.py). ``zero_cost``: a feasibility LP (any feasible point will do)."""
+
+    def __init__(self, milp: Milp, budget: Budget, seed: int = 0, zero_cost: bool = False) -> None:
+        A = milp.matrix()
+        lo, hi = milp.row_bounds()
+        self._lb = np.array(milp.lb, float)
+        self._ub = np.array(milp.ub, float)
+        self._changed = np.zeros(0, np.int32)
+        self.work = 0
+        self.n_solves = 0
+        h = _quiet_highs()
+        h.setOptionValue("threads", 1)
+        h.setOptionValue("random_seed", int(seed) % 2147483647)
+        if budget.lp_iterations is not None:
+            h.setOptionValue("simplex_iteration_limit", int(budget.lp_iterations))
+        if budget.time_limit_s is not None:
+            h.setOptionValue("time_limit", float(max(budget.time_limit_s, 1e-3)))
+        cost = np.zeros(milp.n_cols) if zero_cost else np.array(milp.cost, float)
+        h.passModel(
+            milp.n_cols, milp.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise),
+            int(highspy.ObjSense.kMinimize), 0.0, cost, self._lb, self._ub, lo, hi,
+            A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float),
+            np.zeros(milp.n_cols, np.int32),
+        )
+        self._h = h
+
+    def solve(self, lb: dict[int, float], ub: dict[int, float]) -> tuple[np.ndarray | None, bool]:
+        """Solve with the given column bounds changed (the others back at the model's): (primal solution
+        or None, proven infeasible). A solve stopped by its budget gives (None, False): no proof."""
+        h = self._h
+        cols = np.array(sorted(set(lb) | set(ub)), np.int32)
+        reset = np.setdiff1d(self._changed, cols).astype(np.int32)
+        if reset.size:
+            h.changeColsBounds(int(reset.size), reset, self._lb[reset], self._ub[reset])
+        if cols.size:
+            h.changeColsBounds(int(cols.size), cols, np.array([lb.get(int(c), self._lb[c]) for c in cols]),
+                               np.array([ub.get(int(c), self._ub[c]) for c in cols]))
+        self._changed = cols
+        h.run()
+        info = h.getInfo()
+        self.work += max(int(info.simplex_iteration_count), 0)
+        self.n_solves += 1
+        ms = h.getModelStatus()
+        if ms != highspy.HighsModelStatus.kOptimal:
+            return None, ms == highspy.HighsModelStatus.kInfeasible
+        return np.array(h.getSolution().col_value, float), False
 
 
 # HiGHS says whether it takes a MIP start only in its log ("Assessing feasibility of MIP solution ...:

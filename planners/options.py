@@ -32,7 +32,17 @@ class MilpOptions(BaseModel):
       (setup.time_limit_s set); None = setup.time_limit_s. Without a wall-clock limit it is ignored.
     mip_max_nodes, mip_max_leaves: branch-and-bound budget (nodes, open leaves) of every on-line MILP
       solve; a solve stopped by it keeps its incumbent (at worst the candidate) and counts as timed out.
-    lp_iteration_limit: simplex iteration budget of every pure LP solve (the candidate repair).
+    lp_iteration_limit: simplex iteration budget of every pure LP solve (the candidate repair, the
+      anchored path's LPs).
+    strategy: how a sub-problem with a feasible candidate is solved. 'anchored' (default): bounds and
+      candidate-anchored LPs first, the MILP only when they leave a gap (planners/anchored.py); 'full':
+      the whole MILP every step with the candidate as MIP start (the reference the anchored path is
+      measured against).
+    local_radius: anchored path only: the MILP frees the avoidance binaries only on intervals where the
+      best plan so far comes within local_radius x (L' + b) of another vehicle's box; elsewhere it keeps
+      the faces that plan uses (a neighbourhood search, not a proof). None = free every binary (exact).
+    mip_min_gain: anchored path only: run the MILP only when the bounds leave room to arrive at least
+      this many steps earlier than the best plan so far (1 = whenever any gain is possible: exact).
     polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
     min_speed_sides: sides of the inner polygon of the minimum speed.
     input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
@@ -46,6 +56,10 @@ class MilpOptions(BaseModel):
     terminal_margin_m: plan to a goal box this much smaller than G (m), so that a vehicle pushed beyond
       the disturbance bound (6-DOF tracking errors) still ends inside G; arrival is judged against G.
       Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
+    wind_mps: steady wind [east, north] (m/s). Non-zero: the speed band V_min..V_max is an airspeed band
+      (the speed polygons bound v - w) while states and plans stay ground-relative, so a vehicle flying
+      into or with the wind keeps the band its airframe has. Zero (default): the band is a ground-speed
+      band, as before. The harness should pass the scenario's steady wind here.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
@@ -58,6 +72,9 @@ class MilpOptions(BaseModel):
     mip_max_nodes: int = Field(default=500, ge=1)
     mip_max_leaves: int = Field(default=250, ge=1)
     lp_iteration_limit: int = Field(default=20000, ge=1)
+    strategy: Literal["anchored", "full"] = "anchored"
+    local_radius: float | None = Field(default=1.0, ge=0.0)
+    mip_min_gain: int = Field(default=2, ge=1)
     polygon_sides: int = Field(default=8, ge=4)
     min_speed_sides: int = Field(default=8, ge=3)
     input_weight: float = Field(default=0.0, ge=0.0, lt=1.0)
@@ -68,6 +85,7 @@ class MilpOptions(BaseModel):
     highs_options: dict[str, Any] | None = None
     terminal_margin_m: float = Field(default=0.0, ge=0.0)
     speed_polygon: Literal["inscribed", "circumscribed"] = "inscribed"
+    wind_mps: list[float] = Field(default_factory=lambda: [0.0, 0.0], min_length=2, max_length=2)
 
     @field_validator("initial_plans")
     @classmethod

@@ -1,4 +1,6 @@
-"""The trajectory MILP shared by DMPC and centralized MPC, the candidate solution and the checks.
+"""The trajectory MILP shared by DMPC and centralized MPC: vehicle models, reach boxes, one vehicle's
+variables and own constraints. Avoidance rows: planners/avoidance.py; MIP starts and solution
+extraction: planners/solution.py; the candidate and the numeric checks: planners/checks.py.
 
 Per vehicle p over a horizon of H steps (variables x_0..x_H, u_0..u_{H-1}; x_0 is the measured state):
 
@@ -25,8 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planners.base import VehicleLimits
-from planners.linear_model import (deadbeat_gain, double_integrator, polygon, polygon_axis_extent,
-                                   polygon_vertices, simulate)
+from planners.linear_model import deadbeat_gain, double_integrator, polygon, polygon_axis_extent, polygon_vertices
 from planners.margins import Margins, robust_margins
 from planners.milp import INF, Milp
 
@@ -39,7 +40,8 @@ class VehicleModel:
     """Everything about one vehicle that is fixed for a run (built once).
 
     G: outer polygon normals (n, 2); G_in: inner polygon normals for the minimum speed (or None).
-    v_axis_mps / f_axis_mps2: per-axis extents of the speed / force polygons.
+    v_axis_mps / f_axis_mps2: per-axis extents of the speed / force polygons. wind: steady wind w (2,)
+    (m/s, ENU); the speed polygons bound the air-relative velocity v - w, states stay ground-relative.
     """
 
     name: str
@@ -55,6 +57,7 @@ class VehicleModel:
     A: np.ndarray
     B: np.ndarray
     K: np.ndarray
+    wind: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     @property
     def LK(self) -> np.ndarray:
@@ -62,7 +65,9 @@ class VehicleModel:
 
 
 def make_vehicle_model(name: str, limits: VehicleLimits, T_s: float, N: int, n_sides: int = 8,
-                       n_inner: int = 8) -> VehicleModel:
+                       n_inner: int = 8, wind=(0.0, 0.0)) -> VehicleModel:
+    """The vehicle's fixed model. ``wind`` (east, north) m/s: with a steady wind the speed band V_min..V_max
+    is an airspeed band, the polygons centred on the wind."""
     if limits.v_max_mps <= 0 or limits.f_max_mps2 <= 0:
         raise ValueError(f"vehicle {name}: v_max_mps and f_max_mps2 must be > 0")
     if limits.v_min_mps < 0 or limits.v_min_mps >= limits.v_max_mps:
@@ -78,12 +83,14 @@ def make_vehicle_model(name: str, limits: VehicleLimits, T_s: float, N: int, n_s
     if limits.v_max_mps - m.c[-1] <= limits.v_min_mps + (m.c[-1] if limits.v_min_mps > 0 else 0.0):
         raise ValueError(f"vehicle {name}: speed band too narrow for the disturbance margin c={m.c[-1]:.3g} m/s")
     G_in = polygon(n_inner) if limits.v_min_mps > 0 else None
+    w = np.asarray(wind, float).reshape(2)
     return VehicleModel(
         name=name, limits=limits, T_s=T_s, N=N, G=G, G_in=G_in, margins=m,
         v_axis_mps=polygon_axis_extent(G, limits.v_max_mps),
         f_axis_mps2=polygon_axis_extent(G, limits.f_max_mps2),
-        v_radius_mps=float(np.max(np.linalg.norm(polygon_vertices(G, limits.v_max_mps), axis=1))),
-        A=A, B=B, K=K,
+        # the largest ground speed: the polygon's vertex radius plus the wind
+        v_radius_mps=float(np.max(np.linalg.norm(polygon_vertices(G, limits.v_max_mps), axis=1)) + np.linalg.norm(w)),
+        A=A, B=B, K=K, wind=w,
     )
 
 
@@ -103,20 +110,21 @@ def reach_boxes(vm: VehicleModel, x0: np.ndarray, H: int, loose: bool = False) -
     """Per-axis position bounds lo, hi (H+1, 2) (m) that every plan satisfying the envelope respects.
 
     From the force bound: r_j - r_0 - v_0 j T in +-F_axis (jT)^2 / 2; from the speed bound:
-    r_j - r_0 = T (v_0/2 + v_1 + .. + v_{j-1} + v_j/2) with |v_i| <= V_axis. ``loose`` inflates both
-    (used by the softened re-solve, where the envelope rows may be violated).
+    r_j - r_0 = T (v_0/2 + v_1 + .. + v_{j-1} + v_j/2) with |v_i - w| <= V_axis per axis (w the wind).
+    ``loose`` inflates both (used by the softened re-solve, where the envelope rows may be violated).
     """
     j = np.arange(H + 1, dtype=float)[:, None]
     T = vm.T_s
+    w = vm.wind[None, :]
     r0, v0 = x0[:2][None, :], x0[2:][None, :]
     fa = vm.f_axis_mps2 * (3.0 if loose else 1.0)
-    va = max(vm.v_axis_mps, float(np.max(np.abs(x0[2:])))) * (2.0 if loose else 1.0)
+    va = max(vm.v_axis_mps, float(np.max(np.abs(x0[2:] - vm.wind)))) * (2.0 if loose else 1.0)
     c = r0 + v0 * j * T
     half = fa * (j * T) ** 2 / 2.0
     lo_a, hi_a = c - half, c + half
     jj = np.maximum(j - 0.5, 0.0)
-    lo_v = r0 + T * (v0 / 2.0 * (j > 0) - jj * va)
-    hi_v = r0 + T * (v0 / 2.0 * (j > 0) + jj * va)
+    lo_v = r0 + T * (v0 / 2.0 * (j > 0) + jj * (w - va))
+    hi_v = r0 + T * (v0 / 2.0 * (j > 0) + jj * (w + va))
     lo, hi = np.maximum(lo_a, lo_v), np.minimum(hi_a, hi_v)
     lo[0] = hi[0] = x0[:2]
     hi = np.maximum(hi, lo)
@@ -152,6 +160,10 @@ class Build:
     row_bin: dict = field(default_factory=dict)  # big-M row -> its binary column
     groups: list = field(default_factory=list)  # lists of binary columns, one of which is set
     fixed_bins: list = field(default_factory=list)  # avoidance/min-speed binary columns
+    avoid_interval: dict = field(default_factory=dict)  # avoidance binary column -> its interval j (j -> j+1)
+    # avoidance against fixed trajectories, per interval: (rq, Lb, j, binary columns, their faces)
+    avoid_groups: list = field(default_factory=list)
+    speed_step: dict = field(default_factory=dict)  # minimum-speed binary column -> its step j
     soft: bool = False
     slacks: dict = field(default_factory=dict)  # family -> slack column (softened re-solve only)
     infeasible_reason: str | None = None
@@ -184,9 +196,11 @@ class Build:
 
 
 def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int,
-                jmax: int | None = None, input_weight: float = 0.5, soft: bool = False) -> VehVars | None:
+                jmax: int | None = None, input_weight: float = 0.5, soft: bool = False,
+                jmin: int = 1) -> VehVars | None:
     """Add one vehicle's variables and own constraints; returns None (and sets the reason) when the
-    goal box cannot be reached within H steps."""
+    goal box cannot be reached within H steps. Arrival steps below ``jmin`` get no binary (a caller that
+    proved them impossible, planners/anchored.py)."""
     m = bd.milp
     T = vm.T_s
     lim = vm.limits
@@ -200,7 +214,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     jmax = H if jmax is None else min(H, jmax)
     # arrival steps that the reach boxes allow
     js = []
-    for j in range(1, jmax + 1):
+    for j in range(max(1, jmin), jmax + 1):
         gt = G_tol - mg.a_at(j)
         if gt <= 0:
             continue
@@ -247,7 +261,9 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
         rows = np.repeat(np.arange(nr), 2)
         cols = np.concatenate([np.tile(cols_of(j), n) for j in jl])
         vals = np.tile(G.ravel(), len(jl))
-        hi_r = np.concatenate([np.full(n, bound - marg(j)) for j in jl])
+        # the speed polygon bounds the air-relative velocity: G (v - w) <= V - c
+        shift = G @ vm.wind if kind == "v" else np.zeros(n)
+        hi_r = np.concatenate([np.full(n, bound - marg(j)) + shift for j in jl])
         s = bd.slack("speed" if kind == "v" else "force")
         if s is not None:
             rows = np.concatenate([rows, np.arange(nr)])
@@ -270,7 +286,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     s = bd.slack("min_speed")
     if vm.G_in is not None:
         vmin = lim.v_min_mps
-        v0 = x0[2:]
+        v0 = x0[2:] - vm.wind  # air-relative, as the inner polygon bounds it
+        gw = vm.G_in @ vm.wind
         for j in range(1, H + 1):
             thr = vmin + mg.c_at(j)
             half = vm.f_axis_mps2 * j * T * (3.0 if soft else 1.0)
@@ -295,11 +312,12 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
                 faces = list(range(vm.G_in.shape[0]))
             ycols = m.add_binaries(len(faces))
             bd.n_bin_speed += len(faces)
+            bd.speed_step.update((int(c), j) for c in ycols)
             for yc, i in zip(ycols, faces):
                 M = thr - gmin[i] + (2.0 * vmin if s is not None else 0.0)
                 cols = [xcols[j, 2], xcols[j, 3], yc] + ([s] if s is not None else [])
                 vals = [vm.G_in[i, 0], vm.G_in[i, 1], -M] + ([vmin] if s is not None else [])
-                bd.add_bigm_rows([cols], [vals], [thr - M], [int(yc)])
+                bd.add_bigm_rows([cols], [vals], [thr - M + gw[i]], [int(yc)])
             m.add_row(ycols, np.ones(len(faces)), lo=1.0)
             bd.groups.append([int(c) for c in ycols])
             bd.fixed_bins.extend(int(c) for c in ycols)
@@ -326,7 +344,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     # While an interval j -> j+1 is flown the vehicle has not arrived, so it can still reach the goal box
     # by step H: ||r_t - g||_inf <= G + (H - t) V_axis T. Valid for pruning decisions (skipping an interval,
     # dropping a face), not for big-M values (those must hold for post-arrival tails too).
-    back = G_tol + (H - np.arange(H + 1))[:, None] * T * (vm.v_axis_mps * (2.0 if soft else 1.0))
+    v_ground = vm.v_axis_mps * (2.0 if soft else 1.0) + float(np.max(np.abs(vm.wind)))
+    back = G_tol + (H - np.arange(H + 1))[:, None] * T * v_ground
     plo = np.maximum(lo, goal[None, :] - back)
     phi = np.minimum(hi, goal[None, :] + back)
     phi = np.maximum(phi, plo)
@@ -334,233 +353,3 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
                  lo=lo, hi=hi, plo=plo, phi=phi)
     bd.vehicles.append(vv)
     return vv
-
-
-def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | None = None,
-                  T_q: int | None = None, vq: VehVars | None = None) -> bool:
-    """Avoidance of vehicle p against a fixed trajectory rq (grid positions, arrival T_q) or against
-    another vehicle's variables vq. Lb[j] = L' + b_pq(j) (m). Returns False if provably infeasible."""
-    m = bd.milp
-    s = bd.slack("avoid")
-    if vq is None:
-        n_int = min(vp.H, T_q)
-    else:
-        n_int = min(vp.H, vq.H)
-    any_bin = False
-    for j in range(n_int):
-        bd.n_intervals += 1
-        pts = (j, j + 1)
-        # min / max of s*(r_p - r_q)[ax] at each point, from the reach boxes
-        guaranteed = None
-        possible = []
-        mins = {}
-        for f, (ax, sg) in enumerate(FACES):
-            ok_all, poss_all = True, True
-            for t in pts:
-                if vq is None:
-                    dlo, dhi = vp.lo[t, ax] - rq[t, ax], vp.hi[t, ax] - rq[t, ax]
-                    plo, phi = vp.plo[t, ax] - rq[t, ax], vp.phi[t, ax] - rq[t, ax]
-                else:
-                    dlo, dhi = vp.lo[t, ax] - vq.hi[t, ax], vp.hi[t, ax] - vq.lo[t, ax]
-                    plo, phi = vp.plo[t, ax] - vq.phi[t, ax], vp.phi[t, ax] - vq.plo[t, ax]
-                mn = dlo if sg > 0 else -dhi  # for big-M: every value the variables can take
-                pmn, pmx = (plo, phi) if sg > 0 else (-phi, -plo)  # while the interval is flown
-                mins[(f, t)] = mn
-                if pmn < Lb[t]:  # (no tolerance: a face is taken as certain only when it is)
-                    ok_all = False
-                if pmx < Lb[t] - bd.tol:
-                    poss_all = False
-            if ok_all:
-                guaranteed = f
-                break
-            if poss_all:
-                possible.append(f)
-        if guaranteed is not None:
-            bd.n_pairs_pruned += 1
-            continue
-        act_p = vp.act(j)
-        act_q = vq.act(j) if vq is not None else []
-        if vq is not None and not act_q:
-            continue
-        if not act_p:
-            continue
-        if not possible and s is None:
-            # no face can hold: p (or q) must have arrived before this interval
-            cols = act_p + act_q
-            m.add_row(cols, np.ones(len(cols)), hi=1.0 if vq is not None else 0.0)
-            continue
-        if not possible:
-            possible = list(range(4))
-        zc = m.add_binaries(len(possible))
-        bd.n_bin_avoid += len(possible)
-        any_bin = True
-        for z, f in zip(zc, possible):
-            ax, sg = FACES[f]
-            for t in pts:
-                M = Lb[t] - mins[(f, t)] + (2.0 * Lb[t] if s is not None else 0.0)
-                if M <= 0:
-                    continue
-                if vq is None:
-                    cols = [vp.xcols[t, ax], z]
-                    vals = [sg, -M]
-                    lo = Lb[t] + sg * rq[t, ax] - M
-                else:
-                    cols = [vp.xcols[t, ax], vq.xcols[t, ax], z]
-                    vals = [sg, -sg, -M]
-                    lo = Lb[t] - M
-                if s is not None:
-                    cols = cols + [s]
-                    vals = vals + [Lb[t]]
-                bd.add_bigm_rows([cols], [vals], [lo], [int(z)])
-        # cover row: sum z >= act_p (+ act_q - 1)
-        cols = list(zc) + act_p + act_q
-        vals = [1.0] * len(zc) + [-1.0] * len(act_p) + [-1.0] * len(act_q)
-        m.add_row(cols, vals, lo=-1.0 if vq is not None else 0.0)
-        bd.groups.append([int(c) for c in zc])
-        bd.fixed_bins.extend(int(c) for c in zc)
-    return True
-
-
-def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:
-    """A full MIP start from one trajectory per vehicle in bd.vehicles (None if it does not fit)."""
-    m = bd.milp
-    x = np.zeros(m.n_cols)
-    for vv, tr in zip(bd.vehicles, trajs):
-        n = tr.arrival
-        if n > vv.H or n not in vv.bcols:
-            return None
-        xs = np.vstack([tr.xs, np.repeat(tr.xs[-1:], vv.H - n, axis=0)])
-        us = np.vstack([tr.us, np.zeros((vv.H - n, 2))])
-        # past arrival: coast at constant velocity (positions follow the dynamics)
-        for j in range(n, vv.H):
-            xs[j + 1, :2] = xs[j, :2] + vv.vm.T_s * xs[j, 2:]
-        x[vv.xcols.ravel()] = xs.ravel()
-        x[vv.ucols.ravel()] = us.ravel()
-        if vv.tcols is not None:
-            x[vv.tcols.ravel()] = np.abs(us).ravel()
-        for j, c in vv.bcols.items():
-            x[c] = 1.0 if j == n else 0.0
-    for c in bd.slacks.values():
-        x[c] = 0.0
-    # set every avoidance / min-speed binary to 1, find the big-M rows that then fail
-    fb = np.array(bd.fixed_bins, dtype=np.int64)
-    if fb.size:
-        x[fb] = 1.0
-        A = m.matrix()
-        lo, _ = m.row_bounds()
-        ax = A @ x
-        bad = np.nonzero(ax < lo - 1e-9)[0]
-        for r in bad:
-            c = bd.row_bin.get(int(r))
-            if c is not None:
-                x[c] = 0.0
-        viol = {}
-        if bd.soft:
-            for r in bad:
-                c = bd.row_bin.get(int(r))
-                if c is not None:
-                    viol[c] = max(viol.get(c, 0.0), float(lo[r] - ax[r]))
-        for g in bd.groups:
-            on = [c for c in g if x[c] > 0.5]
-            for c in g:
-                x[c] = 0.0
-            if on:
-                x[on[0]] = 1.0
-            elif bd.soft and g:
-                x[min(g, key=lambda c: viol.get(c, 0.0))] = 1.0
-    if bd.soft and bd.slacks:
-        # the smallest slack per family that makes every row hold
-        A = m.matrix().tocsr()
-        lo, hi = m.row_bounds()
-        ax = A @ x
-        need = {c: 0.0 for c in bd.slacks.values()}
-        for r in np.nonzero((ax < lo - 1e-9) | (ax > hi + 1e-9))[0]:
-            row = A.getrow(int(r))
-            for c, a in zip(row.indices, row.data):
-                if c in need and a != 0.0:
-                    v = (lo[r] - ax[r]) / a if ax[r] < lo[r] else (ax[r] - hi[r]) / -a
-                    if v > 0:
-                        need[c] = max(need[c], v * (1.0 + 1e-9) + 1e-12)
-        for c, v in need.items():
-            x[c] = v
-    return x
-
-
-def extract(bd: Build, x: np.ndarray) -> list[Traj]:
-    """Trajectories from a solution vector: inputs up to the chosen arrival step, states re-simulated
-    exactly from the measured state (so dynamics hold to machine precision)."""
-    out = []
-    for vv in bd.vehicles:
-        js = sorted(vv.bcols)
-        vals = np.array([x[vv.bcols[j]] for j in js])
-        n = js[int(np.argmax(vals))]
-        us = x[vv.ucols[:n].ravel()].reshape(n, 2)
-        xs = simulate(vv.x0, us, vv.vm.T_s)
-        out.append(Traj(xs=xs, us=us))
-    return out
-
-
-# ---------------------------------------------------------------- candidate and numeric checks
-
-
-def candidate_from(vm: VehicleModel, prev_xs: np.ndarray, prev_us: np.ndarray, shift: int,
-                   x_meas: np.ndarray) -> Traj | None:
-    """Previous plan shifted by ``shift`` steps plus the deadbeat correction of e = x_meas - x_pred.
-
-    x_pred is the previous plan's state at the current time; e may be any 4-vector (6-DOF tracking
-    error, not only B w). Inputs: u_j = u_old(j + shift) + K L_K^j e (zero for j >= 2). None when the
-    previous plan has no steps left.
-    """
-    n = prev_us.shape[0] - shift
-    if n < 1:
-        return None
-    e = np.asarray(x_meas, float) - prev_xs[shift]
-    us = prev_us[shift:].copy()
-    LK = vm.LK
-    ej = e.copy()
-    for j in range(min(2, n)):
-        us[j] = us[j] + vm.K @ ej
-        ej = LK @ ej
-    xs = simulate(np.asarray(x_meas, float), us, vm.T_s)
-    return Traj(xs=xs, us=us)
-
-
-def check_vehicle(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, tol: float) -> list[str]:
-    """Violations (text) of the vehicle's own constraints by trajectory tr (empty when feasible)."""
-    out = []
-    lim, mg = vm.limits, vm.margins
-    n = tr.arrival
-    for j in range(1, n + 1):
-        lhs = vm.G @ tr.xs[j, 2:]
-        if np.max(lhs) > lim.v_max_mps - mg.c_at(j) + tol:
-            out.append(f"speed at step {j}: {np.max(lhs):.4g} > {lim.v_max_mps - mg.c_at(j):.4g}")
-        if vm.G_in is not None:
-            g = vm.G_in @ tr.xs[j, 2:]
-            if np.max(g) < lim.v_min_mps + mg.c_at(j) - tol:
-                out.append(f"min speed at step {j}: {np.max(g):.4g} < {lim.v_min_mps + mg.c_at(j):.4g}")
-    for j in range(n):
-        lhs = vm.G @ tr.us[j]
-        if np.max(lhs) > lim.f_max_mps2 - mg.d_at(j) + tol:
-            out.append(f"force at step {j}: {np.max(lhs):.4g} > {lim.f_max_mps2 - mg.d_at(j):.4g}")
-    err = np.max(np.abs(tr.xs[n, :2] - goal))
-    if err > G_tol - mg.a_at(n) + tol:
-        out.append(f"terminal box at step {n}: {err:.4g} > {G_tol - mg.a_at(n):.4g}")
-    return out
-
-
-def check_pair(tr: Traj, rq: np.ndarray, T_q: int, Lb: np.ndarray, tol: float) -> list[str]:
-    """Violations of the interval avoidance constraint of trajectory tr against positions rq."""
-    out = []
-    n = min(tr.arrival, T_q)
-    for j in range(n):
-        ok = False
-        for ax, sg in FACES:
-            if (sg * (tr.xs[j, ax] - rq[j, ax]) >= Lb[j] - tol
-                    and sg * (tr.xs[j + 1, ax] - rq[j + 1, ax]) >= Lb[j + 1] - tol):
-                ok = True
-                break
-        if not ok:
-            d0 = np.max(np.abs(tr.xs[j, :2] - rq[j]))
-            d1 = np.max(np.abs(tr.xs[j + 1, :2] - rq[j + 1]))
-            out.append(f"separation on step {j}->{j + 1}: {d0:.4g}, {d1:.4g} vs {Lb[j]:.4g}, {Lb[j + 1]:.4g}")
-    return out

@@ -21,6 +21,7 @@ from planners.base import PlannerSetup, VehicleLimits
 from planners.centralized import CentralizedPlanner
 from planners.dmpc import DMPCPlanner
 from planners.margins import sampled_separation
+from planners.solve import SOLVED_STATUSES
 
 L = 0.6
 # L' for two of these vehicles: per-axis force extent 0.2 m/s^2 (8-gon) and F_w = 0.02 m/s^2 each
@@ -61,7 +62,7 @@ def test_candidate_feasible_every_step_and_separation_held(n, goal_ys, speed, di
     assert not bad, f"candidate infeasible with the disturbance in bounds (margins wrong?): {bad[:3]}"
     assert not [s for s in stats if s.infeasible], "infeasible sub-problem"
     assert not [(s.step, s.vehicle, s.status) for s in stats if s.fallback], "a sub-problem fell back"
-    assert all(s.status == "Optimal" and not s.timed_out for s in stats), {s.status for s in stats}
+    assert all(s.status in SOLVED_STATUSES and not s.timed_out for s in stats), {s.status for s in stats}
     assert all(s.candidate_feasible is not None for s in stats), "a vehicle had no candidate"
     assert all(t is not None for t in res.arrivals_s.values()), f"goal not reached: {res.arrivals_s}"
     seps = exact_min_separation(res, setup)
@@ -85,9 +86,12 @@ def test_time_out_path_completes_on_candidates_and_stays_safe():
     res = fly(setup, planner, x0, goals, "worst_case", 3)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert any(s.extra.get("timed_out") for s in stats), "a 0.1 ms limit should time out"
-    # every sub-problem either flew the candidate or was solved before the limit (presolve alone)
-    assert all(s.fallback or s.status == "Optimal" for s in stats)
-    assert all(s.fallback for s in stats if s.extra.get("timed_out"))
+    # every sub-problem either flew the candidate or was solved before the limit (bounds, LPs, presolve);
+    # a timed-out MILP flies the candidate, or the better plan the candidate-anchored LP found before it
+    improved = [s for s in stats if s.extra.get("anchored_arrival") is not None]
+    assert all(s.fallback or s.status in SOLVED_STATUSES or s in improved for s in stats)
+    assert all(s.fallback or s in improved for s in stats if s.timed_out)
+    assert all(s.extra["anchored_arrival"] < s.extra["horizon"] for s in improved)
     assert not any(s.infeasible for s in stats)
     assert all(s.candidate_feasible for s in stats)
     assert any(e.kind == "fallback" for e in res.events)

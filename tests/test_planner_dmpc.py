@@ -13,6 +13,7 @@ from harness.linear_world import exact_min_separation, run_linear_world
 from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
 from planners.centralized import CentralizedPlanner
 from planners.dmpc import DMPCPlanner
+from planners.solve import SOLVED_STATUSES
 
 
 def run(setup, planner, x0, goals, disturbance="random", seed=0, goal_changes=None, duration_s=40.0):
@@ -40,7 +41,7 @@ def test_minimum_speed_respected_in_every_plan_and_at_every_step():
     assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.8 - 1e-9
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert all(s.candidate_feasible for s in stats) and not any(s.infeasible for s in stats)
-    assert not any(s.fallback for s in stats) and all(s.status == "Optimal" for s in stats)
+    assert not any(s.fallback for s in stats) and all(s.status in SOLVED_STATUSES for s in stats)
 
 
 def test_minimum_speed_is_active_on_a_turn_back():
@@ -57,7 +58,7 @@ def test_minimum_speed_is_active_on_a_turn_back():
                   "worst_case", 1)
         assert res.arrivals_s["a"] is not None
         stats = [s for step in res.steps for s in step.stats]
-        assert all(s.status == "Optimal" and not s.fallback and not s.infeasible for s in stats)
+        assert all(s.status in SOLVED_STATUSES and not s.fallback and not s.infeasible for s in stats)
         c = robust_margins(1.0, 0.01, 24).c
         for step in res.steps:
             for plan in step.plans.values():
@@ -105,7 +106,7 @@ def test_goal_change_replans_only_that_vehicle():
     assert np.max(np.abs(tr.pos_m[k, :2] - goals["v2"])) > 0.3  # (and not in the old one)
     stats = [s for step in moved.steps[1:] for s in step.stats]
     assert not any(s.fallback or s.infeasible for s in stats)
-    assert all(s.status == "Optimal" for s in stats)
+    assert all(s.status in SOLVED_STATUSES for s in stats)
 
 
 def test_goal_change_with_interaction_stays_safe():
@@ -117,7 +118,7 @@ def test_goal_change_with_interaction_stays_safe():
     assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.6 - 1e-9
     stats = [s for step in res.steps for s in step.stats]
     assert not any(s.infeasible or s.fallback for s in stats)
-    assert all(s.status == "Optimal" for s in stats)
+    assert all(s.status in SOLVED_STATUSES for s in stats)
     # the re-planned vehicle got a plan from scratch at the goal change, not its old candidate
     step3 = next(s for s in res.steps if s.k == 3)
     v1 = next(s for s in step3.stats if s.vehicle == "v1")
@@ -158,7 +159,8 @@ def test_planners_import_without_simulator_link_or_recorder():
         "for m in ('jsbsim', 'pymavlink', 'rerun', 'harness'):\n"
         "    sys.modules[m] = None\n"
         "import planners, planners.base, planners.dmpc, planners.centralized, planners.problem\n"
-        "import planners.milp, planners.margins, planners.linear_model, planners.common\n"
+        "import planners.milp, planners.margins, planners.linear_model, planners.common, planners.options\n"
+        "import planners.solve, planners.anchored, planners.avoidance, planners.checks, planners.solution\n"
         "print('ok')\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -168,7 +170,8 @@ def test_planners_import_without_simulator_link_or_recorder():
 
 def test_candidate_removes_any_state_error_in_two_steps():
     """On 6-DOF the measured error e is any 4-vector, not only B w: the deadbeat correction absorbs it."""
-    from planners.problem import candidate_from, make_vehicle_model
+    from planners.checks import candidate_from
+    from planners.problem import make_vehicle_model
     from planners.linear_model import simulate
 
     vm = make_vehicle_model("a", VehicleLimits(v_max_mps=60.0, f_max_mps2=2.0, f_w_mps2=0.3), 5.0, 10)

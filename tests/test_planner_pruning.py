@@ -4,11 +4,13 @@ with and without a candidate; and HiGHS's verdict on the MIP start is reported a
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from planners.base import PlannerSetup, VehicleLimits
-from planners.common import Other, check_all, solve_single
+from planners.common import Other, check_all
+from planners.solve import SOLVED_STATUSES, solve_single
 from planners.milp import Budget, Milp
 from planners.options import MilpOptions
 from planners.problem import make_vehicle_model
@@ -45,9 +47,10 @@ def _check_not_pruned_away(x: float, Lb: float, opts: MilpOptions):
     # the plan flown alone stays behind q: the numeric check accepts it against q
     assert not check_all(vm, alone, goal, 0.3, [other], TOL)
     tr, st = _solve(vm, x0, goal, [other], alone, opts)
-    assert st.status == "Optimal", st.status
+    assert st.status in SOLVED_STATUSES, st.status
     assert not st.fallback and not st.infeasible
-    assert st.extra["start_accepted"] is True
+    if opts.strategy == "full":  # (the anchored path proves the candidate optimal without a MILP here)
+        assert st.extra["start_accepted"] is True
     assert tr.arrival == alone.arrival
     # without a candidate (initial solve, goal change) the same problem is no false infeasibility
     tr2, st2 = _solve(vm, x0, goal, [other], None, opts)
@@ -55,19 +58,21 @@ def _check_not_pruned_away(x: float, Lb: float, opts: MilpOptions):
     assert not check_all(vm, tr2, goal, 0.3, [other], TOL)
 
 
-def test_separation_equal_to_the_bound_keeps_its_face():
+@pytest.mark.parametrize("strategy", ["full", "anchored"])
+def test_separation_equal_to_the_bound_keeps_its_face(strategy):
     assert 0.3 - (0.3 + 0.6) > -0.6  # the rounding this case is built on: q is 1 ulp short of Lb ahead
-    _check_not_pruned_away(0.3, 0.6, MilpOptions())
+    _check_not_pruned_away(0.3, 0.6, MilpOptions(strategy=strategy))
 
 
-def test_separation_equal_to_the_bound_without_pruning():
-    _check_not_pruned_away(0.3, 0.6, MilpOptions(prune=False))
+@pytest.mark.parametrize("strategy", ["full", "anchored"])
+def test_separation_equal_to_the_bound_without_pruning(strategy):
+    _check_not_pruned_away(0.3, 0.6, MilpOptions(prune=False, strategy=strategy))
 
 
 @settings(max_examples=25, deadline=None, derandomize=True)
 @given(x=st.floats(-50.0, 50.0), Lb=st.floats(0.6, 1.2))
 def test_separation_on_the_bound_is_never_infeasible(x, Lb):
-    _check_not_pruned_away(x, Lb, MilpOptions())
+    _check_not_pruned_away(x, Lb, MilpOptions(strategy="full"))
 
 
 def _tiny_milp() -> Milp:

@@ -24,7 +24,9 @@ counts of goals reached, separation losses, infeasible sub-problems, fallbacks a
 stopped by their budget: nodes by default, the wall clock only with --time-limit).
 
 Output ``--out results.json``: {"parameters": {...}, "records": [...], "summary": {...}}. One record per
-instance and planner with keys: instance, team_size, planner, step2_time_s, step_times_s (every step),
+instance and planner with keys: instance, team_size, planner, step2_time_s, step_times_s (every step;
+wall clock), step2_cpu_s, step_cpu_s (the same in CPU seconds of this process, what the planner itself
+costs on a shared machine),
 arrival_steps ({vehicle: step k of arrival or null}), min_separation (exact continuous-time minimum of
 ||r_p - r_q||_inf over all pairs while both are active, m), reached_all, infeasible (count of infeasible
 sub-problems), fallbacks, timeouts, candidate_infeasible, work (HiGHS nodes + simplex iterations over
@@ -51,11 +53,13 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from harness.linear_world import min_separation_exact, run_linear_world  # noqa: E402
 from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
 from planners.centralized import CentralizedPlanner, initial_solution  # noqa: E402
 from planners.dmpc import DMPCPlanner  # noqa: E402
+from paper_summary import compare_arrivals, fastest_of, print_summary, summarize  # noqa: E402
 
 PARAMS = dict(T_s=1.0, V_mps=0.8, F_mps2=0.2, Fw_fraction=0.1, L_m=0.6, goal_tolerance_m=0.3, horizon=24,
               v0_mps=0.5, polygon_sides=8, disturbance="random")
@@ -124,11 +128,27 @@ def min_sep_from_rows(rows: dict[str, np.ndarray], T: float) -> float:
     return best
 
 
+class CpuTimed:
+    """A planner whose steps are also timed in CPU seconds of this process (HiGHS runs on the calling
+    thread): on a machine shared with other work the wall clock measures the load, the CPU time the
+    planner."""
+
+    def __init__(self, planner) -> None:
+        self.planner = planner
+        self.cpu_s: list[float] = []
+
+    def step(self, inp):
+        t = time.process_time()
+        out = self.planner.step(inp)
+        self.cpu_s.append(time.process_time() - t)
+        return out
+
+
 def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used: str, rng_seed: int,
             duration_s: float, disturbance: str = PARAMS["disturbance"]):
     opts = {"initial_plans": plans0, **setup.options}
     s = replace(setup, options=opts)
-    pl = DMPCPlanner(s) if planner_name == "dmpc" else CentralizedPlanner(s)
+    pl = CpuTimed(DMPCPlanner(s) if planner_name == "dmpc" else CentralizedPlanner(s))
     names = list(setup.vehicles)
     res = run_linear_world(s, pl, x0, goals, altitudes_m={n: 0.0 for n in names}, goal_changes={},
                            disturbance=disturbance, fraction=1.0,
@@ -140,6 +160,8 @@ def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used
         team_size=len(names), planner=planner_name,
         step2_time_s=step_times[1] if len(step_times) > 1 else float("nan"),
         step_times_s=step_times,
+        step2_cpu_s=pl.cpu_s[1] if len(pl.cpu_s) > 1 else float("nan"),
+        step_cpu_s=pl.cpu_s,
         arrival_steps={v: (None if res.arrivals_s[v] is None else int(round(res.arrivals_s[v] / setup.T_s)))
                        for v in names},
         min_separation=min_sep_from_rows(rows, setup.T_s),
@@ -155,6 +177,20 @@ def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used
     return rec, rows
 
 
+def parse_options(items: list[str]) -> dict:
+    """--option KEY=VALUE pairs; VALUE as JSON (numbers, true/false, null, objects) or else a string."""
+    out = {}
+    for item in items:
+        k, sep, v = item.partition("=")
+        if not sep or not k:
+            raise SystemExit(f"--option: expected KEY=VALUE, got {item!r}")
+        try:
+            out[k] = json.loads(v)
+        except json.JSONDecodeError:
+            out[k] = v
+    return out
+
+
 def parse_teams(s: str) -> list[int]:
     out = []
     for part in s.split(","):
@@ -166,13 +202,6 @@ def parse_teams(s: str) -> list[int]:
     if not out or min(out) < 1:
         raise SystemExit(f"--teams: bad team sizes {s!r} (e.g. 2-7 or 2,3,5)")
     return out
-
-
-def stats4(xs):
-    xs = np.array([x for x in xs if np.isfinite(x)], float)
-    if xs.size == 0:
-        return (float("nan"),) * 4
-    return float(xs.min()), float(xs.mean()), float(xs.max()), float(xs.std())
 
 
 def main(argv=None) -> int:
@@ -193,6 +222,18 @@ def main(argv=None) -> int:
     ap.add_argument("--abs-gap", type=float, default=0.99,
                     help="mip_abs_gap in arrival steps (< 1: optimal, the cost is a whole number of steps)")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run (upper bound)")
+    ap.add_argument("--strategy", choices=("anchored", "full"), default="anchored",
+                    help="DMPC sub-problems with a feasible candidate: bounds and candidate-anchored LPs first "
+                         "(anchored, the planner's default) or the whole MILP every step (full)")
+    ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                    help="a planner option for both planners (value parsed as JSON, else a string), e.g. "
+                         "--option init_mip_rel_gap=0 --option mip_max_nodes=20; repeatable")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="fly every run this many times and keep each step's smallest wall and CPU time (the "
+                         "runs are deterministic: checked; on a shared machine the minimum is the planner's cost)")
+    ap.add_argument("--compare-to", default=None,
+                    help="results.json of a run on the same instances (e.g. --strategy full): report the "
+                         "arrival steps given up per vehicle, DMPC here minus DMPC there")
     ap.add_argument("--disturbance", choices=("random", "worst_case"), default=PARAMS["disturbance"],
                     help="random: uniform in the bound (the paper); worst_case: a vertex of the bound pushing "
                          "each vehicle towards its nearest neighbour, so the realised separation meets the "
@@ -210,7 +251,8 @@ def main(argv=None) -> int:
             names = list(x0)
             setup = paper_setup(names, time_limit_s=args.time_limit, mip_rel_gap=args.gap,
                                 options={"mip_abs_gap": args.abs_gap, "speed_polygon": "circumscribed",
-                                         "mip_max_nodes": args.max_nodes, "mip_max_leaves": args.max_nodes})
+                                         "mip_max_nodes": args.max_nodes, "mip_max_leaves": args.max_nodes,
+                                         "strategy": args.strategy, **parse_options(args.option)})
             method = "centralized" if P <= 3 else "sequential"
             plans0, used, t_init = initial_plans(setup, x0, goals, method)
             planners = ["dmpc"] + (["centralized"] if P <= args.centralized_max else [])
@@ -220,6 +262,9 @@ def main(argv=None) -> int:
                     options={**setup.options, "mip_max_nodes": args.centralized_max_nodes,
                              "mip_max_leaves": args.centralized_max_nodes})
                 rec, rows = run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration, args.disturbance)
+                for _ in range(args.repeat - 1):
+                    rec = fastest_of(rec, run_one(pn, s, x0, goals, plans0, used, run_seed, args.duration,
+                                                  args.disturbance)[0])
                 prefix = f"P{P}/i{inst}/{pn}"
                 rec.update(instance=inst, trajectory_prefix=prefix, init_time_s=t_init,
                            goals={v: goals[v].tolist() for v in names}, x0={v: x0[v].tolist() for v in names})
@@ -230,13 +275,17 @@ def main(argv=None) -> int:
                       f"arrive={list(rec['arrival_steps'].values())} minsep={rec['min_separation']:.3f} "
                       f"reached={rec['reached_all']} infeas={rec['infeasible']} fb={rec['fallbacks']} "
                       f"init={used}", flush=True)
-    summary = summarize(records, teams)
+    summary = summarize(records, teams, PARAMS["L_m"])
+    if args.compare_to:
+        summary["arrival_given_up"] = compare_arrivals(records, json.loads(Path(args.compare_to).read_text())["records"])
     out = Path(args.out)
     params = dict(PARAMS, F_w_mps2=PARAMS["Fw_fraction"] * PARAMS["F_mps2"], seed=args.seed,
                   disturbance=args.disturbance,
                   instances=args.instances, teams=teams, time_limit_s=args.time_limit,
                   centralized_time_limit_s=args.centralized_time_limit, mip_rel_gap=args.gap,
                   max_nodes=args.max_nodes, centralized_max_nodes=args.centralized_max_nodes,
+                  strategy=args.strategy, compare_to=args.compare_to, options=parse_options(args.option),
+                  repeat=args.repeat,
                   mip_abs_gap=args.abs_gap,
                   centralized_max=args.centralized_max, wall_time_s=time.perf_counter() - t_start,
                   machine=f"{os.cpu_count()} cores")
@@ -252,73 +301,6 @@ def main(argv=None) -> int:
     # the guarantee: every goal reached, no loss, no infeasible sub-problem or candidate, no fallback
     return 0 if all(bad[k] == 0 for k in ("not_reached", "separation_losses", "infeasible", "fallbacks",
                                           "candidate_infeasible")) else 1
-
-
-def summarize(records, teams):
-    L = PARAMS["L_m"]
-    table = {}
-    for P in teams:
-        for pn in ("dmpc", "centralized"):
-            rs = [r for r in records if r["team_size"] == P and r["planner"] == pn]
-            if rs:
-                mn, me, mx, sd = stats4([r["step2_time_s"] for r in rs])
-                allsteps = [t for r in rs for t in r["step_times_s"][1:]]
-                table[f"{P}/{pn}"] = dict(team_size=P, planner=pn, n=len(rs), min=mn, mean=me, max=mx, std=sd,
-                                          all_steps_mean=float(np.mean(allsteps)) if allsteps else float("nan"),
-                                          all_steps_max=float(np.max(allsteps)) if allsteps else float("nan"))
-    diffs = {}
-    for P in teams:
-        d = []
-        for r in records:
-            if r["team_size"] != P or r["planner"] != "dmpc":
-                continue
-            c = [x for x in records if x["planner"] == "centralized" and x["team_size"] == P
-                 and x["instance"] == r["instance"]]
-            if not c:
-                continue
-            for v, k in r["arrival_steps"].items():
-                kc = c[0]["arrival_steps"][v]
-                if k is not None and kc is not None:
-                    d.append(k - kc)
-        if d:
-            vals, counts = np.unique(d, return_counts=True)
-            diffs[str(P)] = dict(mean=float(np.mean(d)), histogram={str(int(a)): int(b) for a, b in zip(vals, counts)},
-                                 mean_total_per_instance=float(np.sum(d)) / max(1, len(d) / P))
-    totals = dict(
-        runs=len(records),
-        not_reached=sum(not r["reached_all"] for r in records),
-        separation_losses=sum(r["min_separation"] < L - 1e-9 for r in records),
-        infeasible=sum(r["infeasible"] for r in records),
-        fallbacks=sum(r["fallbacks"] for r in records),
-        timeouts=sum(r["timeouts"] for r in records),
-        candidate_infeasible=sum(r["candidate_infeasible"] for r in records),
-        min_separation=min((r["min_separation"] for r in records), default=float("nan")),
-    )
-    speedup = {}
-    for P in teams:
-        a, b = table.get(f"{P}/dmpc"), table.get(f"{P}/centralized")
-        if a and b and a["mean"] > 0:
-            speedup[str(P)] = b["mean"] / a["mean"]
-    return {"table1": table, "fig5_arrival_diff": diffs, "totals": totals, "speedup_centralized_over_dmpc": speedup}
-
-
-def print_summary(s):
-    print("\nTable I: computation time of the second planner step (s)")
-    print(f"{'P':>3} {'planner':12s} {'n':>3} {'min':>8} {'mean':>8} {'max':>8} {'std':>8} | all steps mean/max")
-    for row in s["table1"].values():
-        print(f"{row['team_size']:>3} {row['planner']:12s} {row['n']:>3} {row['min']:8.3f} {row['mean']:8.3f} "
-              f"{row['max']:8.3f} {row['std']:8.3f} | {row['all_steps_mean']:.3f} / {row['all_steps_max']:.3f}")
-    if s["speedup_centralized_over_dmpc"]:
-        print("centralized / DMPC mean step-2 time: " +
-              ", ".join(f"P={k}: {v:.1f}x" for k, v in s["speedup_centralized_over_dmpc"].items()))
-    print("\nFig. 5: arrival step DMPC - centralized per vehicle (value: count)")
-    for P, d in s["fig5_arrival_diff"].items():
-        print(f"  P={P}: mean {d['mean']:+.2f}  " + "  ".join(f"{k}:{v}" for k, v in d["histogram"].items()))
-    t = s["totals"]
-    print(f"\nruns {t['runs']}: goals not reached in {t['not_reached']}, separation losses {t['separation_losses']} "
-          f"(min separation {t['min_separation']:.4f} m vs L = {PARAMS['L_m']} m), infeasible sub-problems "
-          f"{t['infeasible']}, fallbacks {t['fallbacks']}, time-outs {t['timeouts']}, "
-          f"infeasible candidates {t['candidate_infeasible']}")
 
 
 if __name__ == "__main__":
