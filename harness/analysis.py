@@ -273,7 +273,8 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
     known = [p for p in pairs if p["min_separation_m"] is not None]
     worst = min(known, key=lambda p: p["min_separation_m"], default=None)
     lbs = [p["lower_bound_m"] for p in known if p["lower_bound_m"] is not None]
-    dseries = audit_mod.disturbance_series(world, ctx.T_s, ctx.limits)
+    # the speed band is audited as the planner bounds it: relative to the world's steady wind
+    dseries = audit_mod.disturbance_series(world, ctx.T_s, ctx.limits, tuple(world.info.get("wind_mps", (0.0, 0.0))))
     aud = audit_mod.disturbance_audit(dseries, ctx.limits)
     health = audit_mod.planner_health(world)
     non_finite = [v for v, tr in world.tracks.items() if not np.all(np.isfinite(tr.pos_m[tr.active]))]

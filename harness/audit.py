@@ -49,8 +49,10 @@ def phase_of(t_s: float, first_t_s: float, last_t_s: float | None) -> str:
     return "in flight"
 
 
-def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, VehicleLimits]) -> dict[str, dict[str, np.ndarray]]:
-    """Per aircraft: t_s (step times), w_mps2 (n, 2), w_inf_mps2, ratio (w_inf / F_w), speed_mps at t_k,
+def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, VehicleLimits],
+                       wind_mps: tuple[float, float] = (0.0, 0.0)) -> dict[str, dict[str, np.ndarray]]:
+    """Per aircraft: t_s (step times), w_mps2 (n, 2), w_inf_mps2, ratio (w_inf / F_w), speed_mps at t_k
+    (relative to the world's steady wind, east and north in m/s, as the planner bounds it),
     accel_inf_mps2 = ||u_k + w_k||_inf (the acceleration actually flown), phase per step."""
     A, B = zoh_double_integrator(T_s)
     Bp = np.linalg.pinv(B)
@@ -73,7 +75,7 @@ def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, Vehi
             d = rows.setdefault(v, {"t_s": [], "w_mps2": [], "speed_mps": [], "accel_inf_mps2": []})
             d["t_s"].append(st.t_s)
             d["w_mps2"].append(w)
-            d["speed_mps"].append(float(np.hypot(x0[2], x0[3])))
+            d["speed_mps"].append(float(np.hypot(x0[2] - wind_mps[0], x0[3] - wind_mps[1])))
             d["accel_inf_mps2"].append(float(np.max(np.abs(u + w))))
     res = {}
     for v, d in rows.items():

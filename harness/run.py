@@ -65,10 +65,11 @@ def vehicle_limits(profiles: dict) -> dict[str, VehicleLimits]:
 
 
 def planner_setup(scn: Scenario, limits: dict[str, VehicleLimits], seed: int, link: bool = False,
-                  realtime: bool = False) -> PlannerSetup:
+                  realtime: bool = False, wind: bool = False) -> PlannerSetup:
     """The planner's setup for one world. link: that world carries the planner's own messages over the
     MAVLink link. realtime: the world is paced to the wall clock, so the wall-clock solve limit applies
-    (otherwise solves are bounded by the planner's deterministic work budgets)."""
+    (otherwise solves are bounded by the planner's deterministic work budgets). wind: the world has the
+    scenario's steady wind (the JSBSim world; the linear twin has none)."""
     ps = scn.planner
     ids = scn.ordered_ids()
     if ps.order == "scenario":
@@ -81,6 +82,7 @@ def planner_setup(scn: Scenario, limits: dict[str, VehicleLimits], seed: int, li
         vehicles=ids, limits=limits, T_s=ps.T_s, horizon=ps.horizon, separation_L_m=ps.separation_L_m,
         goal_tolerance_m=ps.goal_tolerance_m, order=order, time_limit_s=ps.time_limit_s if realtime else None,
         mip_rel_gap=ps.mip_rel_gap, seed=seed, options=dict(ps.options), link_available=link,
+        wind_mps=(scn.simulation.wind.east_mps, scn.simulation.wind.north_mps) if wind else (0.0, 0.0),
     )
 
 
@@ -127,7 +129,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
         from harness.worlds.jsbsim import build_jsbsim_world
 
         w = build_jsbsim_world(scn, profiles, seeds.turbulence, seeds.link, run_dir, mirror, realtime)
-        setup = planner_setup(scn, limits, seeds.planner, link=scn.link.enabled, realtime=realtime)
+        setup = planner_setup(scn, limits, seeds.planner, link=scn.link.enabled, realtime=realtime, wind=True)
     else:
         raise ValueError(f"unknown world {world!r}; allowed: {', '.join(WORLDS)}")
     planner = resolve_planner(scn.planner.name)(setup)

@@ -155,6 +155,8 @@ class PlannerSetup:
     random choice the planner makes. options: planner-specific keys (the validated ``Options`` model's
     fields as a dict when the planner declares one; unknown keys are an error).
     link_available: this world carries the planner's own messages over the MAVLink link.
+    wind_mps: the world's steady wind (east, north) in m/s, as a ground station knows the forecast wind
+    (the linear twin has none): a planner may bound airspeed rather than ground speed with it.
     """
 
     vehicles: tuple[str, ...]
@@ -169,6 +171,7 @@ class PlannerSetup:
     seed: int = 0
     options: Mapping[str, Any] = field(default_factory=dict)
     link_available: bool = False
+    wind_mps: tuple[float, float] = (0.0, 0.0)
 
 
 @dataclass

@@ -28,7 +28,8 @@ def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleMod
     if setup.order and (sorted(setup.order) != sorted(setup.vehicles)):
         raise ValueError("planner order must list every vehicle exactly once")
     models = {v: make_vehicle_model(v, _speed_limits(setup.limits[v], opts), setup.T_s, setup.horizon,
-                                    opts.polygon_sides, opts.min_speed_sides, wind=opts.wind_mps)
+                                    opts.polygon_sides, opts.min_speed_sides,
+                                    wind=opts.wind_mps if opts.wind_mps is not None else list(setup.wind_mps))
               for v in setup.vehicles}
     for v, vm in models.items():
         if plan_tolerance(setup, opts) <= vm.margins.a_at(2):

@@ -58,8 +58,8 @@ class MilpOptions(BaseModel):
       Fixed-wing vehicles cannot turn back within a horizon once they overshoot, so use ~G/3 there.
     wind_mps: steady wind [east, north] (m/s). Non-zero: the speed band V_min..V_max is an airspeed band
       (the speed polygons bound v - w) while states and plans stay ground-relative, so a vehicle flying
-      into or with the wind keeps the band its airframe has. Zero (default): the band is a ground-speed
-      band, as before. The harness should pass the scenario's steady wind here.
+      into or with the wind keeps the band its airframe has. None (default): the world's steady wind
+      (PlannerSetup.wind_mps: the scenario's wind in the JSBSim world, none in the linear twin).
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
@@ -85,7 +85,7 @@ class MilpOptions(BaseModel):
     highs_options: dict[str, Any] | None = None
     terminal_margin_m: float = Field(default=0.0, ge=0.0)
     speed_polygon: Literal["inscribed", "circumscribed"] = "inscribed"
-    wind_mps: list[float] = Field(default_factory=lambda: [0.0, 0.0], min_length=2, max_length=2)
+    wind_mps: list[float] | None = Field(default=None, min_length=2, max_length=2)
 
     @field_validator("initial_plans")
     @classmethod

@@ -52,12 +52,14 @@ class _TrackLog:
 class JSBSimWorld:
     """aircraft: id -> JSBSimAircraft (built, trimmed); autopilots: id -> Autopilot; altitude_z_m: ENU z of
     each aircraft's assigned altitude (m); link: a MavLinkNetwork or None; tick_hz: the FDM rate;
-    autopilot_ticks, truth_ticks: ticks per autopilot period and per truth sample; T_s: planner step (s)."""
+    autopilot_ticks, truth_ticks: ticks per autopilot period and per truth sample; T_s: planner step (s);
+    wind_mps: the steady wind (east, north), m/s, reported with the result."""
 
     name = "jsbsim"
 
     def __init__(self, aircraft: Mapping[str, Any], autopilots: Mapping[str, Any], altitude_z_m: Mapping[str, float],
-                 link, tick_hz: float, autopilot_ticks: int, truth_ticks: int, T_s: float) -> None:
+                 link, tick_hz: float, autopilot_ticks: int, truth_ticks: int, T_s: float,
+                 wind_mps: tuple[float, float] = (0.0, 0.0)) -> None:
         self.ids = tuple(aircraft)
         self.tick_hz = float(tick_hz)
         self._ac = dict(aircraft)
@@ -73,6 +75,7 @@ class JSBSimWorld:
         for v in self.ids:
             s0 = self._ac[v].state()
             self._own[v] = straight_plan(v, 0.0, s0.pos_enu_m[:2], s0.vel_enu_mps[:2], T_s)
+        self._wind = (float(wind_mps[0]), float(wind_mps[1]))
         self._n = 0
         self._pre_done = False
         self._new_div: dict[str, str] = {}
@@ -167,7 +170,7 @@ class JSBSimWorld:
             self._link.close()  # first: in-flight and tlog counts are final only after close
             link_stats = self._link.stats()
         tracks = {v: self._logs[v].track() for v in self.ids if self._logs[v].rows}
-        return WorldOutput(tracks=tracks, link=link_stats)
+        return WorldOutput(tracks=tracks, link=link_stats, info={"wind_mps": list(self._wind)})
 
 
 def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Sequence[int], link_rng: np.random.Generator,
@@ -200,4 +203,5 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
         link = MavLinkNetwork(scn.link, scn.ordered_ids(), scn.origin, link_rng, tlog, mirror=mirror or scn.link.mirror,
                               realtime=realtime or scn.link.realtime)
     altitude = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
-    return JSBSimWorld(aircraft, autopilots, altitude, link, fdm_hz, n_ap, n_truth, scn.planner.T_s)
+    return JSBSimWorld(aircraft, autopilots, altitude, link, fdm_hz, n_ap, n_truth, scn.planner.T_s,
+                       wind_mps=(sim.wind.east_mps, sim.wind.north_mps))
