@@ -6,7 +6,10 @@ against the *newest* plans of the vehicles before it (made this step, margin b_p
 candidate solution is built explicitly: p's previous plan shifted one step, plus the deadbeat correction
 K L_K^j e of the measured error e = x_meas - x_pred. It is checked against every constraint; when the
 disturbance stayed inside its bound it is feasible (that is the theorem), and it is then the MIP start,
-the sub-problem's horizon (arrival can only get earlier) and the anytime fallback on a time-out.
+the sub-problem's horizon (arrival can only get earlier) and the anytime fallback on a time-out. With a
+feasible candidate the sub-problem is settled cheapest first (planners/anchored.py): an arrival bound
+from the vehicle's own dynamics, LPs that keep the candidate's avoidance faces, the LP relaxation, and a
+MILP only when those leave steps to gain (options.strategy 'full': the whole MILP every step).
 
 Step 0 (no plans yet) finds an initial feasible solution: the ``init`` option ('sequential' by default,
 or 'centralized'), or plans handed in through ``options['initial_plans']``; PlannerOutput.info['init']

@@ -112,8 +112,7 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
         return out
     bd = Build(tol=tol)
     vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight, jmin=j_own)
-    start = start_vector(bd, [cand]) if vv is not None else None
-    if start is None:  # (the reach boxes disagree with the candidate's arrival: solve it whole)
+    if vv is None or H not in vv.bcols:  # (the reach boxes disagree with the candidate's arrival)
         return _full(vm, x0, goal, G_tol, others, cand, True, setup, opts, tol, budget, gap, t0)
     _avoid_all(bd, vv, others, H, opts.prune)
     start = start_vector(bd, [cand])
