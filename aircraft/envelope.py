@@ -4,15 +4,18 @@ At each speed of a grid the aircraft is trimmed level at its default altitude, i
 and track with the elevator (speed_weight 0: the elevator does not trade height for speed here), and the
 throttle is forced to full and to idle in two separate runs. The authority is the mean d(airspeed)/dt
 over a window after the throttle step (the first second is the engine's spool-up or -down). A speed where
-JSBSim cannot trim ends the grid, and so does a speed where full throttle gives less than a quarter of
+JSBSim cannot trim is skipped below the first one that trims and ends the grid above it, and so does a speed where full throttle gives less than a quarter of
 its best acceleration: beyond that the airframe nears its level-flight maximum, where no band can lie.
 
 Units: m/s, m/s^2, s.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import os
+import sys
 from types import MappingProxyType
 from typing import Any
 
@@ -34,6 +37,21 @@ def _altitude_hold(profile: Profile) -> Profile:
     return dataclasses.replace(profile, gains=MappingProxyType(gains))
 
 
+@contextlib.contextmanager
+def _quiet_stdout():
+    """JSBSim's trim writes its failure notes to the C stdout, past its logger: hide them while probing
+    speeds that may not trim (the failure itself is reported as AircraftInitError)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def throttle_step(profile: Profile, speed_mps: float, throttle: float, *, fdm_hz: float = 120.0,
                   autopilot_hz: float = 40.0, window_s: tuple[float, float] = (1.0, 4.0)) -> float:
     """Mean airspeed rate (m/s^2) over ``window_s`` after forcing ``throttle`` (0..1) from a level trim at
@@ -41,8 +59,9 @@ def throttle_step(profile: Profile, speed_mps: float, throttle: float, *, fdm_hz
     prof = _altitude_hold(profile)
     alt = prof.default_altitude_m
     n_ap = int(round(fdm_hz / autopilot_hz))
-    ac = JSBSimAircraft(prof, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
-                        alt_msl_m=alt, heading_deg=0.0, speed_mps=speed_mps, fdm_hz=fdm_hz, seed=0)
+    with _quiet_stdout():
+        ac = JSBSimAircraft(prof, origin_lat_deg=47.0, origin_lon_deg=8.0, ground_alt_m=0.0, start_enu_m=(0.0, 0.0),
+                            alt_msl_m=alt, heading_deg=0.0, speed_mps=speed_mps, fdm_hz=fdm_hz, seed=0)
     ap = Autopilot(prof, 1.0 / autopilot_hz)
     v_at: dict[float, float] = {}
     while ac.t_s < window_s[1] + 1e-9:
@@ -58,10 +77,12 @@ def throttle_step(profile: Profile, speed_mps: float, throttle: float, *, fdm_hz
 
 
 def speed_grid(profile: Profile) -> np.ndarray:
-    """Speeds to scan (m/s): from the stall margin to 1.6 x cruise in steps of cruise / 25."""
+    """Speeds to scan (m/s): from the stall margin to 1.6 x cruise in steps of cruise / 25, with the
+    profile's v_min, cruise and v_max among them (so a band can end exactly on the profile's limits)."""
     lo = STALL_MARGIN * profile.stall_mps
     step = profile.cruise_mps / 25.0
-    return np.round(np.arange(lo, 1.6 * profile.cruise_mps + 1e-9, step), 1)
+    grid = np.round(np.arange(lo, 1.6 * profile.cruise_mps + 1e-9, step), 1)
+    return np.unique(np.r_[grid, profile.v_min_mps, profile.cruise_mps, profile.v_max_mps])
 
 
 def scan(profile: Profile, speeds: np.ndarray | None = None, **kw: Any) -> dict[str, Any]:
@@ -75,7 +96,10 @@ def scan(profile: Profile, speeds: np.ndarray | None = None, **kw: Any) -> dict[
             up = throttle_step(profile, float(v), 1.0, **kw)
             down = -throttle_step(profile, float(v), 0.0, **kw)
         except AircraftInitError:
-            break
+            if out["speed_mps"]:
+                break  # past the level-flight maximum
+            continue  # below the slowest speed the model trims at
+
         out["speed_mps"].append(float(v))
         out["full_throttle_mps2"].append(up)
         out["idle_mps2"].append(down)
@@ -86,15 +110,18 @@ def scan(profile: Profile, speeds: np.ndarray | None = None, **kw: Any) -> dict[
 
 
 def band_for(scan_result: dict[str, Any], profile: Profile, f_mps2: float, headroom: float) -> tuple[float, float] | None:
-    """The widest contiguous speed band (v_min, v_max; m/s) around cruise where the along-track authority
-    is at least f_mps2 / headroom (the rest is left to the autopilot's corrections) and the speed keeps the
-    stall margin at the bank limit; None when cruise itself has too little authority."""
+    """The widest contiguous speed band (v_min, v_max; m/s) around cruise, inside the profile's own band,
+    where the along-track authority is at least f_mps2 / headroom (the rest is left to the autopilot's
+    corrections) and the speed keeps the stall margin at the bank limit; None when cruise itself has too
+    little authority. The profile's band bounds it because it carries limits a throttle scan cannot see
+    (Mach, structure, the type's operating speeds): the scan can only narrow it."""
     v = np.asarray(scan_result["speed_mps"], float)
     auth = np.asarray(scan_result["authority_mps2"], float)
     if v.size == 0:
         return None
     v_floor = STALL_MARGIN * profile.stall_mps * math.sqrt(1.0 / math.cos(profile.max_bank_rad))
-    ok = (auth * headroom >= f_mps2) & (v >= v_floor - 1e-9)
+    ok = ((auth * headroom >= f_mps2) & (v >= v_floor - 1e-9) & (v >= profile.v_min_mps - 1e-9)
+          & (v <= profile.v_max_mps + 1e-9))
     i = int(np.argmin(np.abs(v - profile.cruise_mps)))
     if not ok[i]:
         return None

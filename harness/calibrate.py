@@ -45,6 +45,8 @@ def _arguments(c: argparse.ArgumentParser) -> None:
     c.add_argument("--T", type=float, default=5.0, help="planner step (s; default 5)")
     c.add_argument("--seed", type=int, default=0, help="schedule and turbulence seed (default 0)")
     c.add_argument("--f-max", type=float, default=None, metavar="F", help="force bound to fly (default: the profile's)")
+    c.add_argument("--v-band", type=float, nargs=2, default=None, metavar=("V_MIN", "V_MAX"),
+                   help="speed band to fly (m/s; default: the recommended one, else the profile's)")
     c.add_argument("--quantile", type=float, default=1.0,
                    help="quantile of ||w||_inf that sets F_w, in (0, 1] (default 1 = the largest step)")
     c.add_argument("--headroom", type=float, default=0.9,
@@ -66,8 +68,9 @@ def default_path(profile_source: str) -> Path:
 def condition_key(a: argparse.Namespace) -> str:
     """One entry per set of conditions: planner step, turbulence, wind, force bound, seed, mode."""
     f = "profile" if a.f_max is None else f"{a.f_max:g}"
-    return (f"T{a.T:g}_sev{a.turbulence}_ws{a.windspeed:g}_wind{a.wind_north:g}_{a.wind_east:g}_F{f}_seed{a.seed}"
-            f"_{a.mode}")
+    band = "" if a.v_band is None else f"_v{a.v_band[0]:g}-{a.v_band[1]:g}"
+    return (f"T{a.T:g}_sev{a.turbulence}_ws{a.windspeed:g}_wind{a.wind_north:g}_{a.wind_east:g}_F{f}{band}"
+            f"_seed{a.seed}_{a.mode}")
 
 
 def command_line(a: argparse.Namespace) -> str:
@@ -75,6 +78,7 @@ def command_line(a: argparse.Namespace) -> str:
     for flag, val, default in (("--turbulence", a.turbulence, 0), ("--windspeed", a.windspeed, 0.0),
                                ("--wind-north", a.wind_north, 0.0), ("--wind-east", a.wind_east, 0.0),
                                ("--T", a.T, 5.0), ("--seed", a.seed, 0), ("--f-max", a.f_max, None),
+                               ("--v-band", None if a.v_band is None else f"{a.v_band[0]:g} {a.v_band[1]:g}", None),
                                ("--quantile", a.quantile, 1.0), ("--headroom", a.headroom, 0.9),
                                ("--mode", a.mode, "replan"), ("--random-steps", a.random_steps, 60),
                                ("--max-steps", a.max_steps, None)):
@@ -114,7 +118,10 @@ def run_calibration(a: argparse.Namespace) -> dict[str, Any]:
         raise ValueError(f"--turbulence must be 0..7, got {a.turbulence}")
     env = scan(prof)
     band = band_for(env, prof, f, a.headroom)
-    flown_band = band if band is not None else (prof.v_min_mps, prof.v_max_mps)
+    if a.v_band is not None:
+        flown_band = tuple(a.v_band)
+    else:
+        flown_band = band if band is not None else (prof.v_min_mps, prof.v_max_mps)
     flight = calibrate(prof, T_s=a.T, f_max_mps2=f, v_band_mps=flown_band, turbulence_severity=a.turbulence,
                        turbulence_windspeed_20ft_mps=a.windspeed, wind_ned_mps=(a.wind_north, a.wind_east, 0.0),
                        seed=a.seed, mode=a.mode, n_random=a.random_steps, max_steps=a.max_steps)
@@ -151,13 +158,15 @@ def summary_lines(entry: dict[str, Any]) -> list[str]:
     lines.append(f"  flight envelope: height error max {e['max_alt_dev_m']:.1f} m, airspeed {e['min_airspeed_mps']:.1f}.."
                  f"{e['max_airspeed_mps']:.1f} m/s, bank max {e['max_bank_deg']:.1f} deg, pitch max {e['max_pitch_deg']:.1f} deg"
                  + (f"; DIVERGED: {fl['diverged']}" if fl["diverged"] else ""))
+    sup = rec["f_max_supported_mps2"]
+    sup_text = "unknown: no speed trimmed" if sup is None else f"{sup:.3g}"
     if rec["band_found"]:
-        band = f"v_min {rec['v_min_mps']:g} m/s, v_max {rec['v_max_mps']:g} m/s"
+        band = (f"v_min {rec['v_min_mps']:g} m/s, v_max {rec['v_max_mps']:g} m/s, F {rec['f_max_mps2']:g} m/s^2 "
+                f"(the band supports up to {sup_text})")
     else:
-        band = (f"no speed band: cruise has less than F / headroom of along-track authority (flown in the profile's "
-                f"band instead); the largest F cruise supports is {rec['f_max_supported_mps2']:.3g} m/s^2")
-    lines.append(f"  recommended: {band}, F {rec['f_max_mps2']:g} m/s^2 (the band supports up to "
-                 f"{rec['f_max_supported_mps2']:.3g}), F_w {rec['f_w_mps2']:g} m/s^2 = quantile {rec['quantile']:g} "
+        band = (f"no speed band for F {rec['f_max_mps2']:g} m/s^2: cruise has less than F / headroom of along-track "
+                f"authority (flown in the profile's band instead; the largest F cruise supports: {sup_text})")
+    lines.append(f"  recommended: {band}, F_w {rec['f_w_mps2']:g} m/s^2 = quantile {rec['quantile']:g} "
                  f"of ||w||_inf ({rec['w_at_quantile_mps2']:.4f}) rounded up")
     verdict = ("holds" if rec["holds"] else "DOES NOT HOLD: no robust plan exists with this F_w; the disturbance's "
                "share of w is larger than this airframe's force bound can absorb")

@@ -1,6 +1,7 @@
 """Along-track authority on real JSBSim, the speed band it allows, and the recommendation rules."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -34,7 +35,7 @@ def _synthetic(speeds, auth):
 
 
 def test_band_is_the_contiguous_run_around_cruise_with_headroom_and_stall_margin():
-    prof = load_profile("c172p")  # cruise 50, stall 25, bank 25 deg
+    prof = dataclasses.replace(load_profile("c172p"), v_min_mps=30.0, v_max_mps=62.0)  # cruise 50, stall 25, bank 25 deg
     floor = STALL_MARGIN * prof.stall_mps * math.sqrt(1 / math.cos(prof.max_bank_rad))
     v = [30, 35, 38, 42, 46, 50, 54, 58, 62]
     a = [2.0, 2.0, 2.0, 0.5, 1.0, 1.0, 1.0, 0.5, 1.0]
@@ -42,6 +43,9 @@ def test_band_is_the_contiguous_run_around_cruise_with_headroom_and_stall_margin
     assert band_for(_synthetic(v, a), prof, 0.45, 0.9) == (35.0, 62.0)  # 30 is under the stall margin
     assert 30 < floor < 35
     assert band_for(_synthetic(v, a), prof, 0.95, 0.9) is None  # cruise itself cannot give F / headroom
+    # The profile's own band bounds it: limits a throttle scan cannot see.
+    narrow = dataclasses.replace(prof, v_min_mps=38.0, v_max_mps=58.0)
+    assert band_for(_synthetic(v, a), narrow, 0.45, 0.9) == (38.0, 58.0)
 
 
 def test_recommendation_rounds_f_w_up_and_shows_the_margin():

@@ -17,9 +17,8 @@ stall_alpha_deg: 16.0
 min_agl_m: 5.0
 default_altitude_m: 1500.0
 gains:
-  along_wn_radps: 0.5
-  roll_kp: 3.0
-  roll_kd: 0.6
+  roll_kp: 4.0
+  roll_kd: 0.8
   along_zeta: 1.2
   thr_kp: 0.6
   thr_ki: 0.1

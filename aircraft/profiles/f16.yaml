@@ -24,11 +24,15 @@ gains:
   balance_kp: 2.0
   balance_ki: 0.6
   speed_weight: 0.7
+  lat_acc_k: 0.5
+  preview_s: 0.6
   roll_kp: 1.2
   roll_kd: 0.25
+  roll_ki: 0.0
   climb_max_mps: 10.0
   along_zeta: 1.2
   thr_kp: 0.3
   thr_ki: 0.1
+  along_cmd_max_mps2: 6.0  # afterburner gives +6.4 m/s^2 at cruise: the default 1.2 (a light single's thrust) would cut the arrival planner's speed-ups
   acc_cmd_max_mps2: 10.0  # 45 deg bank gives 9.8 m/s^2: the default 8 cut the turns the arrival planner sizes for 7.2 plus corrections
   bank_rate_max_dps: 45.0  # the default 20 deg/s (light aircraft) takes 4.5 s to reverse a 45 deg bank; an S-turn then leaves the f16 300 m off its path
