@@ -43,9 +43,9 @@ class MilpOptions(BaseModel):
       the faces that plan uses (a neighbourhood search, not a proof). None = free every binary (exact).
     mip_min_gain: anchored path only: run the MILP only when the bounds leave room to arrive at least
       this many steps earlier than the best plan so far (1 = whenever any gain is possible: exact).
-      The defaults (local_radius 1, mip_min_gain 2) give up +0.04 / +0.03 arrival steps per vehicle at 5
-      / 7 vehicles against full solves and cut the 7-vehicle step-2 time 3.6x (python tools/bench_planner.py
-      --levers, tools/results/levers.json); local_radius None with mip_min_gain 1 is exact.
+      The defaults (local_radius 0.5, mip_min_gain 2) are measured against full solves by python
+      tools/bench_planner.py --levers (tools/results/levers.json); local_radius None with mip_min_gain 1
+      is exact.
     polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
     min_speed_sides: sides of the inner polygon of the minimum speed.
     input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
@@ -76,7 +76,7 @@ class MilpOptions(BaseModel):
     mip_max_leaves: int = Field(default=250, ge=1)
     lp_iteration_limit: int = Field(default=20000, ge=1)
     strategy: Literal["anchored", "full"] = "anchored"
-    local_radius: float | None = Field(default=1.0, ge=0.0)
+    local_radius: float | None = Field(default=0.5, ge=0.0)
     mip_min_gain: int = Field(default=2, ge=1)
     polygon_sides: int = Field(default=8, ge=4)
     min_speed_sides: int = Field(default=8, ge=3)

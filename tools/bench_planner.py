@@ -176,7 +176,7 @@ LEVERS = (
     ("+ anchored path (own bound, anchored LPs, relaxation bound): exact", "anchored",
      {"local_radius": None, "mip_min_gain": 1}),
     ("+ MILP only with >= 2 steps to gain (mip_min_gain 2)", "anchored", {"local_radius": None, "mip_min_gain": 2}),
-    ("+ neighbourhood MILP (local_radius 1): the defaults", "anchored", {}),
+    ("+ neighbourhood MILP (local_radius 0.5): the defaults", "anchored", {}),
 )
 
 
