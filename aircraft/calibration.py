@@ -112,18 +112,23 @@ def equivalent_disturbance(X: np.ndarray, U: np.ndarray, T_s: float) -> np.ndarr
     return W
 
 
-def step_input(v: np.ndarray, seg: Segment, T: float, v_min_mps: float, v_max_mps: float) -> np.ndarray:
-    """ZOH input for one step from velocity v (m/s): turn by the lateral part, change speed by the along part.
+def step_input(v: np.ndarray, seg: Segment, T: float, v_min_mps: float, v_max_mps: float,
+               wind_en_mps: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
+    """ZOH input for one step from ground velocity v (m/s): turn by the lateral part, change speed by the
+    along part, both relative to the air mass moving at wind_en_mps (east, north), whose speed the band
+    bounds (as a planner that knows the steady wind bounds airspeed; with no wind it is the ground speed).
 
-    A ZOH input normal to v would also raise the speed (|v + uT| > |v|), step after step, so the next
-    velocity keeps the direction of v + uT but gets the speed |v| + a_along T, clipped to the band.
+    A ZOH input normal to the velocity would also raise the speed (|v + uT| > |v|), step after step, so the
+    next air velocity keeps the direction of v_a + uT but gets the speed |v_a| + a_along T, clipped to the band.
     """
-    t_hat, n_hat = _track_frame(v)
-    speed = float(np.hypot(v[0], v[1]))
-    v_next = v + (seg.a_lat * n_hat + seg.a_along * t_hat) * T
+    wind = np.asarray(wind_en_mps, float)
+    va = v - wind
+    t_hat, n_hat = _track_frame(va)
+    speed = float(np.hypot(va[0], va[1]))
+    va_next = va + (seg.a_lat * n_hat + seg.a_along * t_hat) * T
     target = min(max(speed + seg.a_along * T, v_min_mps), v_max_mps)
-    v_next = v_next / max(float(np.hypot(v_next[0], v_next[1])), 1e-9) * target
-    return (v_next - v) / T
+    va_next = va_next / max(float(np.hypot(va_next[0], va_next[1])), 1e-9) * target
+    return (va_next - va) / T
 
 
 def _stats(a: np.ndarray) -> dict[str, float]:
@@ -154,9 +159,10 @@ def calibrate(
     """Fly the schedule and return the disturbance statistics (JSON-ready dict, SI units).
 
     T_s: planner step (s), a whole number of autopilot periods. f_max_mps2, v_band_mps: the planner's
-    force bound and (v_min, v_max) speed band to fly (default: the profile's). turbulence_*: MIL-SPEC
-    Dryden severity 0..7 and 20-ft wind speed (m/s). wind_ned_mps: steady wind (m/s, towards), known to
-    the autopilot as the harness's world knows it. seed: schedule randomness and the turbulence seed.
+    force bound and (v_min, v_max) speed band to fly (default: the profile's; airspeed when there is a
+    steady wind, as the planner bounds it then). turbulence_*: MIL-SPEC Dryden severity 0..7 and 20-ft
+    wind speed (m/s). wind_ned_mps: steady wind (m/s, towards), known to the autopilot and the plans as the
+    harness's JSBSim world and its planner know it. seed: schedule randomness and the turbulence seed.
     mode: 'replan' or 'fixed' (module docstring). settle_s: lead-in before the first step (s).
     max_steps: cut the schedule short (quick checks). segments: fly these instead of :func:`schedule`.
     """
@@ -188,6 +194,7 @@ def calibrate(
     )
     T = T_s
     n_preview = int(round(ap.preview_s / dt_ap))
+    wind_en = (float(wind_ned_mps[1]), float(wind_ned_mps[0]))
 
     s = ac.state()
     xs: list[np.ndarray] = []
@@ -202,10 +209,10 @@ def calibrate(
         xs.append(np.concatenate([r, v]))
         if mode == "replan":
             plan_r, plan_v = r, v
-        u = step_input(plan_v, seg, T, v_lo, v_hi)
+        u = step_input(plan_v, seg, T, v_lo, v_hi, wind_en)
         # The next step's input as this step's plan predicts it (from the plan's own end velocity).
         nxt = plan_steps[k + 1] if k + 1 < len(plan_steps) else Segment("straight", 1, 0.0, 0.0)
-        u_next = step_input(plan_v + u * T, nxt, T, v_lo, v_hi)
+        u_next = step_input(plan_v + u * T, nxt, T, v_lo, v_hi, wind_en)
         us.append(u)
         for i in range(ticks_T):
             st = ac.state()

@@ -7,10 +7,12 @@ of straight flight *behind* its start point, flies that lead-in with the autopil
 scenario, and resets JSBSim's clock to 0 on arrival: at t = 0 the aircraft is at the start point with the
 start velocity, and its autopilot is in steady state.
 
-Start velocity: the scenario's heading and speed are read as the *ground* track and ground speed, the way
-the planner and the linear twin read them, so both worlds start the planner from the same state. The trim
-is flown at the air-relative heading and airspeed that give that ground velocity in the steady wind.
-Units: m, s, m/s, degrees for headings.
+Start velocity: ``velocity="air"`` (the default) reads the heading and speed as JSBSimAircraft does, the
+air-relative heading and true airspeed, so the ground velocity is that plus the steady wind (what a planner
+that bounds airspeed in the known wind expects). ``velocity="ground"`` reads them as the ground track and
+ground speed, the way a planner without wind and the linear twin read them, so both worlds start the
+planner from the same state; the trim is then flown at the air-relative heading and airspeed that give
+that ground velocity. Units: m, s, m/s, degrees for headings.
 """
 from __future__ import annotations
 
@@ -35,10 +37,12 @@ def air_relative(heading_deg: float, ground_speed_mps: float, wind_ned_mps: Sequ
 
 def settled_aircraft(profile: Profile, autopilot: Autopilot, *, settle_s: float, autopilot_ticks: int,
                      start_enu_m: Sequence[float], heading_deg: float, speed_mps: float, alt_msl_m: float,
-                     ground_alt_m: float, wind_ned_mps: Sequence[float] = (0.0, 0.0, 0.0), **kwargs: Any) -> JSBSimAircraft:
+                     ground_alt_m: float, wind_ned_mps: Sequence[float] = (0.0, 0.0, 0.0), velocity: str = "air",
+                     **kwargs: Any) -> JSBSimAircraft:
     """A trimmed JSBSimAircraft that has flown ``settle_s`` (s) straight and level with ``autopilot``,
-    commanded every ``autopilot_ticks`` FDM ticks, and is now at ``start_enu_m`` (x, y; m) with the ground
-    velocity (``heading_deg`` clockwise from north, ``speed_mps``), its clock reset to 0.
+    commanded every ``autopilot_ticks`` FDM ticks, and is now at ``start_enu_m`` (x, y; m) with the start
+    velocity (``heading_deg`` clockwise from north, ``speed_mps``; air-relative or ground, per
+    ``velocity``: module docstring), its clock reset to 0.
 
     Other keyword arguments go to :class:`JSBSimAircraft` unchanged (origin, fdm_hz, seed, turbulence).
     With settle_s = 0 the aircraft is only trimmed at the air-relative heading and airspeed. Raises
@@ -48,9 +52,16 @@ def settled_aircraft(profile: Profile, autopilot: Autopilot, *, settle_s: float,
         raise ValueError(f"settled_aircraft({profile.name}): settle_s must be >= 0, got {settle_s!r}")
     if int(autopilot_ticks) < 1:
         raise ValueError(f"settled_aircraft({profile.name}): autopilot_ticks must be >= 1, got {autopilot_ticks!r}")
+    if velocity not in ("air", "ground"):
+        raise ValueError(f"settled_aircraft({profile.name}): velocity must be 'air' or 'ground', got {velocity!r}")
     h = math.radians(heading_deg)
-    v_g = np.array([speed_mps * math.sin(h), speed_mps * math.cos(h)])  # ENU
-    air_heading, air_speed = air_relative(heading_deg, speed_mps, wind_ned_mps)
+    v_start = np.array([speed_mps * math.sin(h), speed_mps * math.cos(h)])  # ENU
+    if velocity == "ground":
+        v_g = v_start
+        air_heading, air_speed = air_relative(heading_deg, speed_mps, wind_ned_mps)
+    else:
+        v_g = v_start + np.array([float(wind_ned_mps[1]), float(wind_ned_mps[0])])
+        air_heading, air_speed = float(heading_deg), float(speed_mps)
     start = np.asarray(start_enu_m, float)[:2]
     ac = JSBSimAircraft(profile, start_enu_m=tuple(start - v_g * settle_s), heading_deg=air_heading, speed_mps=air_speed,
                         alt_msl_m=alt_msl_m, ground_alt_m=ground_alt_m, wind_ned_mps=wind_ned_mps, **kwargs)

@@ -30,11 +30,11 @@ def test_air_relative_plus_wind_is_the_ground_velocity(h, v, wn, we):
     assert east == pytest.approx(v * math.sin(math.radians(h)), abs=1e-9)
 
 
-def _settle(settle_s, wind=(0.0, 3.0, 0.0), **kw):
+def _settle(settle_s, wind=(0.0, 3.0, 0.0), velocity="ground", **kw):
     prof = load_profile("c172p")
     ap = Autopilot(prof, 1.0 / 40.0, wind_ned_mps=wind)
     ac = settled_aircraft(prof, ap, settle_s=settle_s, autopilot_ticks=3, start_enu_m=(100.0, 200.0), heading_deg=36.0,
-                          speed_mps=50.0, wind_ned_mps=wind, **COMMON, **kw)
+                          speed_mps=50.0, wind_ned_mps=wind, velocity=velocity, **COMMON, **kw)
     return prof, ap, ac
 
 
@@ -65,6 +65,17 @@ def test_settled_start_is_at_the_start_with_the_planners_ground_velocity_in_wind
     assert _first_step_w(ap, ac) < 0.2 * prof.f_w_mps2
 
 
+def test_air_relative_start_adds_the_wind():
+    # velocity="air": heading and speed are the trim's, as JSBSimAircraft reads them; the ground velocity is
+    # the air velocity plus the wind (3 m/s towards east).
+    _, _, ac = _settle(10.0, velocity="air")
+    s = ac.state()
+    assert np.allclose(s.pos_enu_m[:2], (100.0, 200.0), atol=0.5)
+    want = np.array([50.0 * math.sin(math.radians(36.0)) + 3.0, 50.0 * math.cos(math.radians(36.0))])
+    assert np.allclose(s.vel_enu_mps[:2], want, atol=0.15)
+    assert s.airspeed_mps == pytest.approx(50.0, abs=0.3)
+
+
 def test_without_lead_in_the_take_over_shows_on_the_first_step():
     # The same start handed over straight from the trim: the autopilot's integrators and filters start
     # from guesses and the first planner step carries the transient the lead-in removes.
@@ -81,6 +92,9 @@ def test_bad_settle_arguments():
     with pytest.raises(ValueError, match="settle_s"):
         settled_aircraft(prof, ap, settle_s=-1.0, autopilot_ticks=3, start_enu_m=(0.0, 0.0), heading_deg=0.0,
                          speed_mps=50.0, **COMMON)
+    with pytest.raises(ValueError, match="velocity"):
+        settled_aircraft(prof, ap, settle_s=1.0, autopilot_ticks=3, start_enu_m=(0.0, 0.0), heading_deg=0.0,
+                         speed_mps=50.0, velocity="true", **COMMON)
     with pytest.raises(ValueError, match="autopilot_ticks"):
         settled_aircraft(prof, ap, settle_s=1.0, autopilot_ticks=0, start_enu_m=(0.0, 0.0), heading_deg=0.0,
                          speed_mps=50.0, **COMMON)

@@ -239,10 +239,11 @@ def test_measured_acceleration_loop_rejects_gusts():
 
 
 def test_known_wind_turns_with_the_air_track():
-    # A 180-degree turn at F from east to west in a 9.4 m/s wind (towards north-west): the constant ground
-    # speed the plan holds asks the airspeed to go from 58 to 42 m/s; w stays below the profile's F_w.
+    # A 180-degree turn at F from east to west in a 9.4 m/s wind (towards north-west), planned at constant
+    # airspeed as a planner that knows the wind plans it: the ground speed swings by twice the wind along the
+    # turn, the airspeed stays put, and w stays below the profile's F_w.
     prof = load_profile("c172p")
     turn = [Segment("straight", 1, 0.0, 0.0), Segment("turn", 40, 0.78, 0.0)]
     w, res = _w_max(prof, turn, wind_ned_mps=(5.0, -8.0, 0.0))
     assert w < prof.f_w_mps2
-    assert res["envelope"]["max_airspeed_mps"] - res["envelope"]["min_airspeed_mps"] > 12.0
+    assert res["envelope"]["max_airspeed_mps"] - res["envelope"]["min_airspeed_mps"] < 4.0

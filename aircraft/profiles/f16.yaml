@@ -10,7 +10,7 @@ f_along_max_mps2: 1.52
 f_max_mps2: 1.4
 f_max_rationale: "Along-track deceleration limits (no speed brake in the command set). tools/calibrate_airframe.py f16 --envelope (6000 m, altitude held): idle -2.43 m/s^2 at cruise 200 m/s and -1.52 at v_min 150 m/s; full throttle (afterburner) +6.4 at cruise, +5.6 at v_max 250 m/s; 45 deg bank gives 9.8 m/s^2 laterally. f_max = 1.4 (92 % of the idle deceleration at v_min). The band 150..250 m/s is the arrival case of seed 001."
 f_w_mps2: 0.2
-f_w_rationale: "tools/calibrate_airframe.py f16 --T 5 (replan mode, 168 steps): |w| per axis x/y calm air p95 0.261/0.137, p99 0.263/0.206, max 0.263 m/s^2, the largest on speed changes (turbine spool-up/down lag), turns below 0.08; MIL-SPEC severity 3 (--turbulence 3) p95 0.260/0.133, max 0.264. The robust margins need 3 sqrt2 F_w < f_max (F_w < 0.33); 0.2 leaves 0.55 m/s^2 after tightening and is exceeded on speed-change steps (30/168 calm), which the disturbance audit reports."
+f_w_rationale: "harness calibrate f16 [--turbulence 3 --windspeed 7.7] (T = 5 s, replan mode, 427 steps of turns at F, speed changes, reversals and random plans at and inside the force bound in 158..250 m/s): largest ||w||_inf calm 0.097 (p99 0.074), MIL-SPEC severity 3 0.143 (p99 0.105), the largest on random plans at the force bound and turns at v_max. F_w = 0.2 covers both and leaves F - 3 sqrt2 F_w = 0.55 m/s^2 (limit F_w < 0.33). At the arrival planner's T = 1 s (harness calibrate f16 --T 1) the same manoeuvres give up to 1.05 (p50 0.11, p99 0.74): a 1-s step leaves no time for a bank change, so no F_w below the margin limit covers T = 1 and the arrival scenarios' ratios say so."
 max_bank_deg: 45.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 25.0
@@ -23,11 +23,18 @@ gains:
   pitch_kd: 1.5
   balance_kp: 2.0
   balance_ki: 0.6
+  # The f16's turbine answers the throttle fast enough to share the along-track work with the elevator:
+  # speed_weight 0.7 gave 0.013 m/s^2 along-track at T = 5 against 0.044 with 1.0 (which also lost the
+  # arrival4 race: three aircraft never arrived) and 0.080 with 0 (altitude hold).
   speed_weight: 0.7
+  # Its fly-by-wire roll channel lags more than a Cessna's ailerons: a weaker lateral acceleration loop and
+  # a longer preview halved the T = 1 reversal w (harness calibrate f16 --T 1: 2.4 -> 0.6 m/s^2).
   lat_acc_k: 0.5
   preview_s: 0.6
   roll_kp: 1.2
   roll_kd: 0.25
+  # The FCS holds the bank itself; an integral on top wound up in the arrival planner's 42.5-degree turns
+  # and overshot the 45-degree limit by 3 degrees (arrival4).
   roll_ki: 0.0
   climb_max_mps: 10.0
   along_zeta: 1.2
@@ -35,4 +42,4 @@ gains:
   thr_ki: 0.1
   along_cmd_max_mps2: 6.0  # afterburner gives +6.4 m/s^2 at cruise: the default 1.2 (a light single's thrust) would cut the arrival planner's speed-ups
   acc_cmd_max_mps2: 10.0  # 45 deg bank gives 9.8 m/s^2: the default 8 cut the turns the arrival planner sizes for 7.2 plus corrections
-  bank_rate_max_dps: 45.0  # the default 20 deg/s (light aircraft) takes 4.5 s to reverse a 45 deg bank; an S-turn then leaves the f16 300 m off its path
+  bank_rate_max_dps: 45.0  # 20 deg/s took 4.5 s to reverse a 45 deg bank; an S-turn then left the f16 300 m off its path
