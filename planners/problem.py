@@ -145,10 +145,14 @@ class VehVars:
     hi: np.ndarray
     plo: np.ndarray | None = None  # pruning boxes: forward reach ∩ backward reach from the goal box
     phi: np.ndarray | None = None
+    # terminal options that do not arrive (a plan ending on a lane, planners/terminal.py): every interval
+    # of such a plan is flown
+    open_cols: list = field(default_factory=list)
 
     def act(self, j: int) -> list[int]:
-        """Arrival columns with index >= j+1 (their sum is 1 iff interval j -> j+1 is flown)."""
-        return [c for i, c in self.bcols.items() if i >= j + 1]
+        """Terminal columns whose plan flies interval j -> j+1 (arrival index >= j+1, or open): their sum
+        is 1 iff the interval is flown."""
+        return [c for i, c in self.bcols.items() if i >= j + 1] + self.open_cols
 
 
 @dataclass
@@ -197,10 +201,12 @@ class Build:
 
 def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int,
                 jmax: int | None = None, input_weight: float = 0.5, soft: bool = False,
-                jmin: int = 1) -> VehVars | None:
+                jmin: int = 1, open_terminal: bool = False) -> VehVars | None:
     """Add one vehicle's variables and own constraints; returns None (and sets the reason) when the
     goal box cannot be reached within H steps. Arrival steps below ``jmin`` get no binary (a caller that
-    proved them impossible, planners/anchored.py)."""
+    proved them impossible, planners/anchored.py). ``open_terminal``: the caller adds terminal options
+    that do not arrive (planners/route_problem.py): no arrival step need be reachable, the caller writes
+    the row that picks one terminal option, and there is no pruning by the backward reach from the goal."""
     m = bd.milp
     T = vm.T_s
     lim = vm.limits
@@ -220,9 +226,9 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             continue
         if np.all(lo[j] <= goal + gt + tol) and np.all(hi[j] >= goal - gt - tol):
             js.append(j)
-    if not js and soft:
+    if not js and soft and not open_terminal:
         js = list(range(1, jmax + 1))  # the terminal box is softened: any arrival step, at a price
-    if not js:
+    if not js and not open_terminal:
         bd.infeasible_reason = f"{vm.name}: goal box not reachable within {jmax} steps"
         return None
     xlb = np.full((H + 1, 4), -INF)
@@ -328,7 +334,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     bc = m.add_vars(len(js), 0.0, 1.0, cost=np.array(js, float), integer=True)
     for j, c in zip(js, bc):
         bcols[j] = int(c)
-    m.add_row(bc, np.ones(len(js)), lo=1.0, hi=1.0)
+    if not open_terminal:
+        m.add_row(bc, np.ones(len(js)), lo=1.0, hi=1.0)
     for j, c in bcols.items():
         gt = G_tol - mg.a_at(j)
         for ax in range(2):
@@ -349,6 +356,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
     plo = np.maximum(lo, goal[None, :] - back)
     phi = np.minimum(hi, goal[None, :] + back)
     phi = np.maximum(phi, plo)
+    if open_terminal:
+        plo, phi = lo.copy(), hi.copy()  # a plan that ends on a lane need not come back to the goal
     vv = VehVars(vm=vm, H=H, x0=x0, goal=goal, xcols=xcols, ucols=ucols, tcols=tcols, bcols=bcols,
                  lo=lo, hi=hi, plo=plo, phi=phi)
     bd.vehicles.append(vv)
