@@ -1,0 +1,247 @@
+"""DMPC along routes beyond the horizon's reach: Algorithm 1 of planners/dmpc.py with the receding
+terminal set of planners/terminal.py.
+
+A vehicle whose goal the horizon cannot reach, or whose route has legs still to fly, plans over the
+full horizon to a lane of its route (the current leg or the next), with a cost-to-go along the rest of
+the route (planners/route_problem.py); once the goal box is within reach the same sub-problem may
+arrive, and from the first arriving plan on the vehicle is solved exactly as today (planners/solve.py).
+Plans that end on a lane have ``arrival_step = None``: past their end they continue at constant velocity
+(planners/base.py:Plan.reference), and every other vehicle keeps clear of that continuation, on the grid
+up to its own horizon and by the ordering condition for ever after.
+
+The DMPC planner hands a step here (planners/dmpc.py) from the first step at which some vehicle needs
+it; runs whose goals are all within reach never come here, so their plans are unchanged.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from planners.base import Plan, PlannerInput, PlannerOutput
+from planners.checks import candidate_from
+from planners.common import (Other, check_all, check_reachable, init_budget, intake, online_budget,
+                             pair_separation, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
+                             traj_to_plan)
+from planners.linear_model import simulate
+from planners.problem import Traj, VehicleModel
+from planners.route import Route
+from planners.route_problem import Choice, RouteOther, lane_of
+from planners.route_solve import solve_route
+from planners.solve import solve_single
+from planners.terminal import ray_of
+
+# Weight of sum |u| (relative to one step) in route sub-problems when options.input_weight is 0: keeps a
+# vehicle that the ordering holds back from flying wiggles its cost-to-go does not see.
+ROUTE_INPUT_WEIGHT = 0.1
+# Absolute MILP gap (planner steps) of route sub-problems when options.mip_abs_gap is not set.
+ROUTE_ABS_GAP = 0.25
+
+
+class RouteState:
+    """Per vehicle: its route, the leg it is on, the goal the route was made for, whether it is flown as a
+    route (from a plan made when its goal was beyond reach until it arrives)."""
+
+    def __init__(self) -> None:
+        self.routes: dict[str, Route] = {}
+        self.leg: dict[str, int] = {}
+        self.goal: dict[str, np.ndarray] = {}
+        self.on_route: set[str] = set()  # solved as route sub-problems until they arrive
+
+
+def beyond_reach(vm: VehicleModel, x: np.ndarray, goal: np.ndarray, G_tol: float) -> bool:
+    """The goal is farther than the horizon reaches at the speed bound (planners/common.py:check_reachable)."""
+    reach = vm.v_radius_mps * vm.N * vm.T_s + np.sqrt(2.0) * G_tol
+    return float(np.linalg.norm(np.asarray(goal, float) - x[:2])) > reach
+
+
+def flies_routes(vm: VehicleModel) -> bool:
+    """Routes beyond the horizon's reach are for vehicles with a minimum speed (fixed-wing): the lane
+    continuation is their invariant terminal set. A vehicle that can stop has a simpler one (at rest),
+    which is not built here: its goal must be within reach, as before (planners/common.py:check_reachable)."""
+    return vm.limits.v_min_mps > 0.0
+
+
+def wants_routes(planner, inp: PlannerInput) -> bool:
+    """Whether this step needs the route formulation: some active fixed-wing vehicle has a route of
+    several legs or a goal beyond the horizon's reach (checked at the first step and at goal changes)."""
+    if getattr(planner, "_route", None) is not None:
+        return True
+    first = not planner._plans
+    G = planner.setup.goal_tolerance_m
+    for v in inp.active:
+        if v not in inp.states or v not in inp.goals or v in planner._arrived:
+            continue
+        goal = np.asarray(inp.goals[v], float)
+        known = planner._goals.get(v)
+        if not first and known is not None and np.allclose(known, goal):
+            continue
+        if not flies_routes(planner.models[v]):
+            continue
+        x = inp.states[v].as_vector()
+        wps = inp.routes.get(v) if first else None
+        if wps is not None and np.asarray(wps).reshape(-1, 2).shape[0] >= 2:
+            return True
+        if beyond_reach(planner.models[v], x, goal, G):
+            return True
+    return False
+
+
+def _route_for(x: np.ndarray, goal: np.ndarray, waypoints) -> Route:
+    wps = np.asarray(waypoints if waypoints is not None else goal, float).reshape(-1, 2)
+    if not np.allclose(wps[-1], goal):
+        wps = goal.reshape(1, 2)  # the goal moved: fly direct to it
+    return Route.through(x[:2], wps)
+
+
+def _continued(vm: VehicleModel, prev: Plan, t_s: float, x: np.ndarray) -> Traj | None:
+    """The candidate of a plan that ends on a lane: shifted by its age, corrected (deadbeat), and extended
+    by its continuation (zero input) back to the full horizon."""
+    shift = plan_age(prev, t_s, vm.T_s)
+    pt = plan_to_traj(prev)
+    if not 0 <= shift < pt.arrival:
+        return None
+    c = candidate_from(vm, pt.xs, pt.us, shift, x)
+    if c is None:
+        return None
+    us = np.vstack([c.us, np.zeros((shift, 2))])
+    return Traj(xs=simulate(np.asarray(x, float), us, vm.T_s), us=us)
+
+
+def _shifted(vm: VehicleModel, prev: Plan, t_s: float, x: np.ndarray) -> Traj | None:
+    """The candidate of a plan that arrives: shifted by its age and corrected (planners/checks.py)."""
+    shift = plan_age(prev, t_s, vm.T_s)
+    pt = plan_to_traj(prev)
+    return candidate_from(vm, pt.xs, pt.us, shift, x) if 0 <= shift <= pt.arrival else None
+
+
+def _others(planner, p: str, t: float, new: dict, heard: dict, active: list, goals: dict) -> list[RouteOther]:
+    setup = planner.setup
+    T = setup.T_s
+    vp = planner.models[p]
+    n = setup.horizon + 1
+    out = []
+    for q in active:
+        if q == p:
+            continue
+        plan = new.get(q) or heard.get(q)
+        if plan is None:
+            continue
+        vq = planner.models[q]
+        age = max(plan_age(plan, t, T), 0)
+        ray = None
+        if plan.arrival_step is None:
+            T_q = n  # it continues past its plan: every interval of p's horizon meets it
+            x_end = np.concatenate([plan.positions_m[-1], plan.velocities_mps[-1]])
+            ray = ray_of(vq, plan.t_end_s, x_end, goals.get(q, planner._goals.get(q)), setup.goal_tolerance_m,
+                         planner.tol)
+        else:
+            T_q = max(plan_remaining(plan, t, T), 1)
+        rq = plan_grid(plan, t, T, T_q)
+        Lp = pair_separation(setup, vp, vq)
+        Lb = np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
+        out.append(RouteOther(other=Other(name=q, rq=rq, T_q=T_q, Lb=Lb), ray=ray, vm=vq))
+    return out
+
+
+def route_step(planner, inp: PlannerInput) -> PlannerOutput:
+    """One DMPC step with routes (see the module doc); ``planner`` is a planners.dmpc.DMPCPlanner."""
+    t0 = time.perf_counter()
+    setup, opts = planner.setup, planner.opts
+    T = setup.T_s
+    if setup.horizon < 3:
+        raise ValueError("routes beyond the horizon's reach need planner.horizon >= 3 (the candidate's "
+                         "deadbeat correction takes two steps)")
+    if planner._route is None:
+        planner._route = RouteState()
+    rs: RouteState = planner._route
+    G_tol = setup.goal_tolerance_m
+    G_plan = plan_tolerance(setup, opts)
+    got = intake("dmpc", inp, planner.order, planner._arrived, planner._goals, planner.models, G_tol, planner.tol)
+    active, x, goals, arrived, changed, info = got.active, got.x, got.goals, got.arrived, got.changed, got.info
+    info.pop("goal_unreachable", None)  # a goal beyond reach is flown along its route here
+    planner._replan.update(changed)
+    for v in active:
+        planner._goals[v] = goals[v].copy()
+        if v not in rs.routes or not np.allclose(rs.goal[v], goals[v]):
+            rs.routes[v] = _route_for(x[v], goals[v], inp.routes.get(v) if v not in rs.routes else None)
+            rs.leg[v], rs.goal[v] = 0, goals[v].copy()
+    first = not planner._plans
+    if first and opts.initial_plans is not None:
+        from planners.centralized import initial_solution
+
+        plans, stats, method = initial_solution(planner, inp, active, x, goals)
+        planner.init_method = method
+        planner._plans = dict(plans)
+        info.update(init=method, step_time_s=time.perf_counter() - t0)
+        return PlannerOutput(plans=dict(plans), stats=stats, arrived=arrived, info=info)
+    budget = init_budget(setup, opts) if first else online_budget(setup, opts)
+    # absolute MILP gap in steps: the route objective carries the rest of the route, a relative gap would
+    # leave whole steps of delay unexamined
+    gap = opts.mip_abs_gap if opts.mip_abs_gap is not None else ROUTE_ABS_GAP
+    w_in = opts.input_weight if opts.input_weight > 0 else ROUTE_INPUT_WEIGHT
+    heard = {} if first else planner._heard(inp)
+    new: dict[str, Plan] = {}
+    stats = []
+    for p in active:
+        vm = planner.models[p]
+        ro = _others(planner, p, inp.t_s, new, heard, active, goals)
+        prev = planner._plans.get(p)
+        scratch = p in planner._replan or prev is None
+        route = rs.routes[p]
+        lanes = route.options(rs.leg[p])
+        if scratch and flies_routes(vm) and (len(route.lanes) - rs.leg[p] > 1 or
+                                            beyond_reach(vm, x[p], goals[p], G_tol)):
+            rs.on_route.add(p)
+        elif scratch and prev is None and beyond_reach(vm, x[p], goals[p], G_tol):
+            check_reachable(vm, x[p], goals[p], G_tol)  # (raises: a vehicle that can stop, out of reach)
+        on_route = p in rs.on_route
+        tr, st, lane = None, None, None
+        if on_route:
+            cand, choice = None, None
+            if not scratch and prev.arrival_step is None:
+                cand = _continued(vm, prev, inp.t_s, x[p])
+                i = lane_of(lanes, cand, planner.tol) if cand is not None else None
+                choice = Choice(i) if i is not None else None
+            elif not scratch:
+                cand, choice = _shifted(vm, prev, inp.t_s, x[p]), Choice(None)
+            if choice is None or cand is None:
+                cand, choice = None, None
+            tr, choice, st = solve_route(vm, x[p], goals[p], G_plan, G_tol, lanes, ro, cand, choice, setup, opts,
+                                         inp.step, planner.tol, inp.t_s, budget, gap, w_in, route.lanes[rs.leg[p]])
+            lane = None if choice.arrives else lanes[choice.lane].index
+        else:
+            others = [o.other for o in ro]
+            cand = None
+            if not scratch:
+                shift = plan_age(prev, inp.t_s, T)
+                pt = plan_to_traj(prev)
+                if 0 <= shift <= pt.arrival:
+                    cand = candidate_from(vm, pt.xs, pt.us, shift, x[p])
+            cand_ok = cand is not None and not check_all(vm, cand, goals[p], G_plan, others, planner.tol)
+            tr, st = solve_single(vm, x[p], goals[p], G_plan, others, cand, cand_ok, setup, opts, inp.step,
+                                  planner.tol, budget=budget, mip_rel_gap=gap)
+        if scratch:
+            st.extra["replan_from_scratch"] = not first
+            if st.infeasible and prev is not None and p in planner._replan:
+                # keep flying the old plan's candidate while the new goal has no plan yet
+                old = _continued(vm, prev, inp.t_s, x[p]) if prev.arrival_step is None else None
+                if old is not None:
+                    tr, lane, st.fallback = old, None, True
+                    st.infeasible = False
+            if not st.infeasible:
+                planner._replan.discard(p)
+        plan = traj_to_plan(p, tr, inp.t_s, T)
+        if on_route and lane is not None:
+            plan.arrival_step = None  # it ends on a lane and continues (planners/terminal.py)
+            rs.leg[p] = lane
+        new[p] = plan
+        stats.append(st)
+    planner._plans = dict(new)
+    planner._plan_goals = {v: goals[v].copy() for v in new}
+    if first:
+        planner.init_method = "sequential"
+        info["init"] = "sequential"
+    info["step_time_s"] = time.perf_counter() - t0
+    info["solve_time_s"] = float(sum(s.time_s for s in stats))
+    return PlannerOutput(plans=new, stats=stats, arrived=arrived, info=info)

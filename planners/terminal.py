@@ -1,0 +1,265 @@
+"""A safe terminal set for goals beyond the horizon's reach: the plan ends on a lane of its route and
+continues on it at constant velocity, ordered against the other vehicles' continuations.
+
+Receding-horizon planning keeps its guarantee when every plan ends in a set from which the vehicle can
+go on forever without breaking a constraint (Schouwenaars, How and Feron: plans ending in loiter circles).
+A loiter is that set for one aircraft; for several it must also stay clear of the others' loiters for
+ever. With this planner's force bound (the along-track authority, isotropic: 0.78 m/s^2 for a C172) a
+loiter circle is 7-9 km across, as large as the horizon's reach, and five of them cannot be kept apart
+near a crossing. The set used here is the one traffic uses: straight on along the route.
+
+**Terminal set.** A plan of H >= 3 steps ends on lane o (planners/route.py) flying along it:
+
+    n_o . (r_H - O_o) = 0,    n_o . v_H = 0,    d_o . v_H >= s_fwd > 0
+
+(n_o the lane's normal, d_o its direction, O_o its origin). Its **continuation** is u = 0 from step H on:
+r(t) = r_H + v_H (t - t_H), on the lane at the speed s = d_o . v_H for ever (or until the vehicle reaches
+its goal box and leaves the problem, below).
+
+**The candidate continues it.** The candidate at the next step is the plan shifted by one step, plus the
+deadbeat correction K L_K^j e of the measured error e, plus one step of the continuation. Since L_K^2 = 0
+the correction has died out by step 2 (planners/margins.py), so for H >= 3 the candidate's states from
+step 2 on are the old plan's and its continuation's *exactly*, whatever the disturbance. Hence:
+
+* the lane rows need no tightening (margin 0): the candidate's terminal state is the old continuation's
+  state one step on, on the lane with the same velocity;
+* speed and minimum speed hold on the appended step with the old v_H, and c(j) is constant for j >= 2;
+  the force row holds with u = 0 <= F - d(j);
+* the candidate's continuation is the old continuation, so every statement about continuations below
+  carries over from one step to the next unchanged.
+
+**Against another vehicle q.** p's sub-problem meets q's plan (made this step, or one step or more old)
+in three time ranges. Up to p's horizon end t_H the sampled interval avoidance of planners/avoidance.py
+applies, against q's plan and past its end against q's continuation samples, with the usual margins
+Lb(j) = L' + a_p(j) + a_q(j + age). After t_H both fly their continuations, straight lines, and the pair
+must stay clear *for ever*; that is the ordering condition S:
+
+    S:  for every t >= t_H, Delta(t) = r_p(t) - r_q(t) is outside the open box E,
+        E = { D : -(beta + e-_x) < D_x < beta + e+_x,  -(beta + e-_y) < D_y < beta + e+_y }
+
+with beta = L'_pq + a_p(inf) + a_q(inf) (L' of planners/margins.py:sampled_separation, a(inf) the
+saturated position margin a(2)) and the expansions e+_ax = T max(0, -min Dv_ax), e-_ax = T max(0, max
+Dv_ax) over every relative velocity Dv = s_p d_p - s_q d_q the two continuations can have (speeds in
+[s_fwd, V_radius] of each vehicle). Why these numbers: the sampled avoidance that will check every future
+step of the continuations wants, on each interval [t_i, t_i + T], one face (axis, sign) of the L' + b box
+with sign Delta_ax >= L' + b at BOTH ends. Face (ax, +) at both ends is implied by Delta_ax(t_i) >=
+beta + max(0, -Dv_ax) T, face (ax, -) by -Delta_ax(t_i) >= beta + max(0, Dv_ax) T; a point outside E
+satisfies one of these, and beta >= L' + a_p(j) + a_q(j + age) for every j because a saturates. So S at
+every t >= t_H implies the sampled check of every later step of the continuations, which is what the
+candidates of all later steps need; continuous-time separation >= L follows as for any sampled interval.
+
+**S as rows.** Write p's continuation by its along-track position a = d_p . (r - O_p) on its lane and
+q's by the distance nu >= 0 it has flown along its ray since t_H. Delta is affine in (a, nu), so the
+conflict region Q = {(a, nu): Delta in closure(E), nu >= 0} is a convex polygon in the (a, nu) plane;
+the pair's continuations trace the ray (a* + s_p tau, s_q tau), tau >= 0, a* = p's along-track position
+at t_H. A line misses a convex polygon iff all its vertices lie on one side (and its recession
+directions point to that side), so, with kappa_v = nu_v / s_q (q's speed s_q is known in p's problem):
+
+    p first:   a* + kappa_v s_p >= a_v   for every vertex (a_v, nu_v),   s_p r_nu - s_q r_a >= 0 per ray r
+    p second:  a* + kappa_v s_p <= a_v   for every vertex,                s_p r_nu - s_q r_a <= 0 per ray
+
+linear in p's variables (a*, s_p): one binary per pair and lane chooses the order, none where the
+reachable (a*, s_p) box settles it (both sides are monotone in a* and s_p, so the box's corners decide).
+The characterisation is exact, so q's S (imposed in q's problem against p's continuation, the same box E
+seen from q: -E) is p's S: the candidate of whichever vehicle solves later meets it.
+
+**Leaving.** A vehicle on its final lane reaches the goal box G: its continuation passes through the goal,
+and if its sample spacing V_radius T is at most 2 (G - a(inf)) / max(|d_x|, |d_y|) some sample lies in the
+box (to the disturbance margin), so it has left the problem, at the latest, where the continuation
+crosses the box's far edge: at along-track distance G / max(|d_x|, |d_y|) past the goal. Q is cut there
+(a <= a_end for p, nu <= nu_end for q); a vehicle that leaves is removed from the world, which is why the
+ordering need not hold beyond. Both views use the same rule and the same box, so they agree.
+
+Numbers: a route plan's terminal state is put on its lane exactly (:func:`snap_to_lane`, a deadbeat
+correction of the last two inputs across the lane, of the size of the LP tolerance), so continuations
+do not drift off their lanes over hundreds of kilometres.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.linear_model import simulate
+from planners.problem import Traj, VehicleModel
+from planners.route import Lane
+
+# Relative tolerance of the 2-D polygon geometry (vertex feasibility, parallel rows).
+_GEOM_EPS = 1e-9
+
+
+def forward_speed(vm: VehicleModel) -> float:
+    """s_fwd (m/s): the least speed along the lane a continuation may have: the ground speed a fixed-wing
+    vehicle has anyway, V_min - |w| (and 10 % of V in a wind stronger than V_min, so that a continuation
+    always moves on and leaves at its goal)."""
+    return float(max(vm.limits.v_min_mps - np.linalg.norm(vm.wind), 0.1 * vm.limits.v_max_mps))
+
+
+def speed_range(vm: VehicleModel) -> tuple[float, float]:
+    """[s_fwd, V_radius] (m/s): every speed a continuation of this vehicle can have."""
+    return forward_speed(vm), float(vm.v_radius_mps)
+
+
+@dataclass(frozen=True)
+class Ray:
+    """A continuation seen from another vehicle's problem: at time t_s (s) at r (2,) m, velocity v (2,)
+    m/s; leave_m: distance along v from r (m) beyond which the vehicle has left at its goal (inf: never)."""
+
+    t_s: float
+    r: np.ndarray
+    v: np.ndarray
+    leave_m: float
+
+    @property
+    def speed(self) -> float:
+        return float(np.linalg.norm(self.v))
+
+    @property
+    def d(self) -> np.ndarray:
+        return self.v / self.speed
+
+    def moved_to(self, t_s: float) -> "Ray":
+        """The same continuation at a later time t_s (s)."""
+        dt = t_s - self.t_s
+        return Ray(t_s, self.r + self.v * dt, self.v, self.leave_m - self.speed * dt)
+
+
+def leave_distance(vm: VehicleModel, d: np.ndarray, G_tol: float) -> float:
+    """Along-track distance (m) past the goal at which a continuation through the goal has surely left
+    (inf when the sample spacing could jump over the box); see the module doc."""
+    dmax = float(np.max(np.abs(d)))
+    if vm.v_radius_mps * vm.T_s > 2.0 * (G_tol - vm.margins.a[-1]) / dmax:
+        return math.inf
+    return G_tol / dmax
+
+
+def ray_of(vm: VehicleModel, t_end_s: float, x_end: np.ndarray, goal: np.ndarray, G_tol: float,
+           tol: float) -> Ray:
+    """The continuation of a plan ending at t_end_s in state x_end (4,): it leaves at its goal when it
+    passes through it (to tol, m)."""
+    r, v = np.asarray(x_end[:2], float), np.asarray(x_end[2:], float)
+    s = float(np.linalg.norm(v))
+    leave = math.inf
+    if s > 0:
+        d = v / s
+        g = np.asarray(goal, float) - r
+        if abs(d[0] * g[1] - d[1] * g[0]) <= tol and d @ g > -G_tol:
+            extra = leave_distance(vm, d, G_tol)
+            leave = float(d @ g) + extra if math.isfinite(extra) else math.inf
+    return Ray(float(t_end_s), r, v, leave)
+
+
+def lane_end(vm: VehicleModel, lane: Lane, G_tol: float) -> float:
+    """a_end (m): along-track position on the lane beyond which the vehicle has left (inf if not final)."""
+    if not lane.final:
+        return math.inf
+    extra = leave_distance(vm, lane.d, G_tol)
+    return lane.length_m + extra if math.isfinite(extra) else math.inf
+
+
+def exclusion_box(beta: float, T_s: float, d_p: np.ndarray, rng_p: tuple[float, float], d_q: np.ndarray,
+                  rng_q: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) (2,) m of the box E around Delta = r_p - r_q that the continuations must keep out of."""
+    lo, hi = np.empty(2), np.empty(2)
+    for ax in range(2):
+        vp = (rng_p[0] * d_p[ax], rng_p[1] * d_p[ax])
+        vq = (rng_q[0] * d_q[ax], rng_q[1] * d_q[ax])
+        dv_min, dv_max = min(vp) - max(vq), max(vp) - min(vq)
+        hi[ax] = beta + T_s * max(0.0, -dv_min)
+        lo[ax] = -beta - T_s * max(0.0, dv_max)
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """The conflict region Q of a lane against a ray, in (a, nu): vertices (k, 2) and recession
+    directions (m, 2); empty when the continuations can never come within E."""
+
+    vertices: np.ndarray
+    rays: np.ndarray
+    s_q: float
+
+    @property
+    def empty(self) -> bool:
+        return self.vertices.shape[0] == 0
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each condition as coef_a * a* + coef_s * s_p - rhs, to be >= 0 for 'p first' and <= 0 for
+        'p second': (coef_a, coef_s, rhs) arrays."""
+        ca = np.concatenate([np.ones(len(self.vertices)), np.zeros(len(self.rays))])
+        cs = np.concatenate([self.vertices[:, 1] / self.s_q, self.rays[:, 1]])
+        rhs = np.concatenate([self.vertices[:, 0], self.s_q * self.rays[:, 0]])
+        return ca, cs, rhs
+
+    def margins(self, a_star: float, s_p: float) -> tuple[float, float]:
+        """(how far 'p first' holds, how far 'p second' holds) at (a*, s_p): >= 0 holds (vertex rows in
+        m, recession rows in m/s)."""
+        ca, cs, rhs = self.rows()
+        val = ca * a_star + cs * s_p - rhs  # vertex rows in m, recession rows in m/s
+        return float(np.min(val, initial=np.inf)), float(np.min(-val, initial=np.inf))
+
+
+def conflict_region(lane: Lane, ray: Ray, lo: np.ndarray, hi: np.ndarray, a_end: float) -> Conflict:
+    """Q for p on ``lane`` (its continuation from the time of ``ray``) against q's ``ray``, box E = [lo, hi]
+    (m), p leaving beyond a_end and q beyond ray.leave_m (m, inf: never)."""
+    d_p, d_q = lane.d, ray.d
+    c = lane.origin - ray.r
+    A, b = [], []
+    for ax in range(2):
+        nrm = np.array([d_p[ax], -d_q[ax]])
+        if np.max(np.abs(nrm)) < _GEOM_EPS:
+            if not (lo[ax] <= c[ax] <= hi[ax]):
+                return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
+            continue
+        A += [nrm, -nrm]
+        b += [hi[ax] - c[ax], c[ax] - lo[ax]]
+    A.append(np.array([0.0, -1.0]))
+    b.append(0.0)
+    if math.isfinite(ray.leave_m):
+        if ray.leave_m < 0:
+            return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
+        A.append(np.array([0.0, 1.0]))
+        b.append(ray.leave_m)
+    if math.isfinite(a_end):
+        A.append(np.array([1.0, 0.0]))
+        b.append(a_end)
+    A, b = np.array(A), np.array(b)
+    scale = 1.0 + float(np.max(np.abs(b)))
+    verts = []
+    for i, j in itertools.combinations(range(len(b)), 2):
+        M = A[[i, j]]
+        if abs(np.linalg.det(M)) < _GEOM_EPS:
+            continue
+        z = np.linalg.solve(M, b[[i, j]])
+        if np.all(A @ z <= b + _GEOM_EPS * scale):
+            if not any(np.max(np.abs(z - w)) <= _GEOM_EPS * scale for w in verts):
+                verts.append(z)
+    rays = []
+    if verts:
+        for a in A:
+            for sg in (1.0, -1.0):
+                r = sg * np.array([-a[1], a[0]])
+                r /= np.linalg.norm(r)
+                if np.all(A @ r <= _GEOM_EPS) and not any(np.allclose(r, w) for w in rays):
+                    rays.append(r)
+    return Conflict(np.array(verts).reshape(-1, 2), np.array(rays).reshape(-1, 2), ray.speed)
+
+
+def snap_to_lane(vm: VehicleModel, tr: Traj, lane: Lane) -> Traj:
+    """tr with its last two inputs corrected across the lane so that the terminal state lies on it
+    exactly (position and velocity; a deadbeat step in the lane's normal direction). The correction is of
+    the size of the solver's tolerance; the caller checks the result."""
+    H = tr.arrival
+    T = vm.T_s
+    n = lane.n
+    xH = tr.xs[H]
+    err = np.array([lane.cross(xH[:2]), float(n @ xH[2:])])
+    # normal position and velocity at H move by (3T^2/2, T) per unit of u_{H-2}, (T^2/2, T) of u_{H-1}
+    M = np.array([[1.5 * T * T, 0.5 * T * T], [T, T]])
+    al, be = np.linalg.solve(M, -err)
+    us = tr.us.copy()
+    us[H - 2] += al * n
+    us[H - 1] += be * n
+    return Traj(xs=simulate(tr.xs[0], us, T), us=us)
