@@ -34,6 +34,7 @@ from planners.common import (MilpOptions, Other, build_models, check_all, check_
                              pair_separation, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
                              traj_to_plan)
 from planners.checks import candidate_from
+from planners.route_dmpc import route_step, wants_routes
 from planners.solve import solve_single
 
 
@@ -55,6 +56,7 @@ class DMPCPlanner:
         self._replan: set[str] = set()
         self._arrived: set[str] = set()
         self._plan_goals: dict[str, np.ndarray] = {}  # the goal each stored plan was made for
+        self._route = None  # routes and legs, once some goal is beyond the horizon's reach (planners/route_dmpc.py)
         self.init_method: str | None = None
         self.tol = check_tolerance(setup, self.opts, self.models)
 
@@ -91,6 +93,8 @@ class DMPCPlanner:
 
     # ------------------------------------------------------------------ step
     def step(self, inp: PlannerInput) -> PlannerOutput:
+        if wants_routes(self, inp):
+            return route_step(self, inp)  # goals beyond the horizon's reach, or routes of several legs
         t0 = time.perf_counter()
         setup = self.setup
         T = setup.T_s
