@@ -10,7 +10,7 @@ f_along_max_mps2: 1.52
 f_max_mps2: 1.4
 f_max_rationale: "Along-track deceleration limits (no speed brake in the command set). tools/calibrate_airframe.py f16 --envelope (6000 m, altitude held): idle -2.43 m/s^2 at cruise 200 m/s and -1.52 at v_min 150 m/s; full throttle (afterburner) +6.4 at cruise, +5.6 at v_max 250 m/s; 45 deg bank gives 9.8 m/s^2 laterally. f_max = 1.4 (92 % of the idle deceleration at v_min). The band 150..250 m/s is the arrival case of seed 001."
 f_w_mps2: 0.2
-f_w_rationale: "harness calibrate f16 [--turbulence 3 --windspeed 7.7] (T = 5 s, replan mode, 427 steps of turns at F, speed changes, reversals and random plans at and inside the force bound in 158..250 m/s): largest ||w||_inf calm 0.097 (p99 0.074), MIL-SPEC severity 3 0.143 (p99 0.105), the largest on random plans at the force bound and turns at v_max. F_w = 0.2 covers both and leaves F - 3 sqrt2 F_w = 0.55 m/s^2 (limit F_w < 0.33). At the arrival planner's T = 1 s (harness calibrate f16 --T 1) the same manoeuvres give up to 1.05 (p50 0.11, p99 0.74): a 1-s step leaves no time for a bank change, so no F_w below the margin limit covers T = 1 and the arrival scenarios' ratios say so."
+f_w_rationale: "harness calibrate f16 [--turbulence 3 --windspeed 7.7] (T = 5 s, replan mode, 427 steps of turns at F, speed changes, reversals and random plans at and inside the force bound in 158..250 m/s; f16.calibration.yaml): largest ||w||_inf calm 0.091 (p99 0.072), MIL-SPEC severity 3 0.125 (p99 0.089), the largest on random plans at the force bound and turns at v_max. F_w = 0.2 covers both and leaves F - 3 sqrt2 F_w = 0.55 m/s^2 (limit F_w < 0.33). At the arrival planner's T = 1 s (harness calibrate f16 --T 1) the same manoeuvres give up to 2.9 (p50 0.08, p90 1.2): a 1-s step leaves no time for a bank reversal, so no F_w below the margin limit covers T = 1 and the arrival scenarios' ratios say so; the gains are chosen for those scenarios' arrival spread instead (gains below)."
 max_bank_deg: 45.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 25.0
@@ -23,13 +23,13 @@ gains:
   pitch_kd: 1.5
   balance_kp: 2.0
   balance_ki: 0.6
-  # The f16's turbine answers the throttle fast enough to share the along-track work with the elevator:
-  # speed_weight 0.7 gave 0.013 m/s^2 along-track at T = 5 against 0.044 with 1.0 (which also lost the
-  # arrival4 race: three aircraft never arrived) and 0.080 with 0 (altitude hold).
-  speed_weight: 0.7
-  # Its fly-by-wire roll channel lags more than a Cessna's ailerons: a weaker lateral acceleration loop and
-  # a longer preview halved the T = 1 reversal w (harness calibrate f16 --T 1: 2.4 -> 0.6 m/s^2).
-  lat_acc_k: 0.5
+  # Throttle on speed, elevator on height (speed_weight 0): the turbine answers the throttle fast enough
+  # for the arrival planner, and flying speed with the elevator (0.7) traded 15 m of height and put the
+  # arrival spread at 2.4 s (arrival4), 5.8 s (arrival_threat), 2.8 s (arrival_dropout); with 0 it is
+  # 0.05, 0.04 and 0.03 s.
+  speed_weight: 0.0
+  # Its fly-by-wire roll channel lags more than a Cessna's ailerons: a longer preview (when the world
+  # passes the plan's acceleration ahead) halved the T = 1 reversal w (harness calibrate f16 --T 1).
   preview_s: 0.6
   roll_kp: 1.2
   roll_kd: 0.25
