@@ -115,6 +115,21 @@ def _shifted(vm: VehicleModel, prev: Plan, t_s: float, x: np.ndarray) -> Traj | 
     return candidate_from(vm, pt.xs, pt.us, shift, x) if 0 <= shift <= pt.arrival else None
 
 
+def _grid(plan: Plan, t_s: float, T: float, n: int) -> np.ndarray:
+    """Positions (n+1, 2) of a plan at t_s + j T (planners/common.py:plan_grid), its continuation past its
+    end extrapolated in one go (a continuing plan is sampled far past its end every step)."""
+    age = (t_s - plan.t0_s) / T
+    k = int(round(age))
+    if abs(age - k) > 1e-9 or k < 0 or abs(plan.dt_s - T) > 1e-12 or k > plan.n_steps:
+        return plan_grid(plan, t_s, T, n)
+    avail = plan.positions_m[k:k + n + 1]
+    extra = n + 1 - avail.shape[0]
+    if extra <= 0:
+        return avail.copy()
+    steps = T * np.arange(1, extra + 1)[:, None]
+    return np.vstack([avail, plan.positions_m[-1] + steps * plan.velocities_mps[-1]])
+
+
 def _others(planner, p: str, t: float, new: dict, heard: dict, active: list, goals: dict) -> list[RouteOther]:
     setup = planner.setup
     T = setup.T_s
@@ -137,7 +152,7 @@ def _others(planner, p: str, t: float, new: dict, heard: dict, active: list, goa
                          planner.tol)
         else:
             T_q = max(plan_remaining(plan, t, T), 1)
-        rq = plan_grid(plan, t, T, T_q)
+        rq = _grid(plan, t, T, T_q)
         Lp = pair_separation(setup, vp, vq)
         Lb = np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
         out.append(RouteOther(other=Other(name=q, rq=rq, T_q=T_q, Lb=Lb), ray=ray, vm=vq))

@@ -85,10 +85,12 @@ def cost_scale(vm: VehicleModel) -> float:
 
 def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_arrive: float, H: int,
           lanes: tuple[Lane, ...], allow_arrival: bool, others: list[RouteOther], setup, input_weight: float,
-          tol: float, t_s: float, ref: Lane) -> tuple[Build, VehVars, Terminal]:
+          tol: float, t_s: float, ref: Lane, scheds: list[Schedule] | None = None
+          ) -> tuple[Build, VehVars, Terminal]:
     """The route sub-problem at time t_s (s) over H steps: lane options ``lanes``, arrival at the goal
-    box (G_plan, m) if ``allow_arrival``; orderings against the others' rays (leaving judged on G_arrive);
-    lateral travel charged across the leg ``ref``."""
+    box (G_plan, m) if ``allow_arrival``; orderings against the others' rays (leaving judged on G_arrive;
+    ``scheds``: those of :func:`orderings` when already computed); lateral travel charged across the leg
+    ``ref``."""
     bd = Build(tol=tol)
     vv = add_vehicle(bd, vm, x0, goal, G_plan, H, jmax=H if allow_arrival else 0, input_weight=input_weight,
                      open_terminal=True)
@@ -136,7 +138,10 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
         Lb = np.array([o.other.Lb[min(j, len(o.other.Lb) - 1)] for j in range(H + 1)])
         if o.other.rq.shape[0] >= min(H, o.other.T_q) + 1:
             add_avoidance(bd, vv, Lb, rq=o.other.rq, T_q=o.other.T_q)
-    for sc in orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s):
+    if scheds is None:
+        scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s)
+    for sc0 in scheds:
+        sc = Schedule(lane=sc0.lane, name=sc0.name, conflict=sc0.conflict, cols=(None, None))
         lane, c = lanes[sc.lane], lam[sc.lane]
         a_lo, a_hi = _range(lane.d, lo, hi) - lane.d @ lane.origin
         cols_ = _add_schedule(bd, vv, lane, c, sc.conflict, (a_lo, a_hi), (s_fwd, v_rad), tol)
@@ -260,13 +265,45 @@ def extract(bd: Build, vv: VehVars, term: Terminal, x: np.ndarray) -> tuple[Traj
     return snap_to_lane(vv.vm, tr, term.lanes[i]), Choice(i)
 
 
+def _at(arr: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Margins at steps idx (saturating, as planners/margins.py:Margins.a_at)."""
+    return arr[np.minimum(idx, len(arr) - 1)]
+
+
+def _own_ok(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, tol: float) -> bool:
+    """planners/checks.py:check_vehicle finds nothing (the same comparisons, vectorised: it runs on every
+    candidate of every step)."""
+    lim, mg = vm.limits, vm.margins
+    n = tr.arrival
+    j = np.arange(1, n + 1)
+    air = tr.xs[1:, 2:] - vm.wind
+    if np.any(np.max(air @ vm.G.T, axis=1) > lim.v_max_mps - _at(mg.c, j) + tol):
+        return False
+    if vm.G_in is not None and np.any(np.max(air @ vm.G_in.T, axis=1) < lim.v_min_mps + _at(mg.c, j) - tol):
+        return False
+    if np.any(np.max(tr.us @ vm.G.T, axis=1) > lim.f_max_mps2 - _at(mg.d, j - 1) + tol):
+        return False
+    return float(np.max(np.abs(tr.xs[n, :2] - goal))) <= G_tol - mg.a_at(n) + tol
+
+
+def _pair_ok(tr: Traj, rq: np.ndarray, T_q: int, Lb: np.ndarray, tol: float) -> bool:
+    """planners/checks.py:check_pair finds nothing (vectorised)."""
+    n = min(tr.arrival, T_q)
+    if n <= 0:
+        return True
+    dx = tr.xs[:n + 1, :2] - rq[:n + 1]
+    face = np.column_stack([dx[:, 0], -dx[:, 0], dx[:, 1], -dx[:, 1]]) >= (Lb[:n + 1] - tol)[:, None]
+    return bool(np.all(np.any(face[:-1] & face[1:], axis=1)))
+
+
 def check(vm: VehicleModel, tr: Traj, choice: Choice, lanes: tuple[Lane, ...], schedules: list[Schedule],
           goal: np.ndarray, G_plan: float, others: list[RouteOther], tol: float) -> list[str]:
     """Violations (text) of every constraint of the route sub-problem by tr with terminal ``choice``
     (lane options ``lanes``, orderings ``schedules`` from :func:`orderings`)."""
     n = tr.arrival
     xN = tr.xs[n]
-    out = check_vehicle(vm, tr, goal if choice.arrives else xN[:2], G_plan, tol)
+    g = goal if choice.arrives else xN[:2]
+    out = [] if _own_ok(vm, tr, g, G_plan, tol) else check_vehicle(vm, tr, g, G_plan, tol)
     if not choice.arrives:
         lane = lanes[choice.lane]
         if not on_lane(lane, xN[:2], xN[2:], tol):
@@ -282,7 +319,8 @@ def check(vm: VehicleModel, tr: Traj, choice: Choice, lanes: tuple[Lane, ...], s
             if max(first, second) < -tol:
                 out.append(f"vs {sc.name}: continuations cross (first {first:.4g}, second {second:.4g})")
     for o in others:
-        out += [f"vs {o.other.name}: {msg}" for msg in check_pair(tr, o.other.rq, o.other.T_q, o.other.Lb, tol)]
+        if not _pair_ok(tr, o.other.rq, o.other.T_q, o.other.Lb, tol):
+            out += [f"vs {o.other.name}: {msg}" for msg in check_pair(tr, o.other.rq, o.other.T_q, o.other.Lb, tol)]
     return out
 
 

@@ -23,7 +23,8 @@ from planners.problem import Traj, VehicleModel, reach_boxes
 from planners.route import Lane
 from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, build, check, cost_scale, extract,
                                     lane_of, objective, orderings, start)
-from planners.solve import OPTIMAL, SMALL_GAIN
+from planners.anchored import localize, own_arrival_bound, relaxed_arrival_bound
+from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
 
 # Cost (steps) within which a candidate at the progress bound counts as optimal: what one step of the
 # disturbance moves the measured state (and with it the bound) ahead of the candidate, which the
@@ -31,18 +32,71 @@ from planners.solve import OPTIMAL, SMALL_GAIN
 _BOUND_TOL = 0.05
 
 
-def progress_bound(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int) -> float:
-    """Largest along-track position (m) on ``lane`` any plan can have at step H: per step the speed along
-    d is at most the speed polygon's extent along d (less c(j)) and grows by at most T times the force
-    polygon's extent along d (less d(i)); positions follow the ZOH chord r_{j+1} = r_j + T (v_j+v_{j+1})/2."""
+def _speed_sums(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int):
+    """For the lambdas of :func:`progress_bound`: w (k, 2), and per step j = 1..H the bound m_j(w) on
+    w . v_j (k, H) from the speed polygon (less c(j), about the wind) and the force polygon's reach."""
     T, mg, lim = vm.T_s, vm.margins, vm.limits
+    d, n = lane.d, lane.n
+    steps = np.arange(H + 1)
+    # the least bound has w along a face normal g of the speed polygon: lambda = -(d x g) / (n x g)
+    G = vm.G
+    front = G[G @ d > 1e-9]
+    lam_f = -(d[0] * front[:, 1] - d[1] * front[:, 0]) / (n[0] * front[:, 1] - n[1] * front[:, 0])
+    lam = np.concatenate([np.linspace(-1.0, 1.0, 21), lam_f[np.abs(lam_f) <= 3.0]])
+    w = d[None, :] + lam[:, None] * n[None, :]  # (k, 2)
+    sup1 = np.max(w @ polygon_vertices(G, 1.0).T, axis=1)  # the speed polygon scales with its bound
+    v0 = np.asarray(x0[2:], float)
+    f_rad = (lim.f_max_mps2 - mg.d[np.minimum(steps[:H], len(mg.d) - 1)]) / np.cos(np.pi / G.shape[0])
+    reach = T * np.cumsum(f_rad)  # |v_j - v_0| <= reach[j - 1]
+    vb = lim.v_max_mps - mg.c[np.minimum(steps[1:], len(mg.c) - 1)]
+    m = np.minimum(sup1[:, None] * vb[None, :] + (w @ vm.wind)[:, None],
+                   (w @ v0)[:, None] + np.linalg.norm(w, axis=1)[:, None] * reach[None, :])
+    return lam, w, m
+
+
+def progress_bound(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int) -> float:
+    """Largest along-track position (m) on ``lane`` any plan ending on it can have at step H.
+
+    Positions follow the ZOH chord, r_H - r_0 = T (v_0/2 + v_1 + .. + v_{H-1} + v_H/2), and the plan must
+    end on the lane: n . (r_H - r_0) = -cross(r_0), v_H = s d. For any lambda, with w = d + lambda n,
+    d . (r_H - r_0) = w . (r_H - r_0) + lambda cross(r_0), and w . v_j is at most the speed polygon's
+    support in w (less c(j), about the wind) and at most w . v_0 + |w| T sum_{i<j} F_rad(i) (the force
+    polygon's vertex radius less d(i)); w . v_H = s <= the largest speed along d. Every lambda gives an
+    upper bound (a Lagrangian one); the least over the lambdas that put w along a face normal (where the
+    least one lies when the force bound does not bind) and a grid is taken. (Without the lambda term the
+    bound would allow flying along a polygon vertex that is faster than the lane's direction.)"""
+    lam, w, m = _speed_sums(vm, x0, lane, H)
     d = lane.d
-    ext = float(np.max(polygon_vertices(vm.G, 1.0) @ d))  # the polygons scale with their bound
-    dw = float(d @ vm.wind)
-    a = [float(d @ x0[2:])]
-    for j in range(1, H + 1):
-        a.append(min((lim.v_max_mps - mg.c_at(j)) * ext + dw, a[-1] + T * (lim.f_max_mps2 - mg.d_at(j - 1)) * ext))
-    return lane.along(x0[:2]) + T * float(sum((a[j] + a[j + 1]) / 2.0 for j in range(H)))
+    v0 = np.asarray(x0[2:], float)
+    gd = vm.G @ d
+    ok = gd > 1e-12
+    s_max = float(np.min((vm.limits.v_max_mps - vm.margins.c_at(H) + vm.G[ok] @ vm.wind) / gd[ok]))
+    s_max = min(s_max, float(np.max(m[:, H - 1])))
+    tot = (w @ v0) / 2.0 + np.sum(m[:, :H - 1], axis=1) + s_max / 2.0
+    return float(np.min(lane.along(x0[:2]) + vm.T_s * tot + lam * lane.cross(x0[:2])))
+
+
+def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, lane: Lane, H: int) -> int | None:
+    """The earliest step j <= H at which the goal box (G - a(j), m) can be reached (a lower bound on any
+    plan's arrival; the goal lies on ``lane``), or None. The bound of :func:`progress_bound` with the
+    plan's end anywhere in the box: along-track it must reach the box's near corner d . (g - O) - (G -
+    a(j)) |d|_1, across the lane it may end within (G - a(j)) |n|_1 of it, at any velocity."""
+    lam, w, m = _speed_sums(vm, x0, lane, H)
+    d, n = lane.d, lane.n
+    v0 = np.asarray(x0[2:], float)
+    # w . (r_j - r_0) <= T (w . v_0 / 2 + m_1 + .. + m_{j-1} + m_j / 2)
+    csum = np.cumsum(m, axis=1)
+    tot = (w @ v0)[:, None] / 2.0 + csum - m / 2.0  # (k, H): column j-1 for step j
+    cross0 = lane.cross(x0[:2])
+    a = np.array([vm.margins.a_at(j) for j in range(1, H + 1)])
+    e = np.maximum(G - a, 0.0)
+    lat = e[None, :] * float(np.sum(np.abs(n)))
+    # d . dr = w . dr - lambda n . dr, n . dr in [-lat - cross0, lat - cross0]
+    ub = lane.along(x0[:2]) + vm.T_s * tot + np.abs(lam)[:, None] * lat + lam[:, None] * cross0
+    need = lane.along(goal) - e * float(np.sum(np.abs(d)))
+    ok = (np.min(ub, axis=0) >= need - 1e-9) & (e > 0)
+    idx = np.nonzero(ok)[0]
+    return int(idx[0]) + 1 if idx.size else None
 
 
 def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: float, ref: Lane) -> float:
@@ -72,23 +126,41 @@ def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: floa
     return None
 
 
+def _own_arrival(vm, x0, goal, G, H, lane, tol, lpb, seed, j_hi=None) -> tuple[int | None, int]:
+    """(the earliest arrival step <= H that the vehicle's own constraints allow, or None; LP work). The
+    closed-form bounds first (reach boxes, :func:`arrival_bound`); LPs (planners/anchored.py) only for
+    the steps they leave open below j_hi (default H + 1)."""
+    j_hi = H + 1 if j_hi is None else j_hi
+    j0 = earliest_arrival(vm, x0, goal, G, H)
+    if j0 is not None:
+        jb = arrival_bound(vm, x0, goal, G, lane, H)
+        j0 = None if jb is None else max(j0, jb)
+    if j0 is None or j0 >= j_hi:
+        return j0, 0
+    got = own_arrival_bound(vm, x0, goal, G, j_hi, tol, lpb, seed)  # (j, work[, stopped])
+    j, w = int(got[0]), int(got[1])
+    return (j if j < j_hi else j_hi), w
+
+
 def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_arrive: float,
                 lanes: tuple[Lane, ...], others: list[RouteOther], cand: Traj | None, cand_choice: Choice | None,
                 setup: PlannerSetup, opts: MilpOptions, step: int, tol: float, t_s: float,
                 budget: Budget, gap: float, input_weight: float, ref: Lane) -> tuple[Traj, Choice, SolveStats]:
-    """One route sub-problem at time t_s (s). Its horizon is the full one while the plan ends on a lane
-    (options ``lanes``, and arrival where the reach boxes allow it), the candidate's arrival once the plan
-    arrives (then ``lanes`` is empty, as in planners/solve.py); lateral travel is charged across the leg
-``ref``. The MILP's gap is absolute (``gap`` steps): its objective carries the route's length. Never raises on a bad state: with no plan
-    at all it flies the candidate (or constant velocity) and says so (infeasible)."""
+    """One route sub-problem at time t_s (s).
+
+    Its horizon is the full one while the plan ends on a lane (options ``lanes``; arrival too where the
+    vehicle's own constraints allow it), the candidate's arrival once the plan arrives (then ``lanes`` is
+    empty, as in planners/solve.py). Lateral travel is charged across the leg ``ref``. The MILP's gap is
+    absolute (``gap`` steps): the objective carries the rest of the route. With ``opts.local_radius``
+    the MILP is a neighbourhood search around the best plan so far (planners/anchored.py:localize, and
+    its minimum-speed sectors kept). Never raises on a bad state: with no plan at all it flies the
+    candidate (or constant velocity) and says so (infeasible)."""
     t0 = time.perf_counter()
     arriving = cand is not None and cand_choice is not None and cand_choice.arrives
     if arriving:
         lanes = ()
     H = cand.arrival if arriving else vm.N
     extra: dict[str, Any] = {"route_lanes": [l.index for l in lanes], "horizon": H}
-    j_min = earliest_arrival(vm, x0, goal, G_plan, H) if (arriving or (lanes and lanes[-1].final)) else None
-    allow_arrival = j_min is not None
     scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s) if lanes else []
     cand_ok = False
     if cand is not None:
@@ -96,6 +168,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         cand_ok = not viol
         if viol:
             extra["candidate_violations"] = viol[:3]
+    lpb = Budget(lp_iterations=opts.lp_iteration_limit, time_limit_s=budget.time_limit_s)
     work = 0
 
     def stats(status, ch, fallback=False, infeasible=False, timed_out=False, gap_=float("nan")):
@@ -105,23 +178,37 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                           infeasible=infeasible, timed_out=timed_out, work=work, extra=extra)
 
     anchored = opts.strategy == "anchored"
+    j_own = None
+    if arriving or lanes[-1].final:
+        # arrival steps: the earliest the vehicle's own constraints allow; for an arriving candidate only
+        # the steps before its own arrival are in question
+        j_hi = cand.arrival if (arriving and cand_ok) else None
+        j_own, w = _own_arrival(vm, x0, goal, G_plan, H, ref, tol, lpb, setup.seed, j_hi)
+        work += w
+        if j_own is not None and j_own > H:
+            j_own = None
+        extra["own_bound"] = j_own
     if cand_ok and anchored:
-        if arriving and cand.arrival <= j_min:
-            extra["solved_by"] = "reach bound"  # no plan arrives earlier; the path was polished when made
+        if arriving and (j_own is None or j_own >= cand.arrival):
+            extra["solved_by"] = "own-dynamics bound"  # the path itself was polished when it was made
             return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
-        if not arriving and not allow_arrival:
+        if not arriving and j_own is None:
             c_cand = lane_cost(vm, cand, lanes[cand_choice.lane], H, input_weight, ref)
             lb = lower_bound(vm, x0, lanes, H)
             extra["progress_gap"] = c_cand - lb
             if c_cand <= lb + _BOUND_TOL:
                 extra["solved_by"] = "progress bound"
                 return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
+    allow_arrival = j_own is not None
     bd, vv, term = build(vm, x0, goal, G_plan, G_arrive, H, lanes, allow_arrival, others, setup, input_weight,
-                         tol, t_s, ref)
+                         tol, t_s, ref, scheds)
+    if allow_arrival:
+        for j, c in vv.bcols.items():
+            if j < j_own:
+                bd.milp.ub[c] = 0.0  # proven impossible by the own-dynamics bound
     extra.update(n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols, n_bin_avoid=bd.n_bin_avoid,
                  n_orderings=len(term.schedules))
     integ = np.nonzero(np.array(bd.milp.integer, bool))[0]
-    lpb = Budget(lp_iterations=opts.lp_iteration_limit, time_limit_s=budget.time_limit_s)
     lp = None
     best = [None, None, np.inf, None]  # trajectory, choice, cost, its column vector
 
@@ -138,20 +225,27 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
 
     terminal_cols = set(vv.bcols.values()) | set(term.lam) | {c for sc in term.schedules for c in sc.cols if c is not None}
 
-    def polish(x_int, x_term=None) -> None:
-        """The best plan with these combinatorial choices (faces, sectors, terminal, orderings): one LP.
-        x_term: take the terminal and orderings from this vector instead."""
+    def session() -> LpSession:
         nonlocal lp
         if lp is None:
             lp = LpSession(bd.milp, lpb, setup.seed)
+        return lp
+
+    def polish(x_int, x_term=None) -> None:
+        """The best plan with these combinatorial choices (faces, sectors, terminal, orderings): one LP.
+        x_term: take the terminal and orderings from this vector instead."""
         fix = {int(c): float(round((x_term if (x_term is not None and c in terminal_cols) else x_int)[c]))
                for c in integ}
-        xa, _ = lp.solve(fix, fix)
+        xa, _ = session().solve(fix, fix)
         if xa is not None:
             offer(*extract(bd, vv, term, xa))
 
     if cand is not None and cand_ok:
-        offer(cand, cand_choice)
+        best[:] = [cand, cand_choice, np.inf, start(bd, vv, term, cand, cand_choice)]
+        if best[3] is None:
+            best[:] = [None, None, np.inf, None]
+        else:
+            best[2] = objective(bd, best[3])
     elif cand is None and not allow_arrival:
         # from scratch: flying straight on is the natural incumbent when it meets every constraint
         cv = coast(x0, H, vm.T_s)
@@ -162,8 +256,17 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
     if anchored and x_seed is not None:
         polish(x_seed)  # (also repairs a candidate the disturbance pushed out of its constraints)
         if best[0] is not None:
-            xr, infeas = lp.solve({}, {})
-            bound = objective(bd, xr) if xr is not None else (np.inf if infeas else -np.inf)
+            if best[1].arrives:
+                # no earlier arrival even with every binary relaxed (the arrival step fixed): keep it
+                j_rel = relaxed_arrival_bound(vv, j_own, best[0].arrival, session())
+                bound = j_rel if j_rel < best[0].arrival else best[2]
+            elif allow_arrival:
+                bound = -np.inf  # arriving within the horizon may be possible: let the MILP look
+            else:
+                bound = lower_bound(vm, x0, lanes, H)  # closed form first; the LP relaxation if it is not enough
+                if best[2] - bound >= opts.mip_min_gain:
+                    xr, infeas = session().solve({}, {})
+                    bound = max(bound, objective(bd, xr) if xr is not None else (np.inf if infeas else -np.inf))
             extra["relaxation_bound"] = bound
             if best[2] - bound < opts.mip_min_gain:
                 work += lp.work
@@ -171,10 +274,18 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                 return best[0], best[1], stats(OPTIMAL if best[2] - bound <= 1e-6 else SMALL_GAIN, best[1],
                                                gap_=max(best[2] - bound, 0.0) / max(abs(best[2]), 1e-9))
     extra["solved_by"] = "MILP"
+    n_fixed = 0
+    if best[0] is not None and opts.local_radius is not None and anchored:
+        n_fixed = localize(bd, best[0], opts.local_radius, tol)
+        for c in bd.speed_step:  # the incumbent's minimum-speed sectors: turns of the size avoidance needs
+            bd.milp.lb[c] = bd.milp.ub[c] = float(round(best[3][c]))
+            n_fixed += 1
+        extra["localized"] = n_fixed
     res = bd.milp.solve(budget, 0.0, start=best[3] if (best[3] is not None and opts.mip_start) else None,
                         seed=setup.seed, mip_abs_gap=gap, highs_options=opts.highs_options)
     work += res.work
     extra.update(hard_time_s=res.time_s, objective=res.objective, start_accepted=res.start_accepted)
+    status = NEIGHBOURHOOD if (n_fixed and res.status == OPTIMAL) else res.status
     if res.x is not None:
         before = best[0]
         offer(*extract(bd, vv, term, res.x))
@@ -186,7 +297,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         work += lp.work
     if best[0] is not None:
         fb = best[0] is cand and res.timed_out
-        return best[0], best[1], stats(res.status, best[1], fallback=fb, timed_out=res.timed_out, gap_=res.mip_gap)
+        return best[0], best[1], stats(status, best[1], fallback=fb, timed_out=res.timed_out, gap_=res.mip_gap)
     # nothing feasible: the assumptions broke (or the state is off every lane); fly the candidate
     if cand is not None:
         return cand, cand_choice, stats(res.status, cand_choice, fallback=True, infeasible=True,

@@ -76,7 +76,6 @@ do not drift off their lanes over hundreds of kilometres.
 """
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -227,23 +226,26 @@ def conflict_region(lane: Lane, ray: Ray, lo: np.ndarray, hi: np.ndarray, a_end:
         b.append(a_end)
     A, b = np.array(A), np.array(b)
     scale = 1.0 + float(np.max(np.abs(b)))
+    # every pair of boundary lines, intersected in closed form (Cramer's rule); keep the feasible points
+    i, j = np.triu_indices(len(b), 1)
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    ok = np.abs(det) >= _GEOM_EPS
+    i, j, det = i[ok], j[ok], det[ok]
+    z = np.column_stack([(b[i] * A[j, 1] - b[j] * A[i, 1]) / det, (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
+    z = z[np.all(z @ A.T <= b + _GEOM_EPS * scale, axis=1)]
     verts = []
-    for i, j in itertools.combinations(range(len(b)), 2):
-        M = A[[i, j]]
-        if abs(np.linalg.det(M)) < _GEOM_EPS:
-            continue
-        z = np.linalg.solve(M, b[[i, j]])
-        if np.all(A @ z <= b + _GEOM_EPS * scale):
-            if not any(np.max(np.abs(z - w)) <= _GEOM_EPS * scale for w in verts):
-                verts.append(z)
+    for w in z:
+        if not any(np.max(np.abs(w - v)) <= _GEOM_EPS * scale for v in verts):
+            verts.append(w)
     rays = []
     if verts:
-        for a in A:
-            for sg in (1.0, -1.0):
-                r = sg * np.array([-a[1], a[0]])
-                r /= np.linalg.norm(r)
-                if np.all(A @ r <= _GEOM_EPS) and not any(np.allclose(r, w) for w in rays):
-                    rays.append(r)
+        r = np.column_stack([-A[:, 1], A[:, 0]])  # the boundary lines' directions, both ways
+        r = np.vstack([r, -r])
+        r = r / np.linalg.norm(r, axis=1)[:, None]
+        r = r[np.all(r @ A.T <= _GEOM_EPS, axis=1)]
+        for w in r:
+            if not any(np.allclose(w, v) for v in rays):
+                rays.append(w)
     return Conflict(np.array(verts).reshape(-1, 2), np.array(rays).reshape(-1, 2), ray.speed)
 
 
