@@ -29,22 +29,23 @@ from planners.solution import extract
 
 
 def own_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int, tol: float,
-                      budget: Budget, seed: int = 0) -> tuple[int, int]:
-    """(j, work): the smallest arrival step j < H that the vehicle's own constraints (dynamics, speed and
-    force polygons, tightened terminal box; minimum speed relaxed) allow, or H when none does. work: the
-    simplex iterations spent."""
+                      budget: Budget, seed: int = 0) -> tuple[int, int, bool]:
+    """(j, work, stopped): the smallest arrival step j < H that the vehicle's own constraints (dynamics,
+    speed and force polygons, tightened terminal box; minimum speed relaxed) allow, or H when none does;
+    work: the simplex iterations spent; stopped: an LP hit its budget (j is then no proven bound beyond
+    that LP's step)."""
     if H <= 1:
-        return H, 0
+        return H, 0, False
     bd = Build(tol=tol)
     vv = add_vehicle(bd, vm, x0, goal, G_tol, H - 1, input_weight=0.0)
     if vv is None:
-        return H, 0  # the reach boxes already exclude every earlier step
+        return H, 0, False  # the reach boxes already exclude every earlier step
     lp = LpSession(bd.milp, budget, seed, zero_cost=True)
     for j in sorted(vv.bcols):
         _, infeasible = lp.solve(*_arrival_bounds(vv, j))
         if not infeasible:  # feasible, or not proven infeasible within the budget: no bound beyond j
-            return j, lp.work
-    return H, lp.work
+            return j, lp.work, lp.stopped > 0
+    return H, lp.work, False
 
 
 def _arrival_bounds(vv: VehVars, j: int) -> tuple[dict[int, float], dict[int, float]]:

@@ -250,6 +250,7 @@ class LpSession:
         self._changed = np.zeros(0, np.int32)
         self.work = 0
         self.n_solves = 0
+        self.stopped = 0  # solves stopped by the budget (no answer, no proof)
         h = _quiet_highs()
         h.setOptionValue("threads", 1)
         h.setOptionValue("random_seed", int(seed) % 2147483647)
@@ -283,6 +284,8 @@ class LpSession:
         self.work += max(int(info.simplex_iteration_count), 0)
         self.n_solves += 1
         ms = h.getModelStatus()
+        if ms in _BUDGET_STATUSES:
+            self.stopped += 1
         if ms != highspy.HighsModelStatus.kOptimal:
             return None, ms == highspy.HighsModelStatus.kInfeasible
         return np.array(h.getSolution().col_value, float), False

@@ -35,7 +35,7 @@ class _Hard:
     status: str = "not built"
     mip_gap: float = float("nan")
     timed_out: bool = False
-    only_start: bool = False  # the solve stopped on its budget with nothing better than the candidate
+    milp_timed_out: bool = False  # the MILP itself stopped on its budget
     work: int = 0
     extra: dict = field(default_factory=dict)
 
@@ -55,7 +55,9 @@ def _milp(bd: Build, vv, vm, goal, G_tol, others, start, budget: Budget, gap, se
     res = bd.milp.solve(budget, gap, start=start, seed=setup.seed, mip_abs_gap=opts.mip_abs_gap,
                         highs_options=opts.highs_options)
     out.work += res.work
-    out.status, out.mip_gap, out.timed_out = res.status, res.mip_gap, res.timed_out
+    out.status, out.mip_gap = res.status, res.mip_gap
+    out.milp_timed_out = res.timed_out
+    out.timed_out = out.timed_out or res.timed_out  # (an LP of the anchored path may have stopped too)
     out.extra.update(hard_time_s=res.time_s, n_binaries=bd.n_bin_avoid + bd.n_bin_speed + len(vv.bcols),
                      n_bin_avoid=bd.n_bin_avoid, n_rows=bd.milp.n_rows, n_cols=bd.milp.n_cols,
                      start_accepted=res.start_accepted, objective=res.objective)
@@ -92,8 +94,8 @@ def _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, 
             remaining *= 0.5  # keep half of the time for the softened re-solve
         budget = budget.with_time(remaining)
     out.tr = _milp(bd, vv, vm, goal, G_tol, others, start, budget, gap, setup, opts, tol, out)
-    if out.tr is not None and out.timed_out and cand is not None and cand_ok and _same(out.tr, cand):
-        out.tr, out.only_start = None, True  # the budget left only the MIP start: that is the candidate
+    if out.tr is not None and out.milp_timed_out and cand is not None and cand_ok and _same(out.tr, cand):
+        out.tr = None  # the budget left only the MIP start: that is the candidate (flown as the fallback)
     return out
 
 
@@ -103,8 +105,9 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
     H = cand.arrival
     out.extra["horizon"] = H
     lpb = Budget(lp_iterations=opts.lp_iteration_limit, time_limit_s=budget.time_limit_s)
-    j_own, w = own_arrival_bound(vm, x0, goal, G_tol, H, tol, lpb, setup.seed)
+    j_own, w, stopped = own_arrival_bound(vm, x0, goal, G_tol, H, tol, lpb, setup.seed)
     out.work += w
+    out.timed_out = stopped
     out.extra["own_bound"] = j_own
     if j_own >= H:
         out.tr = cand
@@ -124,11 +127,13 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
     out.extra["anchored_arrival"] = inc.arrival if inc is not cand else None
     if inc.arrival <= j_own:
         out.work += lp.work
+        out.timed_out = out.timed_out or lp.stopped > 0
         out.tr = inc
         out.extra["solved_by"] = "anchored LP"
         return out
     j_rel = relaxed_arrival_bound(vv, j_own, inc.arrival, lp)
     out.work += lp.work
+    out.timed_out = out.timed_out or lp.stopped > 0
     out.extra["relaxation_bound"] = j_rel
     if j_rel >= inc.arrival:
         out.tr = inc
@@ -149,11 +154,10 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
     if budget.time_limit_s is not None:
         budget = budget.with_time(max(budget.time_limit_s - (time.perf_counter() - t0), 1e-3))
     tr = _milp(bd, vv, vm, goal, G_tol, others, start, budget, gap, setup, opts, tol, out)
-    if tr is None or (out.timed_out and _same(tr, inc)):
+    if tr is None or (out.milp_timed_out and _same(tr, inc)):
         # nothing better than the incumbent given: an anchored plan is feasible and checked; the
         # candidate itself is flown as the fallback it then is
         tr = None if inc is cand else inc
-        out.only_start = inc is cand
     if n_fixed and out.status == OPTIMAL:
         out.status = NEIGHBOURHOOD
     out.tr = tr

@@ -67,7 +67,8 @@ def test_anchored_proofs_are_exact_and_bounds_valid(monkeypatch, goal_ys, distur
     for vm, x, goal, G, others, cand, s, step, tol in subs:
         tr_f, st_f = solve_single(vm, x, goal, G, others, cand, True, s, full, step, tol)
         assert st_f.status == OPTIMAL and not st_f.fallback
-        bound, _ = own_arrival_bound(vm, x, goal, G, cand.arrival, tol, Budget())
+        bound, _, stopped = own_arrival_bound(vm, x, goal, G, cand.arrival, tol, Budget())
+        assert not stopped
         assert bound <= tr_f.arrival  # a relaxation: never above the optimum
         for opts in (exact, fast):
             tr, st_ = solve_single(vm, x, goal, G, others, cand, True, s, opts, step, tol)

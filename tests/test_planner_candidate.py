@@ -90,7 +90,7 @@ def test_time_out_path_completes_on_candidates_and_stays_safe():
     # a timed-out MILP flies the candidate, or the better plan the candidate-anchored LP found before it
     improved = [s for s in stats if s.extra.get("anchored_arrival") is not None]
     assert all(s.fallback or s.status in SOLVED_STATUSES or s in improved for s in stats)
-    assert all(s.fallback or s in improved for s in stats if s.timed_out)
+    assert all(s.fallback or s in improved for s in stats if s.status == "Time limit reached")
     assert all(s.extra["anchored_arrival"] < s.extra["horizon"] for s in improved)
     assert not any(s.infeasible for s in stats)
     assert all(s.candidate_feasible for s in stats)
