@@ -133,3 +133,24 @@ def test_aircraft_never_imports_harness_or_planners():
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("name", ["c172p", "c182", "f16"])
+def test_shipped_calibration_matches_the_profile_and_its_autopilot(name):
+    # The calibration file beside each profile was measured with the autopilot as configured now (a gain
+    # change without recalibrating fails here), and the profile's F_w covers its planner-step calibrations
+    # at T = 5 s from calm air to MIL-SPEC severity 2 (the shipped scenarios' air) while keeping the robust
+    # force margin.
+    from aircraft.autopilot import Autopilot
+
+    prof = load_profile(name)
+    path = prof.source.replace(".yaml", ".calibration.yaml")
+    entries = yaml.safe_load(open(path).read())["calibrations"]
+    gains = {k: float(v) for k, v in Autopilot(prof, 0.025).gains.items()}
+    calm = []
+    for key, e in entries.items():
+        assert {k: float(v) for k, v in e["autopilot_gains"].items()} == pytest.approx(gains), key
+        if key.startswith(("T5_sev0_", "T5_sev1_", "T5_sev2_")):
+            calm.append(e["flight"]["w_inf"]["max"])
+    assert calm, f"{path} has no calm-air T = 5 s calibration"
+    assert max(calm) <= prof.f_w_mps2 < prof.f_max_mps2 / (3 * math.sqrt(2))
