@@ -1,4 +1,6 @@
-"""Airframes: profiles (YAML), the JSBSim 6-DOF wrapper and the inner autopilot.
+"""Airframes: profiles (YAML), the JSBSim 6-DOF wrapper, the inner autopilot and its settled start
+(aircraft.settle), and the measurements behind a profile's numbers (aircraft.envelope: along-track
+authority; aircraft.calibration: w of the planner's own manoeuvres; aircraft.recommend: band, F, F_w).
 
 Never imports harness or planners. ``JSBSimAircraft`` and ``calibrate`` import jsbsim and load on first
 use, so ``import aircraft`` stays light for code that only needs the shared state types or profiles.

@@ -166,7 +166,8 @@ def summary_lines(entry: dict[str, Any]) -> list[str]:
     else:
         band = (f"no speed band for F {rec['f_max_mps2']:g} m/s^2: cruise has less than F / headroom of along-track "
                 f"authority (flown in the profile's band instead; the largest F cruise supports: {sup_text})")
-    lines.append(f"  recommended: {band}, F_w {rec['f_w_mps2']:g} m/s^2 = quantile {rec['quantile']:g} "
+    lines.append(f"  recommended (band: along-track authority with {rec['headroom']:g} headroom): {band}, "
+                 f"F_w {rec['f_w_mps2']:g} m/s^2 = quantile {rec['quantile']:g} "
                  f"of ||w||_inf ({rec['w_at_quantile_mps2']:.4f}) rounded up")
     verdict = ("holds" if rec["holds"] else "DOES NOT HOLD: no robust plan exists with this F_w; the disturbance's "
                "share of w is larger than this airframe's force bound can absorb")
