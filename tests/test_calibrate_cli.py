@@ -37,7 +37,7 @@ def test_writes_one_entry_per_condition_next_to_the_profile_and_is_deterministic
     assert entry["flight"]["n_steps"] == 4 and entry["flight"]["diverged"] is None
     assert 0 < rec["f_w_mps2"] < rec["f_w_limit_mps2"] and rec["holds"]
     assert rec["force_margin_mps2"] == pytest.approx(3 * 2**0.5 * rec["f_w_mps2"], rel=1e-5)
-    assert "3 sqrt2 F_w" in out and "recommended:" in out and f"quantile {rec['quantile']:g}" in out
+    assert "3 sqrt2 F_w" in out and "recommended (band" in out and f"quantile {rec['quantile']:g}" in out
     assert entry["autopilot_gains"]["preview_s"] > 0  # the file says which autopilot measured it
     # Same conditions and seed: the same file, byte for byte (no wall-clock time in it).
     assert cal.main([str(profile_copy), *QUICK]) == 0
