@@ -79,7 +79,10 @@ def test_wall_clock_limit_only_when_the_run_sets_one():
     """A number in time_limit_s is a wall-clock limit: a tiny one stops solves (flagged timed out)."""
     setup, x0, goals = _paper_like(3)
     # (the initialisation keeps a generous wall-clock limit: the on-line solves are the ones cut short)
-    setup = dataclasses.replace(setup, time_limit_s=1e-4, options={"mip_abs_gap": 0.99, "init_time_limit_s": 30.0})
+    # strategy 'full': every on-line sub-problem is a MILP (the anchored path may settle some with LPs alone,
+    # and then nothing is there for the limit to stop)
+    setup = dataclasses.replace(setup, time_limit_s=1e-4, options={"mip_abs_gap": 0.99, "init_time_limit_s": 30.0,
+                                                                   "strategy": "full"})
     res = _fly(setup, x0, goals)
     stats = [s for st in res.steps[1:] for s in st.stats]
     assert any(s.timed_out for s in stats)
