@@ -104,9 +104,12 @@ class JSBSimWorld:
         for v in self._alive:
             plan = (link.vehicle_plan(v) if link is not None else None) or self._own[v]
             p, vel, acc = plan.reference(t)
-            z = self._z[v]
-            ref = Reference(np.array([p[0], p[1], z]), np.array([vel[0], vel[1], 0.0]), np.array([acc[0], acc[1], 0.0]))
             ap = self._ap[v]
+            # the plan's acceleration one airframe lag ahead: the flown acceleration switches with the plan
+            ahead = plan.reference(t + ap.preview_s)[2]
+            z = self._z[v]
+            ref = Reference(np.array([p[0], p[1], z]), np.array([vel[0], vel[1], 0.0]), np.array([acc[0], acc[1], 0.0]),
+                            np.array([ahead[0], ahead[1], 0.0]))
             self._ac[v].apply(ap.step(self._states[v], ref))
             self._bank_cmd[v] = float(ap.last_debug.get("bank_cmd_rad", 0.0))
 
