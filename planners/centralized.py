@@ -116,22 +116,45 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
         stats.append(st)
         if trajs is not None:
             return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
-    # sequential: each vehicle against the plans of the earlier ones (age 0: centralized margins)
-    done: dict[str, Traj] = {}
-    soft = False
-    for p in active:
-        others = []
-        for q in done:
-            n = models[p].N + 1
-            others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
-        tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False, setup,
-                              opts, inp.step, planner.tol, budget=init_budget(setup, opts),
-                              mip_rel_gap=opts.init_mip_rel_gap)
-        st.extra["init"] = "sequential"
-        soft = soft or st.infeasible
-        stats.append(st)
-        done[p] = tr
-    method = "sequential (soft)" if soft else "sequential"
+    def sequential(order: list[str]) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
+        """Each vehicle in ``order`` against the plans of the earlier ones (age 0: centralized margins);
+        the trajectories, the stats and the vehicles left with no feasible plan."""
+        done: dict[str, Traj] = {}
+        sts: list[SolveStats] = []
+        failed: list[str] = []
+        for p in order:
+            others = []
+            for q in done:
+                n = models[p].N + 1
+                others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
+            tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False, setup,
+                                  opts, inp.step, planner.tol, budget=init_budget(setup, opts),
+                                  mip_rel_gap=opts.init_mip_rel_gap)
+            st.extra["init"] = "sequential"
+            if st.infeasible:
+                failed.append(p)
+            sts.append(st)
+            done[p] = tr
+        return done, sts, failed
+
+    done, seq_stats, failed = sequential(list(active))
+    method = "sequential"
+    if failed and len(active) > 1:
+        # The sequential initialisation is greedy: the earlier vehicles' plans can leave a later one no
+        # feasible plan although another order finds one. Once more with the stuck vehicles first; the
+        # pass with fewer stuck vehicles is kept, the other's solves are counted as work, not as failures.
+        done2, seq_stats2, failed2 = sequential(failed + [v for v in active if v not in failed])
+        keep_second = len(failed2) < len(failed)
+        for st in (seq_stats if keep_second else seq_stats2):
+            st.infeasible = False
+            st.extra["init"] = "sequential (pass not used)"
+        stats += seq_stats if keep_second else seq_stats2
+        if keep_second:
+            done, seq_stats, failed = done2, seq_stats2, failed2
+            method = "sequential (stuck vehicles first)"
+    stats += seq_stats
+    if failed:
+        method += " (soft)"
     if opts.init == "centralized":
         method = "centralized->" + method
     return {v: traj_to_plan(v, done[v], inp.t_s, T) for v in active}, stats, method
