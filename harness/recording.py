@@ -72,9 +72,9 @@ from harness.analysis import WorldAnalysis, analyse_run
 from harness.result import Event, RunResult, Track, WorldResult
 from planners.base import VehicleLimits
 
-WORLDS = ("linear", "jsbsim")
-WORLD_LABELS = MappingProxyType({"linear": "linear twin", "jsbsim": "6-DOF"})
-TIMELINE = "sim_time"
+from harness.recording_geometry import attitude_quaternions, silhouette as _silhouette  # noqa: F401
+from harness.recording_blueprint import TIMELINE, WORLD_LABELS, WORLDS, blueprint, entity as _e  # noqa: F401
+
 APPLICATION_ID = "flight-harness"
 RECORDING_NAME = "recording.rrd"
 
@@ -99,45 +99,6 @@ class RecordingError(ValueError):
     """Bad input to the recording: the message is one line naming the problem."""
 
 
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of xyzw quaternions (broadcasting over leading axes)."""
-    ax, ay, az, aw = np.moveaxis(a, -1, 0)
-    bx, by, bz, bw = np.moveaxis(b, -1, 0)
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
-
-
-# ENU <- NED is a half turn about (1, 1, 0)/sqrt2; FRD <- FLU a half turn about x (xyzw).
-_Q_ENU_FROM_NED = np.array([math.sqrt(0.5), math.sqrt(0.5), 0.0, 0.0])
-_Q_FRD_FROM_FLU = np.array([1.0, 0.0, 0.0, 0.0])
-
-
-def attitude_quaternions(att_rad: np.ndarray) -> np.ndarray:
-    """Quaternions (n, 4) xyzw rotating body FLU (x forward, y left, z up) into local ENU.
-
-    att_rad: (n, 3) roll, pitch, heading (rad; heading clockwise from north, positive roll = right
-    wing down, positive pitch = nose up): the aerospace R_ned<-frd = Rz(heading) Ry(pitch) Rx(roll),
-    re-expressed between ENU and FLU. Closed form: scipy's from_euler was the largest single cost of a write.
-    """
-    att = np.asarray(att_rad, dtype=float).reshape(-1, 3)
-    h = 0.5 * att
-    cr, sr = np.cos(h[:, 0]), np.sin(h[:, 0])
-    cp, sp = np.cos(h[:, 1]), np.sin(h[:, 1])
-    cy, sy = np.cos(h[:, 2]), np.sin(h[:, 2])
-    q_ned_frd = np.column_stack([sr * cp * cy - cr * sp * sy,
-                                 cr * sp * cy + sr * cp * sy,
-                                 cr * cp * sy - sr * sp * cy,
-                                 cr * cp * cy + sr * sp * sy])
-    return _qmul(_qmul(_Q_ENU_FROM_NED, q_ned_frd), _Q_FRD_FROM_FLU)
-
-
-def _e(part: str) -> str:
-    """An aircraft id as one entity-path part (ids may hold spaces or slashes)."""
-    return rr.escape_entity_path_part(part)
-
-
 def _tag(world: str) -> str:
     """Short world prefix for series names, where both worlds share a plot."""
     return {"linear": "lin", "jsbsim": "6dof"}.get(world, world)
@@ -149,19 +110,6 @@ def _palette(i: int, world: str) -> list[int]:
     s, v = (0.35, 1.0) if world == "linear" else (0.85, 0.95)
     r, g, b = colorsys.hsv_to_rgb(h, s, v)
     return [int(255 * r), int(255 * g), int(255 * b)]
-
-
-def _silhouette(span_m: float) -> list[np.ndarray]:
-    """Line strips of a small aeroplane in body FLU (m): fuselage, wing, tailplane, fin."""
-    s = span_m
-    return [
-        np.array([[0.45 * s, 0, 0], [-0.55 * s, 0, 0]]),
-        np.array([[0.1 * s, 0.5 * s, 0], [0.1 * s, -0.5 * s, 0]]),
-        np.array([[-0.5 * s, 0.18 * s, 0], [-0.5 * s, -0.18 * s, 0]]),
-        np.array([[-0.55 * s, 0, 0], [-0.55 * s, 0, 0.15 * s]]),
-        # A nose marker: makes the heading readable from above.
-        np.array([[0.45 * s, 0, 0], [0.3 * s, 0.06 * s, 0], [0.3 * s, -0.06 * s, 0], [0.45 * s, 0, 0]]),
-    ]
 
 
 def _time(t_s: np.ndarray) -> list[rr.TimeColumn]:
@@ -432,61 +380,6 @@ def _summary(scn: Any, L: float, G: float, T: float, analyses: Mapping[str, Worl
         lines += [f"- **{WORLD_LABELS.get(w, w)}**: `{an.verdict.verdict}`, minimum separation {txt}", ""]
         lines += [f"  {x}" for x in an.verdict.explanation] + [""]
     return "\n".join(lines) + "\n"
-
-
-def blueprint(aircraft: Sequence[str] = (), *, worlds: Sequence[str] = WORLDS, trail_s: float = 60.0,
-              grid_spacing_m: float | None = None, scene_center_m: Sequence[float] | None = None,
-              scene_size_m: float | None = None) -> rrb.Blueprint:
-    """The layout the viewer opens on.
-
-    Top: the worlds side by side in 3-D (a tab overlays them), seen obliquely from above. Bottom:
-    the separation plots of both worlds with L, and the disturbance audit with its bound; further tabs
-    hold per-aircraft plots (speed, altitude, attitude, controls of both worlds), planner solve times
-    and the event log. aircraft: ids (for trails and per-aircraft tabs; without them those are left
-    out). trail_s: trail length (s). grid_spacing_m: ground grid spacing (e.g. L). scene_center_m,
-    scene_size_m: where to put the eye (ENU m); the viewer fits the scene when None.
-    """
-    trail = rrb.VisibleTimeRanges(timeline=TIMELINE, start=rrb.TimeRangeBoundary.cursor_relative(seconds=-float(trail_s)),
-                                  end=rrb.TimeRangeBoundary.cursor_relative())
-    eye = None
-    if scene_center_m is not None and scene_size_m is not None:
-        c = np.asarray(scene_center_m, dtype=float)
-        s = float(scene_size_m)
-        eye = rrb.EyeControls3D(kind="Orbital", position=c + np.array([0.0, -0.35 * s, 1.5 * s]), look_target=c, eye_up=[0.0, 0.0, 1.0])
-    grid = rrb.LineGrid3D(visible=True, spacing=grid_spacing_m) if grid_spacing_m else None
-
-    def space(origin: str, name: str, ws: Sequence[str]) -> rrb.Spatial3DView:
-        return rrb.Spatial3DView(origin=origin, name=name, eye_controls=eye, line_grid=grid,
-                                 overrides={f"/world/{w}/{_e(vid)}/trail": trail for w in ws for vid in aircraft} or None)
-
-    # Plots open on the whole run. (Linking the axes, LinkToGlobal, makes the viewer ignore this
-    # range and open on +-30 s about the cursor, in rerun 0.41.)
-    whole = rrb.TimeAxis(link="Independent", view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
-                                                                        end=rrb.TimeRangeBoundary.infinite()))
-
-    def plot(**kw) -> rrb.TimeSeriesView:
-        return rrb.TimeSeriesView(axis_x=whole, plot_legend=rrb.PlotLegend(visible=True), **kw)
-
-    worlds = tuple(worlds)
-    side = rrb.Horizontal(*[space(f"/world/{w}", WORLD_LABELS.get(w, w), [w]) for w in worlds], name="side by side")
-    overlay = space("/world", "overlay", worlds)
-    sep = [plot(origin=f"/plots/{w}/separation", name=f"separation {WORLD_LABELS.get(w, w)} (inf-norm, m)") for w in worlds]
-    dist = plot(origin="/plots", name="disturbance audit |w|inf / F_w", contents=[f"+ /plots/{w}/disturbance/**" for w in worlds])
-    per_aircraft = []
-    for vid in aircraft:
-        views = [plot(origin="/plots", name=f"{vid} {q}", contents=[f"+ /plots/{w}/{_e(vid)}/{q}" for w in worlds])
-                 for q in ("speed_mps", "altitude_m", "attitude_deg", "controls_norm")]
-        per_aircraft.append(rrb.Grid(*views, grid_columns=2, name=vid))
-    planner = rrb.Horizontal(
-        plot(origin="/plots", name="solver work per step", contents=[f"+ /plots/{w}/solve_work/**" for w in worlds]),
-        rrb.TextLogView(origin="/events", name="events"),
-        name="planner & events",
-    )
-    top = rrb.Tabs(side, overlay, rrb.TextDocumentView(origin="/summary", name="summary"), active_tab=0)
-    bottom = rrb.Tabs(rrb.Horizontal(*sep, dist, name="separation & disturbance"), planner, *per_aircraft, active_tab=0)
-    return rrb.Blueprint(rrb.Vertical(top, bottom, row_shares=[3, 2]),
-                         rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-                         rrb.TimePanel(timeline=TIMELINE, state="collapsed", play_state="paused"), collapse_panels=False)
 
 
 def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleLimits],

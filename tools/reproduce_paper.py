@@ -2,7 +2,7 @@
 
     python tools/reproduce_paper.py --teams 2-7 --instances 50 --seed S --out results.json
 
-Protocol (DESIGN section 4): per team size P, random instances: vehicles start evenly spaced on the
+Protocol (the paper's experiment): per team size P, random instances: vehicles start evenly spaced on the
 segment (-5, 5)-(-5, -5) flying +x, goals uniform on (5, 5)-(5, -5); disturbance uniform random with
 per-axis bound F_w = 10 % of F. DMPC for every size, centralized MPC for P <= --centralized-max, on the
 same instances, from the same initial solution (computed once per instance, centralized for P <= 3,
