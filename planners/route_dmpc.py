@@ -20,15 +20,13 @@ import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput
 from planners.checks import candidate_from
-from planners.common import (Other, check_all, check_reachable, init_budget, intake, online_budget,
-                             pair_separation, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
-                             traj_to_plan)
+from planners.common import (Other, check_reachable, init_budget, intake, online_budget, pair_separation, plan_age,
+                             plan_grid, plan_remaining, plan_to_traj, plan_tolerance, traj_to_plan)
 from planners.linear_model import simulate
 from planners.problem import Traj, VehicleModel
 from planners.route import Route
 from planners.route_problem import Choice, RouteOther, lane_of
 from planners.route_solve import solve_route
-from planners.solve import solve_single
 from planners.terminal import ray_of
 
 # Weight of sum |u| (relative to one step) in route sub-problems when options.input_weight is 0: keeps a
@@ -36,6 +34,13 @@ from planners.terminal import ray_of
 ROUTE_INPUT_WEIGHT = 0.1
 # Absolute MILP gap (planner steps) of route sub-problems when options.mip_abs_gap is not set.
 ROUTE_ABS_GAP = 0.25
+# Lanes offset to the right of the current leg (planners/route.py:offset_lane): how many, and how far
+# apart in units of L. Two at 0.8 L: one aircraft alone keeping right by 1.6 L clears reciprocal traffic
+# on its line at any heading (the ordering region is about 1.45 (L' + 2 a(2)) across a diagonal line).
+N_OFFSETS = 2
+OFFSET_FRACTION = 0.8
+# Rounds of the initial solution (see route_step) before the run goes on with what it has.
+INIT_ROUNDS = 3
 
 
 class RouteState:
@@ -159,11 +164,71 @@ def _others(planner, p: str, t: float, new: dict, heard: dict, active: list, goa
     return out
 
 
+def _round(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, goals: dict, heard: dict, first: bool,
+           budget, gap: float, w_in: float) -> tuple[dict[str, Plan], list]:
+    """Every active vehicle's sub-problem once, in order, against the newest plans (``heard`` for those
+    not solved yet in this round)."""
+    setup, opts = planner.setup, planner.opts
+    T = setup.T_s
+    G_tol = setup.goal_tolerance_m
+    G_plan = plan_tolerance(setup, opts)
+    new: dict[str, Plan] = {}
+    stats = []
+    for p in active:
+        vm = planner.models[p]
+        ro = _others(planner, p, inp.t_s, new, heard, active, goals)
+        prev = planner._plans.get(p)
+        scratch = p in planner._replan or prev is None
+        route = rs.routes[p]
+        lanes = route.options(rs.leg[p], OFFSET_FRACTION * setup.separation_L_m, N_OFFSETS)
+        if scratch and flies_routes(vm) and (len(route.lanes) - rs.leg[p] > 1 or
+                                            beyond_reach(vm, x[p], goals[p], G_tol)):
+            rs.on_route.add(p)
+        elif scratch and prev is None and beyond_reach(vm, x[p], goals[p], G_tol):
+            check_reachable(vm, x[p], goals[p], G_tol)  # (raises: a vehicle that can stop, out of reach)
+        on_route = p in rs.on_route
+        tr, st, lane = None, None, None
+        cand, choice = None, None
+        if not scratch and prev.arrival_step is None:
+            cand = _continued(vm, prev, inp.t_s, x[p])
+            i = lane_of(lanes, cand, planner.tol) if cand is not None else None
+            choice = Choice(i) if i is not None else None
+        elif not scratch:
+            cand, choice = _shifted(vm, prev, inp.t_s, x[p]), Choice(None)
+        if choice is None or cand is None:
+            cand, choice = None, None
+        # a vehicle whose goal is in reach is solved here too (arrival only): every sub-problem of a run
+        # with routes uses the same eight-face avoidance (planners/route_avoidance.py)
+        tr, choice, st = solve_route(vm, x[p], goals[p], G_plan, G_tol, lanes if on_route else (), ro, cand, choice,
+                                     setup, opts, inp.step, planner.tol, inp.t_s, budget, gap, w_in,
+                                     route.lanes[rs.leg[p]])
+        lane = None if choice.arrives else lanes[choice.lane].index
+        continuing = lane is not None
+        if scratch:
+            st.extra["replan_from_scratch"] = not first
+            if st.infeasible and prev is not None and p in planner._replan:
+                # keep flying the old plan's candidate while the new goal has no plan yet
+                old = _continued(vm, prev, inp.t_s, x[p]) if prev.arrival_step is None else _shifted(
+                    vm, prev, inp.t_s, x[p])
+                if old is not None:
+                    tr, lane, continuing, st.fallback = old, None, prev.arrival_step is None, True
+                    st.infeasible = False
+            if not st.infeasible:
+                planner._replan.discard(p)
+        plan = traj_to_plan(p, tr, inp.t_s, T)
+        if continuing:
+            plan.arrival_step = None  # it ends on a lane and continues (planners/terminal.py)
+        if lane is not None:
+            rs.leg[p] = lane
+        new[p] = plan
+        stats.append(st)
+    return new, stats
+
+
 def route_step(planner, inp: PlannerInput) -> PlannerOutput:
     """One DMPC step with routes (see the module doc); ``planner`` is a planners.dmpc.DMPCPlanner."""
     t0 = time.perf_counter()
     setup, opts = planner.setup, planner.opts
-    T = setup.T_s
     if setup.horizon < 3:
         raise ValueError("routes beyond the horizon's reach need planner.horizon >= 3 (the candidate's "
                          "deadbeat correction takes two steps)")
@@ -171,7 +236,6 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
         planner._route = RouteState()
     rs: RouteState = planner._route
     G_tol = setup.goal_tolerance_m
-    G_plan = plan_tolerance(setup, opts)
     got = intake("dmpc", inp, planner.order, planner._arrived, planner._goals, planner.models, G_tol, planner.tol)
     active, x, goals, arrived, changed, info = got.active, got.x, got.goals, got.arrived, got.changed, got.info
     info.pop("goal_unreachable", None)  # a goal beyond reach is flown along its route here
@@ -196,62 +260,17 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
     gap = opts.mip_abs_gap if opts.mip_abs_gap is not None else ROUTE_ABS_GAP
     w_in = opts.input_weight if opts.input_weight > 0 else ROUTE_INPUT_WEIGHT
     heard = {} if first else planner._heard(inp)
-    new: dict[str, Plan] = {}
-    stats = []
-    for p in active:
-        vm = planner.models[p]
-        ro = _others(planner, p, inp.t_s, new, heard, active, goals)
-        prev = planner._plans.get(p)
-        scratch = p in planner._replan or prev is None
-        route = rs.routes[p]
-        lanes = route.options(rs.leg[p])
-        if scratch and flies_routes(vm) and (len(route.lanes) - rs.leg[p] > 1 or
-                                            beyond_reach(vm, x[p], goals[p], G_tol)):
-            rs.on_route.add(p)
-        elif scratch and prev is None and beyond_reach(vm, x[p], goals[p], G_tol):
-            check_reachable(vm, x[p], goals[p], G_tol)  # (raises: a vehicle that can stop, out of reach)
-        on_route = p in rs.on_route
-        tr, st, lane = None, None, None
-        if on_route:
-            cand, choice = None, None
-            if not scratch and prev.arrival_step is None:
-                cand = _continued(vm, prev, inp.t_s, x[p])
-                i = lane_of(lanes, cand, planner.tol) if cand is not None else None
-                choice = Choice(i) if i is not None else None
-            elif not scratch:
-                cand, choice = _shifted(vm, prev, inp.t_s, x[p]), Choice(None)
-            if choice is None or cand is None:
-                cand, choice = None, None
-            tr, choice, st = solve_route(vm, x[p], goals[p], G_plan, G_tol, lanes, ro, cand, choice, setup, opts,
-                                         inp.step, planner.tol, inp.t_s, budget, gap, w_in, route.lanes[rs.leg[p]])
-            lane = None if choice.arrives else lanes[choice.lane].index
-        else:
-            others = [o.other for o in ro]
-            cand = None
-            if not scratch:
-                shift = plan_age(prev, inp.t_s, T)
-                pt = plan_to_traj(prev)
-                if 0 <= shift <= pt.arrival:
-                    cand = candidate_from(vm, pt.xs, pt.us, shift, x[p])
-            cand_ok = cand is not None and not check_all(vm, cand, goals[p], G_plan, others, planner.tol)
-            tr, st = solve_single(vm, x[p], goals[p], G_plan, others, cand, cand_ok, setup, opts, inp.step,
-                                  planner.tol, budget=budget, mip_rel_gap=gap)
-        if scratch:
-            st.extra["replan_from_scratch"] = not first
-            if st.infeasible and prev is not None and p in planner._replan:
-                # keep flying the old plan's candidate while the new goal has no plan yet
-                old = _continued(vm, prev, inp.t_s, x[p]) if prev.arrival_step is None else None
-                if old is not None:
-                    tr, lane, st.fallback = old, None, True
-                    st.infeasible = False
-            if not st.infeasible:
-                planner._replan.discard(p)
-        plan = traj_to_plan(p, tr, inp.t_s, T)
-        if on_route and lane is not None:
-            plan.arrival_step = None  # it ends on a lane and continues (planners/terminal.py)
-            rs.leg[p] = lane
-        new[p] = plan
-        stats.append(st)
+    # The initial solution: every vehicle in order against the plans of those before it (sequential). When
+    # one finds no plan, the earlier ones could not see it: another round, everyone against everyone's
+    # newest plans (all made at this time, so the pair margins are the centralized ones both ways), until a
+    # round in which every vehicle has a plan, which is then feasible for every pair.
+    for rnd in range(INIT_ROUNDS if first else 1):
+        new, stats = _round(planner, rs, inp, active, x, goals, heard, first, budget, gap, w_in)
+        if not any(st.infeasible for st in stats):
+            break
+        heard = new
+    if first:
+        info["init_rounds"] = rnd + 1
     planner._plans = dict(new)
     planner._plan_goals = {v: goals[v].copy() for v in new}
     if first:

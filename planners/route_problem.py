@@ -17,14 +17,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from planners.avoidance import add_avoidance
-from planners.checks import check_pair, check_vehicle
+from planners.checks import check_vehicle
 from planners.common import Other, pair_separation
 from planners.milp import INF
 from planners.problem import Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.route import Lane, on_lane
 from planners.solution import start_vector
-from planners.terminal import (Conflict, Ray, conflict_region, exclusion_box, forward_speed, lane_end,
+from planners.route_avoidance import add_avoidance8, check_pair8, pair_ok8
+from planners.terminal import (Conflict, Ray, conflict_region, exclusion_region, forward_speed, lane_end,
                                snap_to_lane, speed_range)
 
 
@@ -60,6 +60,7 @@ class Terminal:
     g: int
     kappa: float
     schedules: list[Schedule] = field(default_factory=list)
+    avoid_groups: list = field(default_factory=list)  # planners/route_avoidance.py:localize8
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,9 @@ class Choice:
 # Cost of one metre of lateral travel (across the route's leg) relative to one metre of progress along
 # it: an avoidance manoeuvre that saves delay is still flown, sideways drift that saves nothing is not.
 LATERAL_WEIGHT = 0.2
+# Cost (steps) per offset of a lane from its leg: a plan keeps right of its route only when that saves more
+# delay than this, and comes back to the route when it no longer does.
+OFFSET_COST = 0.5
 
 
 def cost_scale(vm: VehicleModel) -> float:
@@ -106,7 +110,7 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
         m.add_rows(rows, cols, vals, 0.0, INF)
     lam = [int(c) for c in m.add_binaries(len(lanes))]
     for lane, c in zip(lanes, lam):
-        m.cost[c] = H + 1 + kappa * lane.rest_m
+        m.cost[c] = H + 1 + kappa * lane.rest_m + OFFSET_COST * lane.offset
     vv.open_cols = list(lam)
     cols = list(vv.bcols.values()) + lam
     m.add_row(cols, np.ones(len(cols)), lo=1.0, hi=1.0)
@@ -137,7 +141,7 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
     for o in others:
         Lb = np.array([o.other.Lb[min(j, len(o.other.Lb) - 1)] for j in range(H + 1)])
         if o.other.rq.shape[0] >= min(H, o.other.T_q) + 1:
-            add_avoidance(bd, vv, Lb, rq=o.other.rq, T_q=o.other.T_q)
+            add_avoidance8(bd, vv, Lb, o.other.rq, o.other.T_q, term.avoid_groups)
     if scheds is None:
         scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s)
     for sc0 in scheds:
@@ -154,19 +158,21 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
 
 
 def orderings(vm: VehicleModel, lanes: tuple[Lane, ...], others: list[RouteOther], setup, G_arrive: float,
-              t_H: float) -> list[Schedule]:
+              t_H: float, a_start: list[float] | None = None) -> list[Schedule]:
     """The conflict region of every lane option against every other vehicle's continuation that can come
-    within its box E after the horizon's end t_H (s); see planners/terminal.py."""
+    within its box E after the horizon's end t_H (s); see planners/terminal.py. a_start: per lane, the
+    least along-track position the plan can end at (m; default none)."""
     out = []
     for i, lane in enumerate(lanes):
         a_end = lane_end(vm, lane, G_arrive)
+        a0 = a_start[i] if a_start is not None else -np.inf
         for o in others:
             if o.ray is None:
                 continue
             ray = o.ray.moved_to(t_H)
             beta = pair_separation(setup, vm, o.vm) + vm.margins.a[-1] + o.vm.margins.a[-1]
-            elo, ehi = exclusion_box(beta, vm.T_s, lane.d, speed_range(vm), ray.d, speed_range(o.vm))
-            q = conflict_region(lane, ray, elo, ehi, a_end)
+            nrm, thr = exclusion_region(beta, vm.T_s, lane.d, speed_range(vm), ray.d, speed_range(o.vm))
+            q = conflict_region(lane, ray, nrm, thr, a_end, a0)
             if not q.empty:
                 out.append(Schedule(lane=i, name=o.other.name, conflict=q, cols=(None, None)))
     return out
@@ -286,16 +292,6 @@ def _own_ok(vm: VehicleModel, tr: Traj, goal: np.ndarray, G_tol: float, tol: flo
     return float(np.max(np.abs(tr.xs[n, :2] - goal))) <= G_tol - mg.a_at(n) + tol
 
 
-def _pair_ok(tr: Traj, rq: np.ndarray, T_q: int, Lb: np.ndarray, tol: float) -> bool:
-    """planners/checks.py:check_pair finds nothing (vectorised)."""
-    n = min(tr.arrival, T_q)
-    if n <= 0:
-        return True
-    dx = tr.xs[:n + 1, :2] - rq[:n + 1]
-    face = np.column_stack([dx[:, 0], -dx[:, 0], dx[:, 1], -dx[:, 1]]) >= (Lb[:n + 1] - tol)[:, None]
-    return bool(np.all(np.any(face[:-1] & face[1:], axis=1)))
-
-
 def check(vm: VehicleModel, tr: Traj, choice: Choice, lanes: tuple[Lane, ...], schedules: list[Schedule],
           goal: np.ndarray, G_plan: float, others: list[RouteOther], tol: float) -> list[str]:
     """Violations (text) of every constraint of the route sub-problem by tr with terminal ``choice``
@@ -319,8 +315,8 @@ def check(vm: VehicleModel, tr: Traj, choice: Choice, lanes: tuple[Lane, ...], s
             if max(first, second) < -tol:
                 out.append(f"vs {sc.name}: continuations cross (first {first:.4g}, second {second:.4g})")
     for o in others:
-        if not _pair_ok(tr, o.other.rq, o.other.T_q, o.other.Lb, tol):
-            out += [f"vs {o.other.name}: {msg}" for msg in check_pair(tr, o.other.rq, o.other.T_q, o.other.Lb, tol)]
+        if not pair_ok8(tr, o.other.rq, o.other.T_q, o.other.Lb, tol):
+            out += [f"vs {o.other.name}: {msg}" for msg in check_pair8(tr, o.other.rq, o.other.T_q, o.other.Lb, tol)]
     return out
 
 

@@ -21,9 +21,10 @@ from planners.milp import Budget, LpSession
 from planners.options import MilpOptions
 from planners.problem import Traj, VehicleModel, reach_boxes
 from planners.route import Lane
-from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, build, check, cost_scale, extract,
+from planners.route_problem import (LATERAL_WEIGHT, OFFSET_COST, Choice, RouteOther, build, check, cost_scale, extract,
                                     lane_of, objective, orderings, start)
-from planners.anchored import localize, own_arrival_bound, relaxed_arrival_bound
+from planners.anchored import own_arrival_bound, relaxed_arrival_bound
+from planners.route_avoidance import localize8
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
 
 # Cost (steps) within which a candidate at the progress bound counts as optimal: what one step of the
@@ -103,7 +104,7 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
     """The route sub-problem's objective (steps) of a plan ending on ``lane`` (lateral travel across
     ``ref``)."""
     k = cost_scale(vm)
-    c = H + 1 + k * lane.rest_m + k * abs(lane.length_m - lane.along(tr.xs[H, :2]))
+    c = H + 1 + k * lane.rest_m + OFFSET_COST * lane.offset + k * abs(lane.length_m - lane.along(tr.xs[H, :2]))
     c += LATERAL_WEIGHT * k * vm.T_s * float(np.sum(np.abs(tr.xs[1:, 2:] @ ref.n)))
     if input_weight > 0:
         c += input_weight / (2.0 * H * max(vm.limits.f_max_mps2, 1e-9)) * float(np.sum(np.abs(tr.us)))
@@ -113,7 +114,8 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
 def lower_bound(vm: VehicleModel, x0: np.ndarray, lanes: tuple[Lane, ...], H: int) -> float:
     """No plan ending on any of ``lanes`` costs less (steps)."""
     k = cost_scale(vm)
-    return min(H + 1 + k * l.rest_m + k * max(0.0, l.length_m - progress_bound(vm, x0, l, H)) for l in lanes)
+    return min(H + 1 + k * l.rest_m + OFFSET_COST * l.offset + k * max(0.0, l.length_m - progress_bound(vm, x0, l, H))
+               for l in lanes)
 
 
 def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int) -> int | None:
@@ -161,7 +163,11 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         lanes = ()
     H = cand.arrival if arriving else vm.N
     extra: dict[str, Any] = {"route_lanes": [l.index for l in lanes], "horizon": H}
-    scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s) if lanes else []
+    scheds = []
+    if lanes:
+        lo, hi = reach_boxes(vm, x0, H)
+        a_start = [float(np.sum(np.minimum(l.d * lo[H], l.d * hi[H])) - l.d @ l.origin) - 1.0 for l in lanes]
+        scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s, a_start)
     cand_ok = False
     if cand is not None:
         viol = check(vm, cand, cand_choice, lanes, scheds, goal, G_plan, others, tol)
@@ -172,14 +178,15 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
     work = 0
 
     def stats(status, ch, fallback=False, infeasible=False, timed_out=False, gap_=float("nan")):
-        extra["terminal"] = "arrival" if ch.arrives else f"lane {lanes[ch.lane].index}"
+        lane = None if ch.arrives else lanes[ch.lane]
+        extra["terminal"] = "arrival" if lane is None else f"lane {lane.index}" + (f" +{lane.offset}" if lane.offset else "")
         return SolveStats(vehicle=vm.name, step=step, time_s=time.perf_counter() - t0, status=status,
                           mip_gap=gap_, fallback=fallback, candidate_feasible=cand_ok if cand is not None else None,
                           infeasible=infeasible, timed_out=timed_out, work=work, extra=extra)
 
     anchored = opts.strategy == "anchored"
     j_own = None
-    if arriving or lanes[-1].final:
+    if arriving or not lanes or lanes[-1].final:
         # arrival steps: the earliest the vehicle's own constraints allow; for an arriving candidate only
         # the steps before its own arrival are in question
         j_hi = cand.arrival if (arriving and cand_ok) else None
@@ -192,7 +199,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         if arriving and (j_own is None or j_own >= cand.arrival):
             extra["solved_by"] = "own-dynamics bound"  # the path itself was polished when it was made
             return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
-        if not arriving and j_own is None:
+        if not arriving and lanes and j_own is None:
             c_cand = lane_cost(vm, cand, lanes[cand_choice.lane], H, input_weight, ref)
             lb = lower_bound(vm, x0, lanes, H)
             extra["progress_gap"] = c_cand - lb
@@ -276,7 +283,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
     extra["solved_by"] = "MILP"
     n_fixed = 0
     if best[0] is not None and opts.local_radius is not None and anchored:
-        n_fixed = localize(bd, best[0], opts.local_radius, tol)
+        n_fixed = localize8(bd, best[0], term.avoid_groups, opts.local_radius, tol)
         for c in bd.speed_step:  # the incumbent's minimum-speed sectors: turns of the size avoidance needs
             bd.milp.lb[c] = bd.milp.ub[c] = float(round(best[3][c]))
             n_fixed += 1

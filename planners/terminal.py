@@ -34,23 +34,25 @@ applies, against q's plan and past its end against q's continuation samples, wit
 Lb(j) = L' + a_p(j) + a_q(j + age). After t_H both fly their continuations, straight lines, and the pair
 must stay clear *for ever*; that is the ordering condition S:
 
-    S:  for every t >= t_H, Delta(t) = r_p(t) - r_q(t) is outside the open box E,
-        E = { D : -(beta + e-_x) < D_x < beta + e+_x,  -(beta + e-_y) < D_y < beta + e+_y }
+    S:  for every t >= t_H, Delta(t) = r_p(t) - r_q(t) is outside the open region
+        E = { D : n_f . D < theta_f for each face f },   theta_f = beta |n_f|_1 + T max(0, -min n_f . Dv)
 
-with beta = L'_pq + a_p(inf) + a_q(inf) (L' of planners/margins.py:sampled_separation, a(inf) the
-saturated position margin a(2)) and the expansions e+_ax = T max(0, -min Dv_ax), e-_ax = T max(0, max
-Dv_ax) over every relative velocity Dv = s_p d_p - s_q d_q the two continuations can have (speeds in
-[s_fwd, V_radius] of each vehicle). Why these numbers: the sampled avoidance that will check every future
-step of the continuations wants, on each interval [t_i, t_i + T], one face (axis, sign) of the L' + b box
-with sign Delta_ax >= L' + b at BOTH ends. Face (ax, +) at both ends is implied by Delta_ax(t_i) >=
-beta + max(0, -Dv_ax) T, face (ax, -) by -Delta_ax(t_i) >= beta + max(0, Dv_ax) T; a point outside E
+over the eight faces n_f of planners/route_avoidance.py (the box's four and four diagonals), with
+beta = L'_pq + a_p(inf) + a_q(inf) (L' of planners/margins.py:sampled_separation, a(inf) the saturated
+position margin a(2)) and the minimum over every relative velocity Dv = s_p d_p - s_q d_q the two
+continuations can have (speeds in [s_fwd, V_radius] of each vehicle). Why these numbers: the sampled
+avoidance that will check every future step of the continuations wants, on each interval
+[t_i, t_i + T], one face with n_f . Delta >= (L' + b) |n_f|_1 at BOTH ends. Over one step n_f . Delta
+changes by T n_f . Dv, so n_f . Delta(t_i) >= theta_f gives the face at both ends; a point outside E
 satisfies one of these, and beta >= L' + a_p(j) + a_q(j + age) for every j because a saturates. So S at
 every t >= t_H implies the sampled check of every later step of the continuations, which is what the
 candidates of all later steps need; continuous-time separation >= L follows as for any sampled interval.
+(With the box's four faces only, a pair closing fast on a diagonal would need the whole step of
+relative motion as extra margin on both axes; a diagonal face needs none across it.)
 
 **S as rows.** Write p's continuation by its along-track position a = d_p . (r - O_p) on its lane and
 q's by the distance nu >= 0 it has flown along its ray since t_H. Delta is affine in (a, nu), so the
-conflict region Q = {(a, nu): Delta in closure(E), nu >= 0} is a convex polygon in the (a, nu) plane;
+conflict region Q = {(a, nu): Delta in closure(E), nu >= 0} is a convex polygon in the (a, nu) plane (E is convex);
 the pair's continuations trace the ray (a* + s_p tau, s_q tau), tau >= 0, a* = p's along-track position
 at t_H. A line misses a convex polygon iff all its vertices lie on one side (and its recession
 directions point to that side), so, with kappa_v = nu_v / s_q (q's speed s_q is known in p's problem):
@@ -68,7 +70,8 @@ and if its sample spacing V_radius T is at most 2 (G - a(inf)) / max(|d_x|, |d_y
 box (to the disturbance margin), so it has left the problem, at the latest, where the continuation
 crosses the box's far edge: at along-track distance G / max(|d_x|, |d_y|) past the goal. Q is cut there
 (a <= a_end for p, nu <= nu_end for q); a vehicle that leaves is removed from the world, which is why the
-ordering need not hold beyond. Both views use the same rule and the same box, so they agree.
+ordering need not hold beyond. Both views use the same rule and the same region (E seen from q is -E),
+so they agree.
 
 Numbers: a route plan's terminal state is put on its lane exactly (:func:`snap_to_lane`, a deadbeat
 correction of the last two inputs across the lane, of the size of the LP tolerance), so continuations
@@ -151,24 +154,26 @@ def ray_of(vm: VehicleModel, t_end_s: float, x_end: np.ndarray, goal: np.ndarray
 
 
 def lane_end(vm: VehicleModel, lane: Lane, G_tol: float) -> float:
-    """a_end (m): along-track position on the lane beyond which the vehicle has left (inf if not final)."""
-    if not lane.final:
+    """a_end (m): along-track position on the lane beyond which the vehicle has left (inf unless the lane
+    runs through the goal: the final leg itself, not a lane offset from it)."""
+    if not lane.final or lane.offset:
         return math.inf
     extra = leave_distance(vm, lane.d, G_tol)
     return lane.length_m + extra if math.isfinite(extra) else math.inf
 
 
-def exclusion_box(beta: float, T_s: float, d_p: np.ndarray, rng_p: tuple[float, float], d_q: np.ndarray,
-                  rng_q: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """(lo, hi) (2,) m of the box E around Delta = r_p - r_q that the continuations must keep out of."""
-    lo, hi = np.empty(2), np.empty(2)
-    for ax in range(2):
-        vp = (rng_p[0] * d_p[ax], rng_p[1] * d_p[ax])
-        vq = (rng_q[0] * d_q[ax], rng_q[1] * d_q[ax])
-        dv_min, dv_max = min(vp) - max(vq), max(vp) - min(vq)
-        hi[ax] = beta + T_s * max(0.0, -dv_min)
-        lo[ax] = -beta - T_s * max(0.0, dv_max)
-    return lo, hi
+def exclusion_region(beta: float, T_s: float, d_p: np.ndarray, rng_p: tuple[float, float], d_q: np.ndarray,
+                     rng_q: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """(normals (8, 2), thresholds (8,)) of the region E = {D : n_f . D < theta_f for every face f} around
+    D = r_p - r_q that the continuations must keep out of, over the eight faces of
+    planners/route_avoidance.py: theta_f = beta |n_f|_1 + T max(0, -min n_f . Dv) (m), the minimum over
+    the relative velocities Dv = s_p d_p - s_q d_q of speeds in rng_p, rng_q (m/s)."""
+    from planners.route_avoidance import FACES8, NORM1
+
+    a = FACES8 @ d_p
+    b = FACES8 @ d_q
+    dv_min = np.minimum(rng_p[0] * a, rng_p[1] * a) - np.maximum(rng_q[0] * b, rng_q[1] * b)
+    return FACES8, beta * NORM1 + T_s * np.maximum(0.0, -dv_min)
 
 
 @dataclass(frozen=True)
@@ -200,20 +205,23 @@ class Conflict:
         return float(np.min(val, initial=np.inf)), float(np.min(-val, initial=np.inf))
 
 
-def conflict_region(lane: Lane, ray: Ray, lo: np.ndarray, hi: np.ndarray, a_end: float) -> Conflict:
-    """Q for p on ``lane`` (its continuation from the time of ``ray``) against q's ``ray``, box E = [lo, hi]
-    (m), p leaving beyond a_end and q beyond ray.leave_m (m, inf: never)."""
+def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, a_end: float,
+                    a_start: float = -math.inf) -> Conflict:
+    """Q for p on ``lane`` (its continuation from the time of ``ray``) against q's ``ray``, region E of
+    :func:`exclusion_region` (normals, thresholds), p leaving beyond a_end and q beyond ray.leave_m (m,
+    inf: never). a_start: p's continuation starts at a* >= a_start and only moves on, so Q is cut there
+    too (the condition is unchanged)."""
     d_p, d_q = lane.d, ray.d
     c = lane.origin - ray.r
     A, b = [], []
-    for ax in range(2):
-        nrm = np.array([d_p[ax], -d_q[ax]])
+    for nf, th in zip(normals, thr):
+        nrm = np.array([nf @ d_p, -(nf @ d_q)])
         if np.max(np.abs(nrm)) < _GEOM_EPS:
-            if not (lo[ax] <= c[ax] <= hi[ax]):
-                return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
+            if nf @ c >= th:
+                return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)  # this face holds for ever
             continue
-        A += [nrm, -nrm]
-        b += [hi[ax] - c[ax], c[ax] - lo[ax]]
+        A.append(nrm)
+        b.append(th - nf @ c)
     A.append(np.array([0.0, -1.0]))
     b.append(0.0)
     if math.isfinite(ray.leave_m):
@@ -224,6 +232,9 @@ def conflict_region(lane: Lane, ray: Ray, lo: np.ndarray, hi: np.ndarray, a_end:
     if math.isfinite(a_end):
         A.append(np.array([1.0, 0.0]))
         b.append(a_end)
+    if math.isfinite(a_start):
+        A.append(np.array([-1.0, 0.0]))
+        b.append(-a_start)
     A, b = np.array(A), np.array(b)
     scale = 1.0 + float(np.max(np.abs(b)))
     # every pair of boundary lines, intersected in closed form (Cramer's rule); keep the feasible points
