@@ -221,7 +221,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
 
     def offer(tr, ch) -> bool:
         """Keep tr if it passes every check and costs less than the best so far."""
-        if check(vm, tr, ch, lanes, term.schedules, goal, G_plan, others, tol):
+        if check(vm, tr, ch, lanes, scheds, goal, G_plan, others, tol):
             return False
         xs = start(bd, vv, term, tr, ch)
         c = objective(bd, xs) if xs is not None else np.inf
@@ -284,9 +284,13 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
     n_fixed = 0
     if best[0] is not None and opts.local_radius is not None and anchored:
         n_fixed = localize8(bd, best[0], term.avoid_groups, opts.local_radius, tol)
-        for c in bd.speed_step:  # the incumbent's minimum-speed sectors: turns of the size avoidance needs
-            bd.milp.lb[c] = bd.milp.ub[c] = float(round(best[3][c]))
-            n_fixed += 1
+        turn = any(l.index != lanes[0].index for l in lanes)
+        if not turn and not (allow_arrival and not best[1].arrives):
+            # the incumbent's minimum-speed sectors, except where the MILP may turn onto the next leg or is
+            # to find the first arriving plan (those turn and slow more than avoidance does)
+            for c in bd.speed_step:
+                bd.milp.lb[c] = bd.milp.ub[c] = float(round(best[3][c]))
+                n_fixed += 1
         extra["localized"] = n_fixed
     res = bd.milp.solve(budget, 0.0, start=best[3] if (best[3] is not None and opts.mip_start) else None,
                         seed=setup.seed, mip_abs_gap=gap, highs_options=opts.highs_options)
