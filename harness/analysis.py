@@ -211,7 +211,7 @@ def flight_envelope(world: WorldResult, assigned_z_m: Mapping[str, float]) -> di
 def path_efficiency(world: WorldResult, ctx: AnalysisContext) -> dict[str, dict[str, Any]]:
     """Per aircraft that arrived: the horizontal path flown while in the problem against its route (start,
     waypoints, then the point where it arrived), in m and %, and its arrival against the unconstrained
-    flight (the route at its start speed), in s."""
+    flight (the route at the planner's top speed V, as a minimum-time planner alone would fly it), in s."""
     out = {}
     for v, t_arr in world.arrivals_s.items():
         tr = world.tracks.get(v)
@@ -222,7 +222,7 @@ def path_efficiency(world: WorldResult, ctx: AnalysisContext) -> dict[str, dict[
         wps = np.asarray(ctx.routes.get(v, np.zeros((0, 2))), float).reshape(-1, 2)[:-1]  # the goal is where it arrived
         pts = np.vstack([xy[:1], wps, xy[-1:]])
         route = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
-        v0 = ctx.start_speed_mps.get(v)
+        v0 = ctx.limits[v].v_max_mps if v in ctx.limits else ctx.start_speed_mps.get(v)
         t0 = float(tr.t_s[tr.active][0])
         unconstrained = t0 + route / v0 if v0 else None
         out[v] = {"flown_m": flown, "route_m": route, "extra_m": flown - route,

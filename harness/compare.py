@@ -78,7 +78,7 @@ def compare(runs: list[str], world: str | None = None) -> str:
         return sum(xs) / len(xs) if xs else None
 
     lines.append(f"{'extra path %':<16}{_f(mean(a, 'extra_pct'), 2)}{_f(mean(b, 'extra_pct'), 2)}  (mean per aircraft)")
-    lines.append(f"{'delay (s)':<16}{_f(mean(a, 'delay_s'))}{_f(mean(b, 'delay_s'))}  (mean, against the route at start speed)")
+    lines.append(f"{'delay (s)':<16}{_f(mean(a, 'delay_s'))}{_f(mean(b, 'delay_s'))}  (mean, against the route flown alone at V)")
     if "arrival" in a or "arrival" in b:
         sa, sb = (a.get("arrival") or {}).get("spread_s"), (b.get("arrival") or {}).get("spread_s")
         lines.append(f"{'arrival spread':<16}{_f(sa, 3)}{_f(sb, 3)}  (s)")
