@@ -16,21 +16,28 @@ import numpy as np
 
 from planners.base import PlannerSetup, SolveStats
 from planners.common import coast
-from planners.linear_model import polygon_vertices
 from planners.milp import Budget, LpSession
 from planners.options import MilpOptions
 from planners.problem import Traj, VehicleModel, reach_boxes
 from planners.route import Lane
-from planners.route_problem import (LATERAL_WEIGHT, OFFSET_COST, Choice, RouteOther, build, check, cost_scale, extract,
-                                    lane_of, objective, orderings, start)
+from planners.route_problem import (LATERAL_WEIGHT, OFFSET_COST, Choice, RouteOther, Schedule, build, check,
+                                    cost_scale, extract, lane_of, objective, orderings, start)
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
 from planners.route_avoidance import localize8
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
+from planners.terminal import snap_to_lane
 
 # Cost (steps) within which a candidate at the progress bound counts as optimal: what one step of the
 # disturbance moves the measured state (and with it the bound) ahead of the candidate, which the
 # deadbeat correction brings back onto the old plan: ~13 m of progress for a light aircraft.
 _BOUND_TOL = 0.05
+
+
+def _unit_vertices(n: int) -> np.ndarray:
+    """Vertices (n, 2) of {G v <= 1} for G = planners.linear_model.polygon(n): between consecutive
+    normals, at radius 1 / cos(pi / n) (closed form of planners/linear_model.py:polygon_vertices)."""
+    ang = (2.0 * np.arange(n) + 1.0) * np.pi / n
+    return np.column_stack([np.cos(ang), np.sin(ang)]) / np.cos(np.pi / n)
 
 
 def _speed_sums(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int):
@@ -45,7 +52,7 @@ def _speed_sums(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int):
     lam_f = -(d[0] * front[:, 1] - d[1] * front[:, 0]) / (n[0] * front[:, 1] - n[1] * front[:, 0])
     lam = np.concatenate([np.linspace(-1.0, 1.0, 21), lam_f[np.abs(lam_f) <= 3.0]])
     w = d[None, :] + lam[:, None] * n[None, :]  # (k, 2)
-    sup1 = np.max(w @ polygon_vertices(G, 1.0).T, axis=1)  # the speed polygon scales with its bound
+    sup1 = np.max(w @ _unit_vertices(G.shape[0]).T, axis=1)  # the speed polygon scales with its bound
     v0 = np.asarray(x0[2:], float)
     f_rad = (lim.f_max_mps2 - mg.d[np.minimum(steps[:H], len(mg.d) - 1)]) / np.cos(np.pi / G.shape[0])
     reach = T * np.cumsum(f_rad)  # |v_j - v_0| <= reach[j - 1]
@@ -128,6 +135,18 @@ def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: floa
     return None
 
 
+def _straight_on(vm: VehicleModel, x0: np.ndarray, H: int, lanes: tuple[Lane, ...], tol: float):
+    """(trajectory, choice): constant velocity from x0, its terminal state put on the first lane it is
+    nearly on (within a degree and 1 % of a step across); None when it is on none."""
+    cv = coast(x0, H, vm.T_s)
+    v = float(np.linalg.norm(x0[2:]))
+    for i, lane in enumerate(lanes):
+        if (abs(lane.n @ x0[2:]) <= 0.0175 * v and lane.d @ x0[2:] > 0
+                and abs(lane.cross(cv.xs[-1, :2])) <= 0.01 * v * vm.T_s + tol):
+            return snap_to_lane(vm, cv, lane), Choice(i)
+    return None
+
+
 def _own_arrival(vm, x0, goal, G, H, lane, tol, lpb, seed, j_hi=None) -> tuple[int | None, int]:
     """(the earliest arrival step <= H that the vehicle's own constraints allow, or None; LP work). The
     closed-form bounds first (reach boxes, :func:`arrival_bound`); LPs (planners/anchored.py) only for
@@ -163,14 +182,25 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         lanes = ()
     H = cand.arrival if arriving else vm.N
     extra: dict[str, Any] = {"route_lanes": [l.index for l in lanes], "horizon": H}
-    scheds = []
+    a_start = []
     if lanes:
         lo, hi = reach_boxes(vm, x0, H)
         a_start = [float(np.sum(np.minimum(l.d * lo[H], l.d * hi[H])) - l.d @ l.origin) - 1.0 for l in lanes]
-        scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s, a_start)
+
+    def all_orderings():
+        return orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s, a_start) if lanes else []
+
     cand_ok = False
+    scheds = None
     if cand is not None:
-        viol = check(vm, cand, cand_choice, lanes, scheds, goal, G_plan, others, tol)
+        if cand_choice.arrives:
+            own = []
+        else:
+            # the candidate is checked against its own lane's orderings only (the others' are not its)
+            i = cand_choice.lane
+            own = [Schedule(i, sc.name, sc.conflict, sc.cols) for sc in
+                   orderings(vm, lanes[i:i + 1], others, setup, G_arrive, t_s + H * vm.T_s, a_start[i:i + 1])]
+        viol = check(vm, cand, cand_choice, lanes, own, goal, G_plan, others, tol)
         cand_ok = not viol
         if viol:
             extra["candidate_violations"] = viol[:3]
@@ -207,6 +237,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                 extra["solved_by"] = "progress bound"
                 return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
     allow_arrival = j_own is not None
+    scheds = all_orderings()
     bd, vv, term = build(vm, x0, goal, G_plan, G_arrive, H, lanes, allow_arrival, others, setup, input_weight,
                          tol, t_s, ref, scheds)
     if allow_arrival:
@@ -253,12 +284,12 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
             best[:] = [None, None, np.inf, None]
         else:
             best[2] = objective(bd, best[3])
-    elif cand is None and not allow_arrival:
-        # from scratch: flying straight on is the natural incumbent when it meets every constraint
-        cv = coast(x0, H, vm.T_s)
-        i = lane_of(lanes, cv, tol)
-        if i is not None:
-            offer(cv, Choice(i))
+    elif cand is None and not allow_arrival and lanes:
+        # from scratch: flying straight on (put on its lane, which absorbs a heading a hair off the leg) is
+        # the natural incumbent when it meets every constraint
+        cv = _straight_on(vm, x0, H, lanes, tol)
+        if cv is not None:
+            offer(*cv)
     x_seed = best[3] if best[3] is not None else (start(bd, vv, term, cand, cand_choice) if cand is not None else None)
     if anchored and x_seed is not None:
         polish(x_seed)  # (also repairs a candidate the disturbance pushed out of its constraints)
@@ -282,19 +313,34 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                                                gap_=max(best[2] - bound, 0.0) / max(abs(best[2]), 1e-9))
     extra["solved_by"] = "MILP"
     n_fixed = 0
+    # the minimum-speed sectors of the incumbent (or, with none, of flying straight on) are kept, except
+    # where the MILP may turn onto the next leg or is to find the first arriving plan (those turn and slow
+    # more than avoidance does): a neighbourhood search, widened when it finds nothing
+    turn = any(l.index != lanes[0].index for l in lanes)
+    hint = None
+    if opts.local_radius is not None and anchored and not turn and not allow_arrival:
+        if best[0] is not None:
+            hint = best[3]
+        else:
+            cv = _straight_on(vm, x0, H, lanes, tol) if lanes else None
+            hint = start(bd, vv, term, *cv) if cv is not None else None
     if best[0] is not None and opts.local_radius is not None and anchored:
         n_fixed = localize8(bd, best[0], term.avoid_groups, opts.local_radius, tol)
-        turn = any(l.index != lanes[0].index for l in lanes)
-        if not turn and not (allow_arrival and not best[1].arrives):
-            # the incumbent's minimum-speed sectors, except where the MILP may turn onto the next leg or is
-            # to find the first arriving plan (those turn and slow more than avoidance does)
-            for c in bd.speed_step:
-                bd.milp.lb[c] = bd.milp.ub[c] = float(round(best[3][c]))
-                n_fixed += 1
-        extra["localized"] = n_fixed
+    if hint is not None:
+        for c in bd.speed_step:
+            bd.milp.lb[c] = bd.milp.ub[c] = float(round(hint[c]))
+        n_fixed += len(bd.speed_step)
+    extra["localized"] = n_fixed
     res = bd.milp.solve(budget, 0.0, start=best[3] if (best[3] is not None and opts.mip_start) else None,
                         seed=setup.seed, mip_abs_gap=gap, highs_options=opts.highs_options)
     work += res.work
+    if res.x is None and best[0] is None and hint is not None:
+        for c in bd.speed_step:
+            bd.milp.lb[c], bd.milp.ub[c] = 0.0, 1.0
+        n_fixed -= len(bd.speed_step)
+        extra["widened"] = True
+        res = bd.milp.solve(budget, 0.0, seed=setup.seed, mip_abs_gap=gap, highs_options=opts.highs_options)
+        work += res.work
     extra.update(hard_time_s=res.time_s, objective=res.objective, start_accepted=res.start_accepted)
     status = NEIGHBOURHOOD if (n_fixed and res.status == OPTIMAL) else res.status
     if res.x is not None:

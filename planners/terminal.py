@@ -244,20 +244,18 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     i, j, det = i[ok], j[ok], det[ok]
     z = np.column_stack([(b[i] * A[j, 1] - b[j] * A[i, 1]) / det, (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
     z = z[np.all(z @ A.T <= b + _GEOM_EPS * scale, axis=1)]
-    verts = []
-    for w in z:
-        if not any(np.max(np.abs(w - v)) <= _GEOM_EPS * scale for v in verts):
-            verts.append(w)
-    rays = []
-    if verts:
-        r = np.column_stack([-A[:, 1], A[:, 0]])  # the boundary lines' directions, both ways
-        r = np.vstack([r, -r])
-        r = r / np.linalg.norm(r, axis=1)[:, None]
-        r = r[np.all(r @ A.T <= _GEOM_EPS, axis=1)]
-        for w in r:
-            if not any(np.allclose(w, v) for v in rays):
-                rays.append(w)
-    return Conflict(np.array(verts).reshape(-1, 2), np.array(rays).reshape(-1, 2), ray.speed)
+    if z.shape[0] == 0:
+        return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
+    # (a vertex where more than two lines meet comes more than once: once is enough)
+    verts = np.unique(np.round(z / (_GEOM_EPS * scale)), axis=0, return_index=True)[1]
+    verts = z[np.sort(verts)]
+    r = np.column_stack([-A[:, 1], A[:, 0]])  # the boundary lines' directions, both ways
+    r = np.vstack([r, -r])
+    r = r / np.linalg.norm(r, axis=1)[:, None]
+    r = r[np.all(r @ A.T <= _GEOM_EPS, axis=1)]
+    if r.shape[0] > 1:
+        r = r[np.sort(np.unique(np.round(r * 1e9), axis=0, return_index=True)[1])]
+    return Conflict(verts, r.reshape(-1, 2), ray.speed)
 
 
 def snap_to_lane(vm: VehicleModel, tr: Traj, lane: Lane) -> Traj:

@@ -16,7 +16,7 @@ aircraft:
   start:
     x_m: -12497.5
     y_m: -20193.8
-  heading_deg: 25.57
+  heading_deg: 25.569883
   speed_mps: 50.0
   altitude_m: 1000.0
   route:
@@ -27,7 +27,7 @@ aircraft:
   start:
     x_m: -16444.4
     y_m: 4885.6
-  heading_deg: 96.03
+  heading_deg: 96.028415
   speed_mps: 50.0
   altitude_m: 1000.0
   route:
@@ -38,7 +38,7 @@ aircraft:
   start:
     x_m: 2901.8
     y_m: 19386.4
-  heading_deg: 176.57
+  heading_deg: 176.569585
   speed_mps: 50.0
   altitude_m: 1000.0
   route:
@@ -49,7 +49,7 @@ aircraft:
   start:
     x_m: 19004.9
     y_m: 9683.8
-  heading_deg: 242.69
+  heading_deg: 242.688195
   speed_mps: 50.0
   altitude_m: 1000.0
   route:
@@ -60,7 +60,7 @@ aircraft:
   start:
     x_m: 12972.1
     y_m: -18545.4
-  heading_deg: 320.54
+  heading_deg: 320.53689
   speed_mps: 50.0
   altitude_m: 1000.0
   route:

@@ -203,3 +203,11 @@ def test_route_lanes_offsets_and_cost_to_go():
     assert on_lane(right, np.array([400.0, 5000.0]), np.array([0.0, 50.0]), 1e-9)
     with pytest.raises(ValueError, match="goal is at the start"):
         Route.through(np.zeros(2), np.zeros((1, 2)))
+
+
+@pytest.mark.parametrize("n", [4, 8, 12])
+def test_unit_polygon_vertices_in_closed_form(n):
+    from planners.linear_model import polygon, polygon_vertices
+    from planners.route_solve import _unit_vertices
+
+    assert np.allclose(_unit_vertices(n), polygon_vertices(polygon(n), 1.0))

@@ -93,6 +93,12 @@ def scenario(name: str, seed: int, routes: list[dict], profile: str, speed_mps: 
                   for r in routes)
     duration = math.ceil(1.2 * longest / v_min_mps / 10.0) * 10.0
     r2 = lambda v: round(float(v), 1)  # noqa: E731 (decimetres are plenty in a scenario file)
+
+    def heading(r) -> float:
+        # along the first leg as written (rounded), so that the aircraft starts on its route's lane
+        a, b = np.array([r2(v) for v in r["start"]]), np.array([r2(v) for v in r["route"][0]])
+        return round(math.degrees(math.atan2(b[0] - a[0], b[1] - a[1])) % 360.0, 6)
+
     return {
         "name": name,
         "description": f"Random crossing (tools/gen_crossings.py, seed {seed}): {len(routes)} aircraft on routes "
@@ -101,7 +107,7 @@ def scenario(name: str, seed: int, routes: list[dict], profile: str, speed_mps: 
         "seed": int(seed),
         "origin": {"lat_deg": 38.0, "lon_deg": -98.0, "alt_m": 0.0},
         "aircraft": [{"id": f"a{i + 1}", "profile": profile, "start": {"x_m": r2(r["start"][0]), "y_m": r2(r["start"][1])},
-                      "heading_deg": round(r["heading_deg"], 2), "speed_mps": speed_mps, "altitude_m": 1000.0,
+                      "heading_deg": heading(r), "speed_mps": speed_mps, "altitude_m": 1000.0,
                       "route": [{"x_m": r2(p[0]), "y_m": r2(p[1])} for p in r["route"]]}
                      for i, r in enumerate(routes)],
         "planner": {"name": "dmpc", "T_s": T_s, "horizon": horizon, "separation_L_m": L_m,
