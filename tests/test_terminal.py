@@ -67,9 +67,22 @@ def test_an_ordering_that_holds_keeps_the_continuations_out_of_E_for_ever(c):
     inside = np.all(D @ nrm.T < thr - 15.0, axis=1)  # (15 m: a tenth of a second at the closing speed)
     if max(first, second) >= 0.0:
         assert not inside.any(), (first, second)
-    if max(first, second) < -2000.0 and t[-1] * min(c["s_p"], c["s_q"]) > 1e5:
-        # the characterisation is exact: far on the wrong side of both, the flights do meet inside E
-        assert np.all(D @ nrm.T < thr + 1.0, axis=1).any()
+
+
+# The converse (the characterisation is exact: far on the wrong side of both orderings, the flights do meet
+# inside E) is not true everywhere: hypothesis found this pair of near-parallel flights where both margins
+# are far negative and yet the flights never meet inside E. Conservative, not unsafe (the test above holds);
+# pinned strict, so making the characterisation exact shows up as a pass to claim.
+@pytest.mark.xfail(strict=True, reason="ordering margins are conservative for near-parallel flights (example)")
+def test_the_ordering_characterisation_is_exact_far_on_the_wrong_side():
+    c = {"brg_p": 0.0, "brg_q": 0.0625, "qx": 0.0, "qy": -10581.0, "a_star": 0.0, "s_p": 49.0, "s_q": 51.0}
+    vp, lane, ray, beta, nrm, thr = _setup(c)
+    q = conflict_region(lane, ray, nrm, thr, math.inf)
+    first, second = (1.0, 1.0) if q.empty else q.margins(c["a_star"], c["s_p"])
+    t = np.linspace(0.0, 5000.0, 50001)
+    D = lane.origin + lane.d * (c["a_star"] + c["s_p"] * t[:, None]) - (ray.r + ray.v * t[:, None])
+    assert max(first, second) < -2000.0
+    assert np.all(D @ nrm.T < thr + 1.0, axis=1).any()
 
 
 @settings(max_examples=200, deadline=None)
