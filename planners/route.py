@@ -13,9 +13,11 @@ end waypoint cost as much as falling short of it, so staying on a leg past its e
 progress. Converted to planner steps by the vehicle's top speed, it is added to the horizon length, so
 a plan that ends on a lane always costs more than any plan that arrives within the horizon.
 
-Offset lanes (:func:`offset_lane`): parallel to a leg, to its right. Two aircraft on reciprocal routes
-over the same line cannot be ordered (one must pass through the other), and aircraft converging at a
-shallow angle need long gaps; keeping right of the route by an offset separates them in space instead.
+Offset lanes (:func:`offset_lane`): parallel to a leg, to its right (preferred: traffic keeps right) or
+left. Two aircraft on reciprocal routes over the same line cannot be ordered (one must pass through the
+other), and aircraft converging at a shallow angle need long gaps; an offset separates them in space
+instead. Offsets on both sides: reciprocal lines a little apart on the "wrong" side for keeping right
+are passed by one aircraft moving left, without waiting for the other to move.
 
 Waypoint altitudes and times are not used here (the planner is 2-D and minimises time).
 """
@@ -40,7 +42,7 @@ class Lane:
     length_m: float
     rest_m: float
     final: bool
-    offset: int = 0  # parallel to the leg, this many offset steps to its right (0: the leg itself)
+    offset: int = 0  # parallel to the leg, this many offset steps to its right (negative: left; 0: the leg)
 
     @property
     def n(self) -> np.ndarray:
@@ -98,16 +100,18 @@ class Route:
 
     def options(self, leg: int, offset_m: float = 0.0, n_offsets: int = 0) -> tuple[Lane, ...]:
         """The lanes a plan made on leg ``leg`` may end on: that leg, ``n_offsets`` lanes parallel to it
-        at 1, 2, .. times ``offset_m`` (m) to its right, and the next leg (the turn onto it happens inside
-        the horizon)."""
+        on each side at 1, 2, .. times ``offset_m`` (m) (right ones first), and the next leg (the turn
+        onto it happens inside the horizon)."""
         here = self.lanes[leg]
-        out = [here] + [offset_lane(here, k, offset_m) for k in range(1, n_offsets + 1)]
+        ks = list(range(1, n_offsets + 1)) + [-k for k in range(1, n_offsets + 1)]
+        out = [here] + [offset_lane(here, k, offset_m) for k in ks]
         return tuple(out + list(self.lanes[leg + 1:leg + 2]))
 
 
 def offset_lane(lane: Lane, k: int, offset_m: float) -> Lane:
-    """The lane parallel to ``lane``, k * offset_m (m) to its right: traffic on reciprocal or converging
-    routes keeps right of its route to pass (as strategic lateral offsets do), and comes back after."""
+    """The lane parallel to ``lane``, k * offset_m (m) to its right (left for k < 0): traffic on reciprocal
+    or converging routes moves off its route to pass (keeping right, as strategic lateral offsets do, by
+    preference) and comes back after."""
     return Lane(index=lane.index, origin=lane.origin - k * offset_m * lane.n, d=lane.d, length_m=lane.length_m,
                 rest_m=lane.rest_m, final=lane.final, offset=k)
 

@@ -27,18 +27,17 @@ from planners.problem import Traj, VehicleModel
 from planners.route import Route
 from planners.route_problem import Choice, RouteOther, lane_of
 from planners.route_solve import solve_route
-from planners.terminal import ray_of
+from planners.terminal import ray_of, reciprocal_width
 
 # Weight of sum |u| (relative to one step) in route sub-problems when options.input_weight is 0: keeps a
 # vehicle that the ordering holds back from flying wiggles its cost-to-go does not see.
 ROUTE_INPUT_WEIGHT = 0.1
 # Absolute MILP gap (planner steps) of route sub-problems when options.mip_abs_gap is not set.
 ROUTE_ABS_GAP = 0.25
-# Lanes offset to the right of the current leg (planners/route.py:offset_lane): how many, and how far
-# apart in units of L. Two at 0.8 L: one aircraft alone keeping right by 1.6 L clears reciprocal traffic
-# on its line at any heading (the ordering region is about 1.45 (L' + 2 a(2)) across a diagonal line).
+# Lanes offset to the right of the current leg (planners/route.py:offset_lane): how many, and how far out
+# the last one is relative to the reach of reciprocal traffic's ordering region across the line.
 N_OFFSETS = 2
-OFFSET_FRACTION = 0.8
+OFFSET_MARGIN = 1.1
 # Rounds of the initial solution (see route_step) before the run goes on with what it has.
 INIT_ROUNDS = 3
 
@@ -52,6 +51,7 @@ class RouteState:
         self.leg: dict[str, int] = {}
         self.goal: dict[str, np.ndarray] = {}
         self.on_route: set[str] = set()  # solved as route sub-problems until they arrive
+        self.offset: dict[str, float] = {}  # distance between its offset lanes (m), see offset_step
 
 
 def beyond_reach(vm: VehicleModel, x: np.ndarray, goal: np.ndarray, G_tol: float) -> bool:
@@ -90,6 +90,15 @@ def wants_routes(planner, inp: PlannerInput) -> bool:
         if beyond_reach(planner.models[v], x, goal, G):
             return True
     return False
+
+
+def offset_step(setup, vm: VehicleModel) -> float:
+    """Distance (m) between the offset lanes of a vehicle: the last one is OFFSET_MARGIN times as far out
+    as the ordering region of reciprocal traffic reaches across the line (planners/terminal.py:
+    reciprocal_width, against a vehicle like itself, at the worst heading), so one aircraft keeping right
+    passes on its own."""
+    beta = pair_separation(setup, vm, vm) + 2.0 * float(vm.margins.a[-1])
+    return OFFSET_MARGIN * reciprocal_width(vm, beta) / N_OFFSETS
 
 
 def _route_for(x: np.ndarray, goal: np.ndarray, waypoints) -> Route:
@@ -180,7 +189,9 @@ def _round(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, go
         prev = planner._plans.get(p)
         scratch = p in planner._replan or prev is None
         route = rs.routes[p]
-        lanes = route.options(rs.leg[p], OFFSET_FRACTION * setup.separation_L_m, N_OFFSETS)
+        if p not in rs.offset:
+            rs.offset[p] = offset_step(setup, vm)
+        lanes = route.options(rs.leg[p], rs.offset[p], N_OFFSETS)
         if scratch and flies_routes(vm) and (len(route.lanes) - rs.leg[p] > 1 or
                                             beyond_reach(vm, x[p], goals[p], G_tol)):
             rs.on_route.add(p)

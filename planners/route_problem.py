@@ -77,9 +77,16 @@ class Choice:
 # Cost of one metre of lateral travel (across the route's leg) relative to one metre of progress along
 # it: an avoidance manoeuvre that saves delay is still flown, sideways drift that saves nothing is not.
 LATERAL_WEIGHT = 0.2
-# Cost (steps) per offset of a lane from its leg: a plan keeps right of its route only when that saves more
-# delay than this, and comes back to the route when it no longer does.
+# Cost (steps) per offset of a lane from its leg, to the right and to the left: a plan leaves its route only
+# when that saves more delay than this, keeps right when either side would do, and comes back to the route
+# when it no longer saves anything.
 OFFSET_COST = 0.5
+OFFSET_COST_LEFT = 0.75
+
+
+def offset_cost(lane: Lane) -> float:
+    """The terminal cost (steps) of ending on ``lane`` for its offset from the leg."""
+    return (OFFSET_COST if lane.offset > 0 else OFFSET_COST_LEFT) * abs(lane.offset)
 
 
 def cost_scale(vm: VehicleModel) -> float:
@@ -110,7 +117,7 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
         m.add_rows(rows, cols, vals, 0.0, INF)
     lam = [int(c) for c in m.add_binaries(len(lanes))]
     for lane, c in zip(lanes, lam):
-        m.cost[c] = H + 1 + kappa * lane.rest_m + OFFSET_COST * lane.offset
+        m.cost[c] = H + 1 + kappa * lane.rest_m + offset_cost(lane)
     vv.open_cols = list(lam)
     cols = list(vv.bcols.values()) + lam
     m.add_row(cols, np.ones(len(cols)), lo=1.0, hi=1.0)

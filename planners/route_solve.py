@@ -20,8 +20,8 @@ from planners.milp import Budget, LpSession
 from planners.options import MilpOptions
 from planners.problem import Traj, VehicleModel, reach_boxes
 from planners.route import Lane
-from planners.route_problem import (LATERAL_WEIGHT, OFFSET_COST, Choice, RouteOther, Schedule, build, check,
-                                    cost_scale, extract, lane_of, objective, orderings, start)
+from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule, build, check,
+                                    cost_scale, extract, lane_of, objective, offset_cost, orderings, start)
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
 from planners.route_avoidance import localize8
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
@@ -111,7 +111,7 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
     """The route sub-problem's objective (steps) of a plan ending on ``lane`` (lateral travel across
     ``ref``)."""
     k = cost_scale(vm)
-    c = H + 1 + k * lane.rest_m + OFFSET_COST * lane.offset + k * abs(lane.length_m - lane.along(tr.xs[H, :2]))
+    c = H + 1 + k * lane.rest_m + offset_cost(lane) + k * abs(lane.length_m - lane.along(tr.xs[H, :2]))
     c += LATERAL_WEIGHT * k * vm.T_s * float(np.sum(np.abs(tr.xs[1:, 2:] @ ref.n)))
     if input_weight > 0:
         c += input_weight / (2.0 * H * max(vm.limits.f_max_mps2, 1e-9)) * float(np.sum(np.abs(tr.us)))
@@ -121,7 +121,7 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
 def lower_bound(vm: VehicleModel, x0: np.ndarray, lanes: tuple[Lane, ...], H: int) -> float:
     """No plan ending on any of ``lanes`` costs less (steps)."""
     k = cost_scale(vm)
-    return min(H + 1 + k * l.rest_m + OFFSET_COST * l.offset + k * max(0.0, l.length_m - progress_bound(vm, x0, l, H))
+    return min(H + 1 + k * l.rest_m + offset_cost(l) + k * max(0.0, l.length_m - progress_bound(vm, x0, l, H))
                for l in lanes)
 
 
@@ -209,7 +209,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
 
     def stats(status, ch, fallback=False, infeasible=False, timed_out=False, gap_=float("nan")):
         lane = None if ch.arrives else lanes[ch.lane]
-        extra["terminal"] = "arrival" if lane is None else f"lane {lane.index}" + (f" +{lane.offset}" if lane.offset else "")
+        extra["terminal"] = "arrival" if lane is None else f"lane {lane.index}" + (f" {lane.offset:+d}" if lane.offset else "")
         return SolveStats(vehicle=vm.name, step=step, time_s=time.perf_counter() - t0, status=status,
                           mip_gap=gap_, fallback=fallback, candidate_feasible=cand_ok if cand is not None else None,
                           infeasible=infeasible, timed_out=timed_out, work=work, extra=extra)

@@ -176,6 +176,31 @@ def exclusion_region(beta: float, T_s: float, d_p: np.ndarray, rng_p: tuple[floa
     return FACES8, beta * NORM1 + T_s * np.maximum(0.0, -dv_min)
 
 
+def region_extent(normals: np.ndarray, thr: np.ndarray, u: np.ndarray) -> float:
+    """max of u . D over the region E = {n_f . D <= theta_f} (m): how far across direction u it reaches."""
+    i, j = np.triu_indices(len(thr), 1)
+    A = normals
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    ok = np.abs(det) > _GEOM_EPS
+    i, j, det = i[ok], j[ok], det[ok]
+    z = np.column_stack([(thr[i] * A[j, 1] - thr[j] * A[i, 1]) / det, (A[i, 0] * thr[j] - A[j, 0] * thr[i]) / det])
+    z = z[np.all(z @ A.T <= thr + 1e-9 * (1.0 + np.max(np.abs(thr))), axis=1)]
+    return float(np.max(z @ u))
+
+
+def reciprocal_width(vm: VehicleModel, beta: float, n_dir: int = 91) -> float:
+    """The widest (over headings) reach of E across the line of two vehicles like ``vm`` on reciprocal
+    lanes (m): the lateral distance at which one of them passes the other for ever. The expansions of the
+    faces the closing motion runs against make it more than beta |n|_1 / |n|_2."""
+    rng = speed_range(vm)
+    w = 0.0
+    for th in np.linspace(0.0, np.pi / 2, n_dir):
+        d = np.array([np.sin(th), np.cos(th)])
+        nrm, thr = exclusion_region(beta, vm.T_s, d, rng, -d, rng)
+        w = max(w, region_extent(nrm, thr, np.array([d[1], -d[0]])))
+    return w
+
+
 @dataclass(frozen=True)
 class Conflict:
     """The conflict region Q of a lane against a ray, in (a, nu): vertices (k, 2) and recession

@@ -93,14 +93,17 @@ def _instance(c):
     return names, x0, goals
 
 
-# Known: the route formulation is not yet robustly feasible. Hypothesis finds crossings whose candidates fail
-# (this three-aircraft symmetric crossing under random disturbance: 15 infeasible sub-problems, 14 infeasible
-# candidates). The example below makes the failure deterministic; strict, so a fix shows up as a pass to claim.
-@pytest.mark.xfail(strict=True, reason="route terminal set not yet invariant: counterexample below")
+# Crossings hypothesis found once (each broke an earlier version: an initial solution that let a vehicle
+# start on a lane whose ordering was impossible; reciprocal lines a metre apart on the side that keeping
+# right does not clear, so neither aircraft could pass alone), kept as explicit examples.
 @pytest.mark.slow
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @example(c={"n": 3, "base": 1.0, "spread": 1.0, "lengths": [30.0, 30.0, 30.0], "offsets": [0.0, 0.0, 0.0],
             "speed": 0.75, "disturbance": "random", "seed": 0})
+@example(c={"n": 3, "base": 1.0, "spread": 1.0, "lengths": [30.0, 30.0, 30.0], "offsets": [0.0, 0.0, 1.0],
+            "speed": 0.75, "disturbance": "random", "seed": 0})
+@example(c={"n": 2, "base": 1.0, "spread": 1.5, "lengths": [30.0, 30.0, 30.0], "offsets": [0.0, 0.0, 0.0],
+            "speed": 0.75, "disturbance": "worst_case", "seed": 0})
 @given(crossing)
 def test_random_crossings_beyond_reach_are_held_with_every_candidate_feasible(c):
     names, x0, goals = _instance(c)

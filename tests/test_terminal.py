@@ -50,39 +50,45 @@ def _setup(c):
     return vp, lane, ray, beta, nrm, thr
 
 
+T_CAP = 40_000.0  # s: the longest flight pair simulated (a 2000 km continuation)
+
+
+def _t_region(q, ray) -> float:
+    """When (s) q has flown past every vertex of the conflict region (0 if there is none)."""
+    return 0.0 if q.empty else float(np.max(q.vertices[:, 1])) / ray.speed
+
+
+def _flights(c, lane, ray, q):
+    """Relative positions D (n, 2) of the two straight flights, 0.1 s apart, until past the last time the
+    conflict region can be met and at least 5000 s (at most T_CAP)."""
+    t = np.arange(0.0, min(max(5000.0, _t_region(q, ray) + 200.0), T_CAP), 0.1)  # 12 m apart at 120 m/s
+    return (lane.origin + lane.d * (c["a_star"] + c["s_p"] * t[:, None])) - (ray.r + ray.v * t[:, None])
+
+
 @settings(max_examples=300, deadline=None)
 @given(pair)
 def test_an_ordering_that_holds_keeps_the_continuations_out_of_E_for_ever(c):
-    """'p first' or 'p second' at (a*, s_p): no time at which the two straight flights are inside E."""
-    vp, lane, ray, beta, nrm, thr = _setup(c)
-    q = conflict_region(lane, ray, nrm, thr, math.inf)
-    if q.empty:
-        first = second = 1.0
-    else:
-        first, second = q.margins(c["a_star"], c["s_p"])
-    t = np.linspace(0.0, 5000.0, 50001)  # 0.1 s apart; relative speeds are below 120 m/s
-    rp = lane.origin + lane.d * (c["a_star"] + c["s_p"] * t[:, None])
-    rq = ray.r + ray.v * t[:, None]
-    D = rp - rq
-    inside = np.all(D @ nrm.T < thr - 15.0, axis=1)  # (15 m: a tenth of a second at the closing speed)
-    if max(first, second) >= 0.0:
-        assert not inside.any(), (first, second)
-
-
-# The converse (the characterisation is exact: far on the wrong side of both orderings, the flights do meet
-# inside E) is not true everywhere: hypothesis found this pair of near-parallel flights where both margins
-# are far negative and yet the flights never meet inside E. Conservative, not unsafe (the test above holds);
-# pinned strict, so making the characterisation exact shows up as a pass to claim.
-@pytest.mark.xfail(strict=True, reason="ordering margins are conservative for near-parallel flights (example)")
-def test_the_ordering_characterisation_is_exact_far_on_the_wrong_side():
-    c = {"brg_p": 0.0, "brg_q": 0.0625, "qx": 0.0, "qy": -10581.0, "a_star": 0.0, "s_p": 49.0, "s_q": 51.0}
+    """'p first' or 'p second' at (a*, s_p): no time at which the two straight flights are inside E; and
+    the characterisation is exact: far on the wrong side of both, the flights do meet inside E."""
     vp, lane, ray, beta, nrm, thr = _setup(c)
     q = conflict_region(lane, ray, nrm, thr, math.inf)
     first, second = (1.0, 1.0) if q.empty else q.margins(c["a_star"], c["s_p"])
-    t = np.linspace(0.0, 5000.0, 50001)
-    D = lane.origin + lane.d * (c["a_star"] + c["s_p"] * t[:, None]) - (ray.r + ray.v * t[:, None])
-    assert max(first, second) < -2000.0
-    assert np.all(D @ nrm.T < thr + 1.0, axis=1).any()
+    D = _flights(c, lane, ray, q)
+    if max(first, second) >= 0.0:
+        assert not np.all(D @ nrm.T < thr - 15.0, axis=1).any(), (first, second)
+    if max(first, second) < -2000.0 and _t_region(q, ray) + 200.0 <= T_CAP:
+        assert np.all(D @ nrm.T < thr + 1.0, axis=1).any(), (first, second)
+
+
+def test_near_parallel_overtaking_meets_inside_E_late():
+    """Known answer (found by hypothesis against a too short window): q 10.6 km behind p on a line 0.06
+    degrees off, 2 m/s faster: both orderings fail, and the flights do meet inside E, after 5000 s."""
+    c = {"brg_p": 0.0, "brg_q": 0.0625, "qx": 0.0, "qy": -10581.0, "a_star": 0.0, "s_p": 49.0, "s_q": 51.0}
+    vp, lane, ray, beta, nrm, thr = _setup(c)
+    q = conflict_region(lane, ray, nrm, thr, math.inf)
+    assert max(q.margins(c["a_star"], c["s_p"])) < -2000.0
+    inside = np.all(_flights(c, lane, ray, q) @ nrm.T < thr + 1.0, axis=1)
+    assert inside.any() and 4900.0 < 0.1 * np.argmax(inside) < 5400.0
 
 
 @settings(max_examples=200, deadline=None)
@@ -210,7 +216,7 @@ def test_route_lanes_offsets_and_cost_to_go():
     assert np.isclose(first.remaining_m(2000.0), 18_000.0)
     assert np.isclose(first.remaining_m(12_000.0), 12_000.0)  # past the leg's end costs as much as short of it
     opts = r.options(0, 400.0, 2)
-    assert [(l.index, l.offset) for l in opts] == [(0, 0), (0, 1), (0, 2), (1, 0)]
+    assert [(l.index, l.offset) for l in opts] == [(0, 0), (0, 1), (0, 2), (0, -1), (0, -2), (1, 0)]
     right = offset_lane(first, 1, 400.0)
     assert np.isclose(first.cross(right.origin), -400.0)  # to the right of a northbound leg: east
     assert on_lane(right, np.array([400.0, 5000.0]), np.array([0.0, 50.0]), 1e-9)
