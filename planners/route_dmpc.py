@@ -1,13 +1,19 @@
 """DMPC along routes beyond the horizon's reach: Algorithm 1 of planners/dmpc.py with the receding
 terminal set of planners/terminal.py.
 
-A vehicle whose goal the horizon cannot reach, or whose route has legs still to fly, plans over the
-full horizon to a lane of its route (the current leg or the next), with a cost-to-go along the rest of
-the route (planners/route_problem.py); once the goal box is within reach the same sub-problem may
-arrive, and from the first arriving plan on the vehicle is solved exactly as today (planners/solve.py).
-Plans that end on a lane have ``arrival_step = None``: past their end they continue at constant velocity
-(planners/base.py:Plan.reference), and every other vehicle keeps clear of that continuation, on the grid
-up to its own horizon and by the ordering condition for ever after.
+A fixed-wing vehicle whose goal the horizon cannot reach, or whose route has legs still to fly, plans over
+the full horizon to a lane of its route (the current leg, a lane offset from it to either side, or the
+next leg), with a cost-to-go along the rest of the route (planners/route_problem.py); once the goal box
+is within reach the same sub-problem may arrive, and from the first arriving plan on it is solved with a
+shrinking horizon as in planners/solve.py. Plans that end on a lane have ``arrival_step = None``: past
+their end they continue at constant velocity (planners/base.py:Plan.reference), and every other vehicle
+keeps clear of that continuation, on the grid up to its own horizon and by the ordering condition of
+planners/terminal.py for ever after. Every vehicle of such a run, its goal in reach or not, is solved
+here, so that all of them use the same eight-face avoidance (planners/route_avoidance.py).
+
+The initial solution is sequential, in rounds (:func:`route_step`); the rest is Algorithm 1 unchanged:
+candidates (shifted, deadbeat-corrected, extended by the continuation), newest plans of the vehicles
+before, last step's of those after.
 
 The DMPC planner hands a step here (planners/dmpc.py) from the first step at which some vehicle needs
 it; runs whose goals are all within reach never come here, so their plans are unchanged.
@@ -34,8 +40,8 @@ from planners.terminal import ray_of, reciprocal_width
 ROUTE_INPUT_WEIGHT = 0.1
 # Absolute MILP gap (planner steps) of route sub-problems when options.mip_abs_gap is not set.
 ROUTE_ABS_GAP = 0.25
-# Lanes offset to the right of the current leg (planners/route.py:offset_lane): how many, and how far out
-# the last one is relative to the reach of reciprocal traffic's ordering region across the line.
+# Lanes offset from the current leg on each side (planners/route.py:offset_lane): how many, and how far
+# out the last one is relative to the reach of reciprocal traffic's ordering region across the line.
 N_OFFSETS = 2
 OFFSET_MARGIN = 1.1
 # Rounds of the initial solution (see route_step) before the run goes on with what it has.

@@ -1,6 +1,8 @@
 """A route sub-problem solved (planners/route_problem.py): the candidate checked, proven good enough by a
-progress bound or improved in its own combinatorial class by one LP, the MILP only when the LP
-relaxation leaves room for at least ``mip_min_gain`` steps, the candidate as anytime fallback.
+progress bound or improved in its own combinatorial class by one LP, the MILP only when the bounds
+leave room for at least ``mip_min_gain`` steps (a neighbourhood search of the best plan so far with
+``options.local_radius``), the candidate as anytime fallback. Every plan flown passes the checks of
+planners/route_problem.py:check first.
 
 The progress bound (:func:`progress_bound`): with the arrival options out of reach, no plan of any
 terminal lane can end further along it than its own speed and force polygons allow, step by step from
