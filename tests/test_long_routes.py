@@ -214,3 +214,27 @@ def test_gen_crossings_is_seeded_and_within_its_ranges(tmp_path):
     scn = load(tmp_path / "a.yaml")
     assert all(len(x.route) == 1 and (x.goal.x_m, x.goal.y_m) == (x.route[-1].x_m, x.route[-1].y_m)
                for x in scn.aircraft)
+
+
+@pytest.mark.slow
+def test_goal_moved_far_in_flight_replans_that_vehicle_along_its_new_route():
+    """A goal moved beyond reach mid-flight: the vehicle re-plans from scratch on the direct route to the
+    new goal (keeping its old candidate until it has a plan), the other keeps its plans, both arrive."""
+    names = ["a", "b"]
+    setup = _setup(names)
+    x0 = {"a": np.array([0.0, 0.0, 0.0, 0.8]), "b": np.array([10.0, 0.0, 0.0, 0.8])}
+    goals = {"a": np.array([0.0, 60.0]), "b": np.array([10.0, 60.0])}
+    planner = DMPCPlanner(setup)
+    res = run_linear_world(setup, planner, x0, goals, altitudes_m={v: 50.0 for v in names},
+                           goal_changes={"a": [(5.0, np.array([-30.0, 60.0]))]}, disturbance="random",
+                           rng=np.random.default_rng(5), duration_s=150.0, truth_hz=2.0)
+    h = _health(res)
+    assert h["infeasible"] == h["candidate_infeasible"] == 0, h
+    assert all(t is not None for t in res.arrivals_s.values())
+    tr = res.tracks["a"]
+    k = int(np.argmin(np.abs(tr.t_s - res.arrivals_s["a"])))
+    assert np.max(np.abs(tr.pos_m[k, :2] - [-30.0, 60.0])) <= G + 1e-6
+    step5 = next(s for s in res.steps if s.k == 5)
+    st = {s.vehicle: s for s in step5.stats}
+    assert st["a"].extra.get("replan_from_scratch") and not st["b"].extra.get("replan_from_scratch")
+    assert min(m for m, _ in exact_min_separation(res, setup).values()) >= L - 1e-9
