@@ -27,12 +27,13 @@ from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
 from planners.route_avoidance import localize8
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
-from planners.terminal import snap_to_lane
+from planners.terminal import forward_speed, snap_to_lane
 
-# Cost (steps) within which a candidate at the progress bound counts as optimal: what one step of the
-# disturbance moves the measured state (and with it the bound) ahead of the candidate, which the
-# deadbeat correction brings back onto the old plan: ~13 m of progress for a light aircraft.
-_BOUND_TOL = 0.05
+# Cost (steps) within which a candidate at the progress bound is kept without a model: what one step of
+# the disturbance moves the measured state (and with it the bound) ahead of the candidate, which the
+# deadbeat correction brings back onto the old plan (~13 m of progress for a light aircraft), and the
+# progress an LP optimum gives up at the horizon's end for the input it saves (sum |u| is charged).
+_BOUND_TOL = 0.1
 
 
 def _unit_vertices(n: int) -> np.ndarray:
@@ -120,11 +121,36 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
     return c
 
 
-def lower_bound(vm: VehicleModel, x0: np.ndarray, lanes: tuple[Lane, ...], H: int) -> float:
-    """No plan ending on any of ``lanes`` costs less (steps)."""
+def lower_bound(vm: VehicleModel, x0: np.ndarray, lanes: tuple[Lane, ...], H: int,
+                caps: list[float] | None = None) -> float:
+    """No plan ending on any of ``lanes`` costs less (steps). caps: per lane, an along-track position (m)
+    no plan ending on it can pass (:func:`ordering_caps`), or none."""
     k = cost_scale(vm)
-    return min(H + 1 + k * l.rest_m + offset_cost(l) + k * max(0.0, l.length_m - progress_bound(vm, x0, l, H))
-               for l in lanes)
+    out = []
+    for i, l in enumerate(lanes):
+        ub = progress_bound(vm, x0, l, H)
+        if caps is not None:
+            ub = min(ub, caps[i])
+        out.append(H + 1 + k * l.rest_m + offset_cost(l) + k * max(0.0, l.length_m - ub))
+    return min(out)
+
+
+def ordering_caps(lanes: tuple[Lane, ...], scheds, a_hi: list, s_lo: float, s_hi: float, tol: float) -> list[float]:
+    """Per lane, how far along it any plan can end (m) given the orderings that leave it only one side:
+    where 'p first' is impossible for every reachable terminal state, 'p second' must hold, so
+    a* <= a_v - kappa_v s_p <= a_v - kappa_v s_lo at every vertex (kappa_v >= 0). (A vehicle held back
+    behind another: its candidate meets this cap once it flies the continuation at s_lo, so the steps
+    of a long wait are settled without a model.)"""
+    caps = [np.inf] * len(lanes)
+    for sc in scheds:
+        ca, cs, rhs = sc.conflict.rows()
+        if np.all(ca * a_hi[sc.lane] + cs * s_hi - rhs >= -tol):
+            continue  # 'first' may be possible (its rows grow with a* and s_p): no cap from this ordering
+        vert = ca > 0
+        if not vert.any():
+            continue
+        caps[sc.lane] = min(caps[sc.lane], float(np.min(rhs[vert] - cs[vert] * s_lo)))
+    return caps
 
 
 def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int) -> int | None:
@@ -235,11 +261,19 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
             c_cand = lane_cost(vm, cand, lanes[cand_choice.lane], H, input_weight, ref)
             lb = lower_bound(vm, x0, lanes, H)
             extra["progress_gap"] = c_cand - lb
+            if c_cand > lb + _BOUND_TOL:
+                # held back by an ordering? the orderings that leave one side only cap the progress
+                scheds = all_orderings()
+                a_hi = [float(np.sum(np.maximum(l.d * lo[H], l.d * hi[H])) - l.d @ l.origin) + 1.0 for l in lanes]
+                caps = ordering_caps(lanes, scheds, a_hi, forward_speed(vm), vm.v_radius_mps, tol)
+                lb = lower_bound(vm, x0, lanes, H, caps)
+                extra["progress_gap"] = c_cand - lb
             if c_cand <= lb + _BOUND_TOL:
                 extra["solved_by"] = "progress bound"
                 return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
     allow_arrival = j_own is not None
-    scheds = all_orderings()
+    if scheds is None:
+        scheds = all_orderings()
     bd, vv, term = build(vm, x0, goal, G_plan, G_arrive, H, lanes, allow_arrival, others, setup, input_weight,
                          tol, t_s, ref, scheds)
     if allow_arrival:
