@@ -230,3 +230,19 @@ def test_unit_polygon_vertices_in_closed_form(n):
     from planners.route_solve import _unit_vertices
 
     assert np.allclose(_unit_vertices(n), polygon_vertices(polygon(n), 1.0))
+
+
+def test_an_ordering_with_one_side_left_caps_the_progress():
+    """Known answer: p east toward a crossing q (north, 50 m/s) reaches 10 km before p does; p cannot go
+    first from where it can be (a* <= -2 km, at most 55 m/s), so it goes second: at 44 m/s it must not be
+    past the box's near edge (9.5 km) before q has left its far edge (nu = 10.5 km, after 210 s):
+    a* <= 9500 - 210 * 44 = 260 m."""
+    from planners.route_problem import Schedule
+    from planners.route_solve import ordering_caps
+
+    lane = _lane(90.0, origin=(-10_000.0, 0.0))
+    ray = Ray(0.0, np.array([0.0, -10_000.0]), np.array([0.0, 50.0]), math.inf)
+    q = conflict_region(lane, ray, FACES8, 500.0 * NORM1, math.inf)
+    sc = [Schedule(0, "q", q, (None, None))]
+    assert np.isclose(ordering_caps((lane,), sc, [-2000.0], 44.0, 55.0, 1e-6)[0], 260.0)
+    assert ordering_caps((lane,), sc, [0.0], 44.0, 55.0, 1e-6)[0] == np.inf  # first still possible: no cap
