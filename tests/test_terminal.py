@@ -245,4 +245,4 @@ def test_an_ordering_with_one_side_left_caps_the_progress():
     q = conflict_region(lane, ray, FACES8, 500.0 * NORM1, math.inf)
     sc = [Schedule(0, "q", q, (None, None))]
     assert np.isclose(ordering_caps((lane,), sc, [-2000.0], 44.0, 55.0, 1e-6)[0], 260.0)
-    assert ordering_caps((lane,), sc, [0.0], 44.0, 55.0, 1e-6)[0] == np.inf  # first still possible: no cap
+    assert ordering_caps((lane,), sc, [1000.0], 44.0, 55.0, 1e-6)[0] == np.inf  # first possible from 50 m: no cap
