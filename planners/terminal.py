@@ -8,7 +8,8 @@ ever. With this planner's force bound (the along-track authority, isotropic: 0.7
 loiter circle is 7-9 km across, as large as the horizon's reach, and five of them cannot be kept apart
 near a crossing. The set used here is the one traffic uses: straight on along the route.
 
-**Terminal set.** A plan of H >= 3 steps ends on lane o (planners/route.py) flying along it:
+**Terminal set.** A plan of H >= 3 steps ends on lane o (a leg of its route, or a lane parallel to one:
+planners/route.py) flying along it:
 
     n_o . (r_H - O_o) = 0,    n_o . v_H = 0,    d_o . v_H >= s_fwd > 0
 
@@ -29,8 +30,9 @@ step 2 on are the old plan's and its continuation's *exactly*, whatever the dist
   carries over from one step to the next unchanged.
 
 **Against another vehicle q.** p's sub-problem meets q's plan (made this step, or one step or more old)
-in three time ranges. Up to p's horizon end t_H the sampled interval avoidance of planners/avoidance.py
-applies, against q's plan and past its end against q's continuation samples, with the usual margins
+in three time ranges. Up to p's horizon end t_H the sampled interval avoidance applies (with the eight
+faces of planners/route_avoidance.py), against q's plan and past its end against q's continuation
+samples, with the usual margins
 Lb(j) = L' + a_p(j) + a_q(j + age). After t_H both fly their continuations, straight lines, and the pair
 must stay clear *for ever*; that is the ordering condition S:
 
@@ -51,9 +53,10 @@ candidates of all later steps need; continuous-time separation >= L follows as f
 relative motion as extra margin on both axes; a diagonal face needs none across it.)
 
 **S as rows.** Write p's continuation by its along-track position a = d_p . (r - O_p) on its lane and
-q's by the distance nu >= 0 it has flown along its ray since t_H. Delta is affine in (a, nu), so the
-conflict region Q = {(a, nu): Delta in closure(E), nu >= 0} is a convex polygon in the (a, nu) plane (E is convex);
-the pair's continuations trace the ray (a* + s_p tau, s_q tau), tau >= 0, a* = p's along-track position
+q's by the distance nu >= 0 it has flown along its ray since t_H. Delta is affine in (a, nu) and E is
+convex, so the conflict region Q = {(a, nu): Delta in closure(E), nu >= 0} is a convex polygon in the
+(a, nu) plane (cut at a >= the least a* p can reach: its continuation never goes back). The pair's
+continuations trace the ray (a* + s_p tau, s_q tau), tau >= 0, a* = p's along-track position
 at t_H. A line misses a convex polygon iff all its vertices lie on one side (and its recession
 directions point to that side), so, with kappa_v = nu_v / s_q (q's speed s_q is known in p's problem):
 
@@ -62,7 +65,7 @@ directions point to that side), so, with kappa_v = nu_v / s_q (q's speed s_q is 
 
 linear in p's variables (a*, s_p): one binary per pair and lane chooses the order, none where the
 reachable (a*, s_p) box settles it (both sides are monotone in a* and s_p, so the box's corners decide).
-The characterisation is exact, so q's S (imposed in q's problem against p's continuation, the same box E
+The characterisation is exact, so q's S (imposed in q's problem against p's continuation, the same region
 seen from q: -E) is p's S: the candidate of whichever vehicle solves later meets it.
 
 **Leaving.** A vehicle on its final lane reaches the goal box G: its continuation passes through the goal,
