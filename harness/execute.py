@@ -77,14 +77,18 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     outs = scn.outputs
     if not full or not outs.tlog:
         scn = scn.model_copy(update={"outputs": outs.model_copy(update={"tlog": False})})
+    phases: dict[str, float] = {}  # wall seconds per phase of the run, in report.json's timing
+    t = time.perf_counter()
     result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
                           mirror=mirror, realtime=realtime, parallel=parallel)
+    phases["worlds"], t = time.perf_counter() - t, time.perf_counter()
     if full:
         for name, w in result.worlds.items():
             rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
     analyses = analyse_run(result, limits)
     base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
     rep = rpt.build_report(result, analyses, limits, base)
+    phases["analysis"], t = time.perf_counter() - t, time.perf_counter()
     from harness.analysis import context_for
 
     if "jsbsim" in rep["worlds"] and scn.analysis.counterfactual and context_for(scn, limits).claims_separation:
@@ -92,14 +96,17 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
 
         rep["worlds"]["jsbsim"]["counterfactual"] = rpt._clean(counterfactual(
             scn, load_profiles(scn), limits, rep["worlds"]["jsbsim"], rep["worlds"].get("linear")))
+    phases["counterfactual"], t = time.perf_counter() - t, time.perf_counter()
     result.report = rep
     rec = None
     if full and outs.recording:
         from harness.recording import write_recording
 
         rec = write_recording(result, run_dir / "recording.rrd", limits, analyses)
+    phases["recording"], t = time.perf_counter() - t, time.perf_counter()
     plots = rpt.plot(result, analyses, run_dir) if (full and outs.plots) else []
-    rep["timing"] = {"wall_time_s": time.perf_counter() - t0,
+    phases["plots"] = time.perf_counter() - t
+    rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,
                      "per_world": {n: solve_timing(w) for n, w in result.worlds.items()}, "recording": rec}
     rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
     rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))

@@ -22,7 +22,8 @@ def _run(seed: int, out: Path) -> dict:
     p = subprocess.run(args, capture_output=True, text=True, cwd=ROOT)
     assert p.returncode == 0, p.stderr[-2000:]
     rep = json.loads((out / "report.json").read_text())
-    assert "timing" in rep
+    # wall-clock figures live in "timing" only (the phases of the run among them), never elsewhere
+    assert set(rep["timing"]["phases_s"]) == {"worlds", "analysis", "counterfactual", "recording", "plots"}
     del rep["timing"]
     return rep
 
