@@ -28,7 +28,7 @@ from planners.arrival import (
     turns_long_way,
     zoh_track,
 )
-from planners.base import (Capabilities, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
+from planners.base import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
                            resolve_planner, validate_options)
 from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
 from planners.info_filter import InformationFilter, contribution, report_covariance
@@ -459,6 +459,66 @@ def test_speed_commands_never_leave_their_limits(n, data):
             states[v] = np.concatenate([p, vel])
         if not states:
             break
+
+
+def _slowing_pair(**options):
+    """An arrival planner for 'near' (200 m/s, 20 km from its goal) and 'far' (250 m/s, 40 km): far
+    cannot arrive before ~160 s, near not after ~135 s even at v_min and may not lengthen, so near
+    slows at its along-track limit (2 m/s^2) for the first 25 s. Returns (planner, states, goals)."""
+    ids = ("near", "far")
+    setup = PlannerSetup(
+        vehicles=ids,
+        limits={v: VehicleLimits(v_max_mps=250.0, f_max_mps2=8.0, f_w_mps2=0.0, v_min_mps=150.0) for v in ids},
+        T_s=1.0, horizon=20, separation_L_m=500.0, goal_tolerance_m=100.0, seed=0,
+        options={"topology": "complete", "lengthening": "none", "accel_min_mps2": -2.0, "accel_max_mps2": 5.0,
+                 "lateral_accel_mps2": 9.0, **options},
+    )
+    states = {"near": (np.array([0.0, 0.0]), np.array([0.0, 200.0])),
+              "far": (np.array([5000.0, 0.0]), np.array([0.0, 250.0]))}
+    goals = {"near": np.array([0.0, 20000.0]), "far": np.array([5000.0, 40000.0])}
+    return ArrivalPlanner(setup), states, goals
+
+
+def test_a_delayed_speed_report_does_not_eat_the_deceleration():
+    # Known answer: the aircraft flies each plan exactly, but the planner hears its state from a fix
+    # 0.3 s old, dead-reckoned at the fix's velocity (what a link with 0.2 s each way and 5 Hz telemetry
+    # gives). Planned from that speed, every step restarts the 2 m/s^2 ramp 0.6 m/s high and near slows
+    # at 1.4 m/s^2 (14 m/s in the 10 s from t = 1, once it has heard far); planned from the speed its
+    # plan gives for now, at 2 (20 m/s).
+    pl, states, goals = _slowing_pair()
+    age = 0.3
+    flown: dict[str, Plan] = {}
+    truth_speed = {}
+    for k in range(11):
+        t = float(k)
+        meas = {}
+        for v, (p, vel) in states.items():
+            if v in flown:  # the fix: where the plan put it age ago, then straight on at that velocity
+                p, vel, _ = flown[v].reference(t - age)
+                p = p + vel * age
+            meas[v] = VehicleState(p, vel, t)
+        out = pl.step(PlannerInput(t, k, meas, goals, dict(flown), tuple(states)))
+        flown = dict(out.plans)
+        truth_speed[t + 1.0] = float(np.linalg.norm(flown["near"].reference(t + 1.0)[1]))
+    assert truth_speed[1.0] - truth_speed[11.0] == pytest.approx(20.0, abs=0.5)
+
+
+def test_an_aircraft_off_its_plan_speed_is_planned_from_its_measured_speed():
+    # Known answer: 20 m/s below the speed its plan gives for now (beyond plan_speed_tol_mps = 5), the
+    # aircraft is not following that plan, so the new plan starts from the measured 180 m/s; 3 m/s below
+    # it (inside the tolerance), from the plan's speed; with the option off, from the measured speed.
+    for tol, v_meas, v_first in ((5.0, 180.0, 180.0), (5.0, 197.0, 200.0), (None, 197.0, 197.0)):
+        pl, states, goals = _slowing_pair(plan_speed_tol_mps=tol)
+        st0 = {v: VehicleState(p, vel, 0.0) for v, (p, vel) in states.items()}
+        first = pl.step(PlannerInput(0.0, 0, st0, goals, {}, tuple(states)))
+        # The plan near flies, shifted so that it gives 200 m/s north at t = 1.
+        ref = replace(first.plans["near"], t0_s=1.0,
+                      velocities_mps=np.tile([0.0, 200.0], (len(first.plans["near"].velocities_mps), 1)),
+                      accels_mps2=np.zeros_like(first.plans["near"].accels_mps2))
+        st1 = {"near": VehicleState(np.array([0.0, 200.0]), np.array([0.0, v_meas]), 1.0),
+               "far": VehicleState(np.array([5000.0, 250.0]), np.array([0.0, 250.0]), 1.0)}
+        out = pl.step(PlannerInput(1.0, 1, st1, goals, {"near": ref}, tuple(states)))
+        assert float(np.linalg.norm(out.plans["near"].velocities_mps[0])) == pytest.approx(v_first)
 
 
 # ---------------------------------------------------------------------------------------------

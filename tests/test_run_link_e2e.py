@@ -192,8 +192,6 @@ def test_arrival_consensus_travels_over_the_link(arrival_run):
         assert max(abs(x - 0.2) for x in lag) < 1e-5
 
 
-@pytest.mark.xfail(strict=True, reason="known regression: with the retuned f16 autopilot, two 0.2-s hops give a "
-                   "1.34 s spread (0.00 s without latency, 0.00 s before the retune); to be fixed in the autopilot")
 def test_arrival_over_a_delayed_link_arrives_within_a_second(arrival_run):
     arr = json.loads((arrival_run / "report.json").read_text())["worlds"]["jsbsim"]["arrival"]
     assert arr["not_arrived"] == [] and arr["spread_s"] < 1.0

@@ -10,7 +10,10 @@ it lengthens its path (a loiter orbit when the extra length is at least one orbi
 otherwise) so that it flies at a preferred speed with margin both ways: a vehicle at its speed limit has
 nothing left to absorb the next disturbance or change of the agreed time. Vehicles join and drop out as
 ``PlannerInput.active`` changes; the rest keep their values and re-agree through the repaired graph;
-there is no central node. With report noise set, each vehicle's state comes from a decentralized
+there is no central node. Each vehicle plans from the speed its current plan gives for now while its
+measured speed is within ``plan_speed_tol_mps`` of it: a report is as old as its fix, and re-planning
+every step from a speed 0.2-0.4 s old would restart every ramp from it and slow the aircraft less than
+planned. With report noise set, each vehicle's state comes from a decentralized
 information filter (planners/info_filter.py) fusing its own noisy report with its in-neighbours' reports
 of it. Threat circles force a detour (visibility graph around circumscribed polygons, corners filleted
 to the turn radius).

@@ -169,6 +169,9 @@ class ArrivalOptions(_Options):
     process_noise_mps2: NonNegative = Field(2.0, description="the filter's white-acceleration model (m/s^2 rms)")
     observers: Literal["in_neighbours", "none", "all"] = Field(
         "in_neighbours", description="who reports on a vehicle besides itself: in_neighbours | none | all")
+    plan_speed_tol_mps: Optional[NonNegative] = Field(
+        5.0, description="plan from the speed the vehicle's current plan gives for now when the measured speed is "
+                         "within this of it (m/s), else from the measured speed; None: always the measured speed")
     plan_dt_s: Optional[Positive] = Field(None, description="sample spacing of the plans (s); default T_s")
 
     @field_validator("topology")

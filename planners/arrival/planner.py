@@ -188,6 +188,7 @@ class ArrivalPlanner:
             if fdiag:
                 info["filter"][vid] = fdiag
             pos, vel = x_est[:2], x_est[2:]
+            vel = self._plan_speed(inp, vid, t, vel)
             speed = float(np.linalg.norm(vel))
             env = self.env[vid]
             vmin, vmax = env.band
@@ -238,6 +239,27 @@ class ArrivalPlanner:
                 SolveStats(vid, inp.step, time.perf_counter() - t_start, status, extra={"joined": joined})
             )
         return PlannerOutput(plans=plans, stats=stats, arrived=tuple(arrived), info=info, broadcast=broadcast)
+
+    def _plan_speed(self, inp: PlannerInput, vid: str, t: float, vel: np.ndarray) -> np.ndarray:
+        """The velocity (m/s) to plan from: the measured direction at the speed the plan the vehicle flies
+        (``inp.plans``) gives for t, when the measured speed is within ``plan_speed_tol_mps`` of it; else the
+        measured velocity.
+
+        Why: a measured speed is as old as its fix (over a link with 0.2 s each way, 0.2-0.4 s), and while
+        the vehicle ramps at its along-track limit that is a * age off (0.6 m/s at 2 m/s^2). Every step
+        plans a ramp at the limit from that speed again, so the aircraft, which tracks the plan, loses
+        a * age of each step's change: at a 1-s step the f16 slowed at 1.5 m/s^2 instead of 2 and reached
+        the turns of its S-turn 15 m/s too fast, ran wide of them and the team's arrival spread grew to
+        1.3 s. The plan's own speed is where the aircraft is told to be now; it is trusted while the
+        aircraft follows it. Only the speed: the heading the aircraft actually flies lags the plan's in a
+        turn, and planning from the plan's heading would start every turn too late."""
+        tol = self.opts.plan_speed_tol_mps
+        plan = inp.plans.get(vid)
+        if tol is None or plan is None or plan.vehicle != vid:
+            return vel
+        _, v_ref, _ = plan.reference(t)
+        sp, sp_ref = float(np.linalg.norm(vel)), float(np.linalg.norm(v_ref))
+        return vel * (sp_ref / sp) if sp > 1e-6 and abs(sp_ref - sp) <= tol else vel
 
     def _keep_path(self, ag: Agent, goal: np.ndarray, pos: np.ndarray, vel: np.ndarray, speed: float, t: float,
                    info: dict[str, Any]) -> None:
