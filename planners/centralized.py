@@ -14,6 +14,7 @@ because every pair is constrained in the later vehicle's sub-problem).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -90,6 +91,11 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
     return trajs, st
 
 
+def _pass_seed(seed: int, k: int) -> int:
+    """The HiGHS seed of initialisation pass k (k >= 2) of a run seeded ``seed``: fixed per (seed, k)."""
+    return int(np.random.SeedSequence([int(seed) % 2**63, k]).generate_state(1)[0])
+
+
 def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goals: dict
                      ) -> tuple[dict[str, Plan], list[SolveStats], str]:
     """The initial feasible solution for ``planner`` (a DMPCPlanner or CentralizedPlanner).
@@ -116,9 +122,11 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
         stats.append(st)
         if trajs is not None:
             return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
-    def sequential(order: list[str]) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
+    def sequential(order: list[str], pass_setup: PlannerSetup, probe: bool
+                   ) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
         """Each vehicle in ``order`` against the plans of the earlier ones (age 0: centralized margins);
-        the trajectories, the stats and the vehicles left with no feasible plan."""
+        the trajectories, the stats and the vehicles left with no feasible plan. ``probe``: stop at the
+        first vehicle with no feasible plan, without its softened re-solve."""
         done: dict[str, Traj] = {}
         sts: list[SolveStats] = []
         failed: list[str] = []
@@ -127,31 +135,50 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
             for q in done:
                 n = models[p].N + 1
                 others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
-            tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False, setup,
-                                  opts, inp.step, planner.tol, budget=init_budget(setup, opts),
-                                  mip_rel_gap=opts.init_mip_rel_gap)
+            tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False,
+                                  pass_setup, opts, inp.step, planner.tol, budget=init_budget(setup, opts),
+                                  mip_rel_gap=opts.init_mip_rel_gap, soften=not probe)
             st.extra["init"] = "sequential"
-            if st.infeasible:
-                failed.append(p)
             sts.append(st)
             done[p] = tr
+            if st.infeasible:
+                failed.append(p)
+                if probe:
+                    break
         return done, sts, failed
 
-    done, seq_stats, failed = sequential(list(active))
+    # The sequential initialisation is greedy: the earlier vehicles' plans can leave a later one no
+    # feasible plan although another order (or another of the earlier vehicles' equally good plans)
+    # finds one. Prioritised planning with restarts: each pass after the first puts the vehicles stuck
+    # so far first (the last pass's first) and, from the third on, solves with a seed of its own so that
+    # HiGHS breaks the earlier vehicles' ties differently. A pass stops at its first stuck vehicle (proving
+    # infeasibility is quick; the softened re-solve is not), the first complete pass is kept, and the
+    # probes' solves are counted as work, not as failures. When every pass gets stuck, the one that got
+    # furthest is flown again with the softened re-solve. All of it is deterministic.
     method = "sequential"
-    if failed and len(active) > 1:
-        # The sequential initialisation is greedy: the earlier vehicles' plans can leave a later one no
-        # feasible plan although another order finds one. Once more with the stuck vehicles first; the
-        # pass with fewer stuck vehicles is kept, the other's solves are counted as work, not as failures.
-        done2, seq_stats2, failed2 = sequential(failed + [v for v in active if v not in failed])
-        keep_second = len(failed2) < len(failed)
-        for st in (seq_stats if keep_second else seq_stats2):
+    n_pass = opts.init_passes if len(active) > 1 else 1
+    order, pass_setup = list(active), setup
+    stuck: list[str] = []
+    best: tuple[int, list[str], PlannerSetup] | None = None
+    done, seq_stats, failed = {}, [], list(active)
+    for k in range(n_pass if n_pass > 1 else 0):
+        done, seq_stats, failed = sequential(order, pass_setup, probe=True)
+        if not failed:
+            if k:
+                method = f"sequential (pass {k + 1}, stuck vehicles first)"
+            break
+        for st in seq_stats:
             st.infeasible = False
-            st.extra["init"] = "sequential (pass not used)"
-        stats += seq_stats if keep_second else seq_stats2
-        if keep_second:
-            done, seq_stats, failed = done2, seq_stats2, failed2
-            method = "sequential (stuck vehicles first)"
+            st.extra["init"] = "sequential (probe pass not used)"
+        stats += seq_stats
+        if best is None or len(done) > best[0]:
+            best = (len(done), order, pass_setup)
+        stuck += [v for v in failed if v not in stuck]
+        order = failed + [v for v in stuck if v not in failed] + [v for v in active if v not in stuck]
+        pass_setup = replace(setup, seed=_pass_seed(setup.seed, k + 2)) if k >= 1 else setup
+    if failed:
+        order, pass_setup = (best[1], best[2]) if best is not None else (list(active), setup)
+        done, seq_stats, failed = sequential(order, pass_setup, probe=False)
     stats += seq_stats
     if failed:
         method += " (soft)"

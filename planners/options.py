@@ -25,6 +25,9 @@ class MilpOptions(BaseModel):
       'centralized' (one MILP, first good solution; falls back to sequential if it finds none).
     initial_plans: {vehicle: Plan} to start from instead (the same initial solution for two planners);
       programmatic only, excluded from dumps.
+    init_passes: passes of the sequential initialisation at most (>= 1): when a pass leaves a vehicle
+      with no feasible plan, the next one puts the vehicles stuck so far first and re-seeds HiGHS (1 =
+      one greedy pass, as the paper's initialisation).
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).
@@ -69,6 +72,7 @@ class MilpOptions(BaseModel):
 
     init: Literal["sequential", "centralized"] = "sequential"
     initial_plans: Any = Field(default=None, exclude=True)
+    init_passes: int = Field(default=6, ge=1)
     init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
     init_mip_max_nodes: int = Field(default=2000, ge=1)
     init_time_limit_s: float | None = Field(default=None, gt=0.0)

@@ -167,7 +167,8 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
 def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, others: list[Other],
                  cand: Traj | None, cand_ok: bool, setup: PlannerSetup, opts: MilpOptions, step: int,
                  tol: float, budget: Budget | None = None, mip_rel_gap: float | None = None,
-                 fallback: Traj | None = None, fallback_ok: bool = False) -> tuple[Traj, SolveStats]:
+                 fallback: Traj | None = None, fallback_ok: bool = False, soften: bool = True
+                 ) -> tuple[Traj, SolveStats]:
     """One vehicle's sub-problem: with a feasible candidate the anchored path (``opts.strategy``
     'anchored') or the full MILP with the candidate as MIP start; the candidate as anytime fallback; a
     softened re-solve when neither exists. Never raises on a bad state or disturbance.
@@ -176,6 +177,8 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     limit the hard solve gets what is left of it (half when there is no candidate, keeping the rest for
     the softened re-solve). ``fallback`` (e.g. the old-goal candidate after a goal change) is flown when
     the solve fails and ``fallback_ok`` says it is feasible, and is the last resort otherwise.
+    ``soften`` False: no softened re-solve; with no plan the result is a constant-velocity coast flagged
+    infeasible (a probe that only needs to know whether a feasible plan exists).
     """
     t0 = time.perf_counter()
     budget = online_budget(setup, opts) if budget is None else budget
@@ -206,7 +209,9 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
         tr, fb = cand, True
     if tr is None and fallback is not None and fallback_ok:
         tr, fb = fallback, True  # e.g. the old-goal candidate while a goal change waits for a plan
-    if tr is None:
+    if tr is None and not soften:
+        infeasible = True
+    elif tr is None:
         # neither a solution nor a feasible candidate: the assumptions broke. Softened re-solve (slack on
         # every tightened constraint, priced so physics is given up last), started from the candidate (or
         # a constant-velocity plan) with just enough slack to be feasible, so it always has an incumbent.
