@@ -11,7 +11,12 @@ def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
     """Check the scenario against its profiles and link settings; returns the profiles by aircraft id."""
     from harness.run import load_profiles
 
-    profiles = load_profiles(scn)
+    try:
+        profiles = load_profiles(scn)
+    except ValueError as exc:
+        if type(exc) is not ValueError:  # a ProfileError names its file already
+            raise
+        raise ScenarioError(f"{source}: {exc}") from None
     for i, a in enumerate(scn.aircraft):
         p = profiles[a.id]
         v = a.speed_mps if a.speed_mps is not None else p.cruise_mps

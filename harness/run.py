@@ -52,9 +52,23 @@ def heading_velocity(heading_deg: float, speed_mps: float) -> np.ndarray:
 
 
 def load_profiles(scn: Scenario) -> dict:
+    """Each aircraft's profile, with the scenario's planner.disturbance_bound_mps2 (if set) as its F_w."""
+    from dataclasses import replace
+
     from aircraft.profile import load_profile
 
-    return {a.id: load_profile(a.profile) for a in scn.aircraft}
+    out = {a.id: load_profile(a.profile) for a in scn.aircraft}
+    fw = scn.planner.disturbance_bound_mps2
+    if fw is not None:
+        for i, a in enumerate(scn.aircraft):
+            p = out[a.id]
+            if fw >= p.f_max_mps2 / (3 * 2 ** 0.5):
+                raise ValueError(f"planner.disturbance_bound_mps2={fw:g}: leaves aircraft.{i} ({p.name}) no force to "
+                                 f"plan with: the robust margin 3 sqrt2 F_w must stay below its F = {p.f_max_mps2:g} "
+                                 f"m/s^2 (allowed: F_w < {p.f_max_mps2 / (3 * 2 ** 0.5):.4g})")
+            out[a.id] = replace(p, f_w_mps2=float(fw), f_w_rationale=f"the scenario's planner.disturbance_bound_mps2 "
+                                f"(the profile's calibrated f_w_mps2 is {p.f_w_mps2:g})")
+    return out
 
 
 def vehicle_limits(profiles: dict) -> dict[str, VehicleLimits]:

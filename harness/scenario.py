@@ -130,6 +130,10 @@ class PlannerSpec(_Strict):
     # seed gives the same result on a quiet or a loaded machine.
     time_limit_s: float = Field(default=2.0, gt=0, le=3600)
     mip_rel_gap: float = Field(default=0.05, ge=0, le=1)
+    # The disturbance bound F_w (m/s^2, per axis) the planner is designed with, for every aircraft; None:
+    # each profile's calibrated f_w_mps2. A larger bound buys the guarantee in rougher air (the profiles'
+    # calibration gives the figure per turbulence severity) at the price of the 3 sqrt2 F_w force margin.
+    disturbance_bound_mps2: float | None = Field(default=None, gt=0, le=100)
     # Planner-specific, validated by the planner's own Options model when the scenario is loaded; the
     # resolved scenario holds every default.
     options: dict[str, Any] = {}

@@ -75,3 +75,22 @@ def test_planner_defaults_are_written_to_the_resolved_scenario():
     opts = dumped["planner"]["options"]
     assert opts["init"] == "sequential" and "polygon_sides" in opts and len(opts) >= 10
     assert sc.parse(dumped) == s  # the resolved scenario re-loads to the same one
+
+
+def test_planner_disturbance_bound_replaces_every_profiles_f_w():
+    from harness.run import load_profiles, vehicle_limits
+
+    scn = sc.load(ROOT / "scenarios/cross5.yaml", ["planner.disturbance_bound_mps2=0.09"])
+    lim = vehicle_limits(load_profiles(scn))
+    assert {v: l.f_w_mps2 for v, l in lim.items()} == {a.id: 0.09 for a in scn.aircraft}
+    default = vehicle_limits(load_profiles(sc.load(ROOT / "scenarios/cross5.yaml")))
+    assert {l.f_w_mps2 for l in default.values()} == {0.05}  # the c172p profile's calibrated bound
+
+
+def test_a_disturbance_bound_that_leaves_no_force_is_one_line_and_writes_nothing(tmp_path):
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"), "--out", str(out),
+                        "--set", "planner.disturbance_bound_mps2=0.2"], capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "planner.disturbance_bound_mps2=0.2" in p.stderr and "F_w < 0.1838" in p.stderr
+    assert not out.exists()

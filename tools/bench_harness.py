@@ -9,6 +9,9 @@ Three figures for the same fleet and simulated time:
     python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
 
 Prints the figures and writes them as JSON. Timings are wall-clock of this machine; run on an idle machine.
+The end-to-end run is timed as a user's second run is: with Python's bytecode cache written (a first,
+untimed run writes it even where PYTHONDONTWRITEBYTECODE is set, which would make every process compile
+the 17,000-line MAVLink dialect again).
 """
 from __future__ import annotations
 
@@ -79,20 +82,27 @@ def main() -> int:
           f"{loop_sim / t_loop:.0f}x real time, {res['loop']['vs_bare']:.2f}x the cost of bare stepping")
 
     if not args.skip_full:
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        cmd = [sys.executable, "-m", "harness.cli", "run", str(Path(args.scenario).resolve()), "--quiet", "--overwrite",
+               "--out"]
         with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(Path(args.scenario).resolve()), "--out", d,
-                                "--quiet"], capture_output=True, text=True, cwd=ROOT)
-            t_full = time.perf_counter() - t0
-            if p.returncode != 0:
-                print(p.stderr[-2000:], file=sys.stderr)
-                return 1
+            for timed in (False, True):  # the first run writes the bytecode cache
+                t0 = time.perf_counter()
+                p = subprocess.run(cmd + [d], capture_output=True, text=True, cwd=ROOT, env=env)
+                t_full = time.perf_counter() - t0
+                if p.returncode != 0:
+                    print(p.stderr[-2000:], file=sys.stderr)
+                    return 1
             rep = json.loads((Path(d) / "report.json").read_text())
         full_sim = rep["worlds"]["jsbsim"]["sim_time_s"]
         res["full"] = {"sim_s_jsbsim": full_sim, "wall_s": t_full, "x_real_time": full_sim / t_full,
                        "timing": rep.get("timing")}
+        res["full"]["vs_bare"] = (t_full / full_sim) / (t_bare / sim_s)
+        ph = (rep.get("timing") or {}).get("phases_s", {})
         print(f"harness run end to end (both worlds, DMPC, link, recording, report): {full_sim:.0f} sim s "
-              f"in {t_full:.1f} s wall = {full_sim / t_full:.1f}x real time")
+              f"in {t_full:.1f} s wall = {full_sim / t_full:.1f}x real time, {res['full']['vs_bare']:.1f}x bare stepping; "
+              f"phases (s): " + ", ".join(f"{k} {v:.2f}" for k, v in ph.items()) +
+              f", start-up and exit {t_full - rep['timing']['wall_time_s']:.2f}")
     Path(args.out).write_text(json.dumps(res, indent=1))
     print(f"wrote {args.out}")
     return 0
