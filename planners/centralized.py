@@ -6,15 +6,11 @@ vehicle's previous plan shifted plus its deadbeat correction) is checked, used a
 vehicle's horizon, and is the anytime fallback. Statistics: one SolveStats per step with vehicle '*'
 (the problem is one solve, not one per vehicle).
 
-Also here: :func:`initial_solution`, the initial feasible solution both planners start from
-('centralized': one MILP with a loose gap, the paper's "first feasible solution"; 'sequential': each
-vehicle in order against the plans of the ones before it, which is feasible for the joint problem
-because every pair is constrained in the later vehicle's sub-problem).
+The initial feasible solution both planners start from is in planners/initial.py.
 """
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -23,12 +19,11 @@ from planners.avoidance import add_avoidance
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
 from planners.checks import candidate_from
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast,
-                             init_budget, intake, online_budget, pair_separation, plan_age, plan_tolerance,
+                             intake, online_budget, pair_separation, plan_age, plan_tolerance,
                              plan_to_traj, traj_to_plan)
 from planners.milp import Budget
 from planners.problem import Build, Traj, add_vehicle
 from planners.solution import extract, start_vector
-from planners.solve import solve_single
 
 
 def _centralized_lb(setup: PlannerSetup, models, p: str, q: str, n: int) -> np.ndarray:
@@ -91,102 +86,6 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
     return trajs, st
 
 
-def _pass_seed(seed: int, k: int) -> int:
-    """The HiGHS seed of initialisation pass k (k >= 2) of a run seeded ``seed``: fixed per (seed, k)."""
-    return int(np.random.SeedSequence([int(seed) % 2**63, k]).generate_state(1)[0])
-
-
-def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goals: dict
-                     ) -> tuple[dict[str, Plan], list[SolveStats], str]:
-    """The initial feasible solution for ``planner`` (a DMPCPlanner or CentralizedPlanner).
-
-    Returns (plans, stats, method) with method in 'given', 'centralized', 'sequential',
-    'sequential (soft)' (the last when some vehicle had no feasible plan: the run goes on, flagged)."""
-    setup, opts, models = planner.setup, planner.opts, planner.models
-    T = setup.T_s
-    if opts.initial_plans is not None:
-        plans = {}
-        for v in active:
-            pl = opts.initial_plans.get(v)
-            if pl is None:
-                raise ValueError(f"option initial_plans has no plan for vehicle {v!r}")
-            if abs(pl.t0_s - inp.t_s) > 1e-6 or np.max(np.abs(pl.positions_m[0] - x[v][:2])) > 1e-6:
-                raise ValueError(f"option initial_plans: plan of {v!r} does not start at the current time and state")
-            plans[v] = pl
-        return plans, [], "given"
-    stats: list[SolveStats] = []
-    if opts.init == "centralized":
-        trajs, st = solve_centralized(setup, opts, models, active, x, goals, None, inp.step, planner.tol,
-                                      init_budget(setup, opts), opts.init_mip_rel_gap)
-        st.extra["init"] = "centralized"
-        stats.append(st)
-        if trajs is not None:
-            return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
-    def sequential(order: list[str], pass_setup: PlannerSetup, probe: bool
-                   ) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
-        """Each vehicle in ``order`` against the plans of the earlier ones (age 0: centralized margins);
-        the trajectories, the stats and the vehicles left with no feasible plan. ``probe``: stop at the
-        first vehicle with no feasible plan, without its softened re-solve."""
-        done: dict[str, Traj] = {}
-        sts: list[SolveStats] = []
-        failed: list[str] = []
-        for p in order:
-            others = []
-            for q in done:
-                n = models[p].N + 1
-                others.append(Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)))
-            tr, st = solve_single(models[p], x[p], goals[p], plan_tolerance(setup, opts), others, None, False,
-                                  pass_setup, opts, inp.step, planner.tol, budget=init_budget(setup, opts),
-                                  mip_rel_gap=opts.init_mip_rel_gap, soften=not probe)
-            st.extra["init"] = "sequential"
-            sts.append(st)
-            done[p] = tr
-            if st.infeasible:
-                failed.append(p)
-                if probe:
-                    break
-        return done, sts, failed
-
-    # The sequential initialisation is greedy: the earlier vehicles' plans can leave a later one no
-    # feasible plan although another order (or another of the earlier vehicles' equally good plans)
-    # finds one. Prioritised planning with restarts: each pass after the first puts the vehicles stuck
-    # so far first (the last pass's first) and, from the third on, solves with a seed of its own so that
-    # HiGHS breaks the earlier vehicles' ties differently. A pass stops at its first stuck vehicle (proving
-    # infeasibility is quick; the softened re-solve is not), the first complete pass is kept, and the
-    # probes' solves are counted as work, not as failures. When every pass gets stuck, the one that got
-    # furthest is flown again with the softened re-solve. All of it is deterministic.
-    method = "sequential"
-    n_pass = opts.init_passes if len(active) > 1 else 1
-    order, pass_setup = list(active), setup
-    stuck: list[str] = []
-    best: tuple[int, list[str], PlannerSetup] | None = None
-    done, seq_stats, failed = {}, [], list(active)
-    for k in range(n_pass if n_pass > 1 else 0):
-        done, seq_stats, failed = sequential(order, pass_setup, probe=True)
-        if not failed:
-            if k:
-                method = f"sequential (pass {k + 1}, stuck vehicles first)"
-            break
-        for st in seq_stats:
-            st.infeasible = False
-            st.extra["init"] = "sequential (probe pass not used)"
-        stats += seq_stats
-        if best is None or len(done) > best[0]:
-            best = (len(done), order, pass_setup)
-        stuck += [v for v in failed if v not in stuck]
-        order = failed + [v for v in stuck if v not in failed] + [v for v in active if v not in stuck]
-        pass_setup = replace(setup, seed=_pass_seed(setup.seed, k + 2)) if k >= 1 else setup
-    if failed:
-        order, pass_setup = (best[1], best[2]) if best is not None else (list(active), setup)
-        done, seq_stats, failed = sequential(order, pass_setup, probe=False)
-    stats += seq_stats
-    if failed:
-        method += " (soft)"
-    if opts.init == "centralized":
-        method = "centralized->" + method
-    return {v: traj_to_plan(v, done[v], inp.t_s, T) for v in active}, stats, method
-
-
 class CentralizedPlanner:
     """All vehicles in one MILP per step. ``CentralizedPlanner(setup).step(inp) -> PlannerOutput``."""
 
@@ -219,6 +118,8 @@ class CentralizedPlanner:
         if not self._plans:
             for v in active:
                 check_reachable(self.models[v], x[v], goals[v], G_tol)
+            from planners.initial import initial_solution
+
             plans, stats, method = initial_solution(self, inp, active, x, goals)
             self.init_method = method
             self._plans = dict(plans)

@@ -109,7 +109,7 @@ class DMPCPlanner:
         if not self._plans:
             for v in active:
                 check_reachable(self.models[v], x[v], goals[v], G_tol)
-            from planners.centralized import initial_solution
+            from planners.initial import initial_solution
 
             plans, stats, method = initial_solution(self, inp, active, x, goals)
             self.init_method = method

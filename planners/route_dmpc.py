@@ -264,7 +264,7 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
             rs.leg[v], rs.goal[v] = 0, goals[v].copy()
     first = not planner._plans
     if first and opts.initial_plans is not None:
-        from planners.centralized import initial_solution
+        from planners.initial import initial_solution
 
         plans, stats, method = initial_solution(planner, inp, active, x, goals)
         planner.init_method = method

@@ -57,7 +57,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from harness.linear_world import min_separation_exact, run_linear_world  # noqa: E402
 from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
-from planners.centralized import CentralizedPlanner, initial_solution  # noqa: E402
+from planners.centralized import CentralizedPlanner  # noqa: E402
+from planners.initial import initial_solution  # noqa: E402
 from planners.dmpc import DMPCPlanner  # noqa: E402
 from paper_summary import compare_arrivals, fastest_of, print_summary, summarize  # noqa: E402
 
