@@ -241,15 +241,13 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     too (the condition is unchanged)."""
     d_p, d_q = lane.d, ray.d
     c = lane.origin - ray.r
-    A, b = [], []
-    for nf, th in zip(normals, thr):
-        nrm = np.array([nf @ d_p, -(nf @ d_q)])
-        if np.max(np.abs(nrm)) < _GEOM_EPS:
-            if nf @ c >= th:
-                return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)  # this face holds for ever
-            continue
-        A.append(nrm)
-        b.append(th - nf @ c)
+    # one row per face of E in (a*, s_q): the faces parallel to both motions are constants
+    rows = np.column_stack([normals @ d_p, -(normals @ d_q)])
+    n_c = normals @ c
+    flat = np.max(np.abs(rows), axis=1) < _GEOM_EPS
+    if np.any(flat & (n_c >= thr)):
+        return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)  # such a face holds for ever
+    A, b = list(rows[~flat]), list((thr - n_c)[~flat])
     A.append(np.array([0.0, -1.0]))
     b.append(0.0)
     if math.isfinite(ray.leave_m):
