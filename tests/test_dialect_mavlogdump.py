@@ -74,11 +74,11 @@ def test_mavlogdump_decodes_plan_chunks_after_the_dialect_is_installed(tmp_path)
                       "--show-source", tlog)
     assert out.returncode == 0, out.stderr[-2000:]
     rows = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]
-    # 2 aircraft x 2 plans x 2 chunks (16 samples, 8 per chunk), each sent down and echoed back.
-    assert len(rows) == 16
+    # 2 aircraft x 2 plans x 4 chunks (16 samples, 4 per chunk), each sent down and echoed back.
+    assert len(rows) == 32
     down = [r for r in rows if r["meta"]["srcSystem"] == DEFAULT_GCS_SYSTEM_ID]
     up = [r for r in rows if r["meta"]["srcSystem"] in (1, 2)]
-    assert len(down) == len(up) == 8
+    assert len(down) == len(up) == 16
     from harness.link.bench import straight_plan
 
     for r in rows:
@@ -87,8 +87,8 @@ def test_mavlogdump_decodes_plan_chunks_after_the_dialect_is_installed(tmp_path)
         t0 = d["t0_usec"] * 1e-6
         plan = straight_plan(ids[sysid - 1], sysid - 1, t0)
         f, k = d["first_sample"], d["n_valid"]
-        np.testing.assert_array_equal(np.array(d["x"][:k]), plan.positions_m[f:f + k, 0].astype(np.float32))
-        np.testing.assert_array_equal(np.array(d["y"][:k]), plan.positions_m[f:f + k, 1].astype(np.float32))
+        np.testing.assert_array_equal(np.array(d["x"][:k]), plan.positions_m[f:f + k, 0])
+        np.testing.assert_array_equal(np.array(d["y"][:k]), plan.positions_m[f:f + k, 1])
         assert d["n_samples"] == 16 and d["dt_usec"] == 5_000_000 and d["arrival_step"] == 255
     assert {r["data"]["target_system"] for r in up} == {0} and {r["data"]["target_system"] for r in down} == {1, 2}
     shown = _mavlogdump(env, "--dialect", "harness_link", tlog)

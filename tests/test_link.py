@@ -169,9 +169,9 @@ def test_plan_goes_down_as_setpoint_and_chunks_and_comes_back_as_echo():
 plan_arrays = st.integers(min_value=1, max_value=60).flatmap(
     lambda n: st.tuples(
         st.just(n),
-        st.lists(st.floats(-2e4, 2e4, allow_nan=False, width=32), min_size=2 * (n + 1), max_size=2 * (n + 1)),
-        st.lists(st.floats(-300, 300, allow_nan=False, width=32), min_size=2 * (n + 1), max_size=2 * (n + 1)),
-        st.lists(st.floats(-20, 20, allow_nan=False, width=32), min_size=2 * n, max_size=2 * n),
+        st.lists(st.floats(-3e5, 3e5, allow_nan=False), min_size=2 * (n + 1), max_size=2 * (n + 1)),
+        st.lists(st.floats(-300, 300, allow_nan=False), min_size=2 * (n + 1), max_size=2 * (n + 1)),
+        st.lists(st.floats(-20, 20, allow_nan=False), min_size=2 * n, max_size=2 * n),
         st.one_of(st.none(), st.integers(0, n)),
         st.floats(0.0, 1e5, allow_nan=False), st.floats(0.05, 60.0, allow_nan=False),
     )
@@ -180,8 +180,9 @@ plan_arrays = st.integers(min_value=1, max_value=60).flatmap(
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(plan_arrays)
-def test_any_plan_survives_the_round_trip_exactly_to_float32(arrs):
-    """The plan the vehicle flies and the plan the ground hears are the plan sent, to float32."""
+def test_any_plan_survives_the_round_trip_exactly(arrs):
+    """The plan the vehicle flies and the plan the ground hears are the plan sent, bit for bit (DMPC's
+    coupling: each vehicle continues exactly the plan the others planned against)."""
     n, pos, vel, acc, arrival, t0, dt = arrs
     plan = Plan("A1", t0, dt, np.reshape(pos, (n + 1, 2)), np.reshape(vel, (n + 1, 2)), np.reshape(acc, (n, 2)), arrival)
     net = make(ids=("A1",))
@@ -189,9 +190,9 @@ def test_any_plan_survives_the_round_trip_exactly_to_float32(arrs):
     net.advance(0.0)
     for got in (net.vehicle_plan("A1"), net.heard_plans()["A1"]):
         assert got is not None and got.arrival_step == arrival
-        np.testing.assert_array_equal(got.positions_m, plan.positions_m.astype(np.float32))
-        np.testing.assert_array_equal(got.velocities_mps, plan.velocities_mps.astype(np.float32))
-        np.testing.assert_array_equal(got.accels_mps2, plan.accels_mps2.astype(np.float32))
+        np.testing.assert_array_equal(got.positions_m, plan.positions_m)
+        np.testing.assert_array_equal(got.velocities_mps, plan.velocities_mps)
+        np.testing.assert_array_equal(got.accels_mps2, plan.accels_mps2)
         assert abs(got.t0_s - t0) <= 0.5e-6 and abs(got.dt_s - dt) <= 0.5e-6
 
 

@@ -18,7 +18,7 @@ from planners.base import Plan
 from . import mavlink_dialect as mav2
 
 # Samples per HARNESS_PLAN_CHUNK (the dialect's array length).
-CHUNK_SAMPLES = 8
+CHUNK_SAMPLES = 4
 NO_ARRIVAL = 255
 MAX_PLAN_SAMPLES = 254  # n_samples is a uint8 and 255 is reserved
 

@@ -9,7 +9,11 @@
   flight stacks"); the mission protocol needs a handshake per item, far too slow for a 5 s re-plan; a burst
   of SET_POSITION_TARGET_LOCAL_NED (one per sample) has no plan id either and overloads time_boot_ms.
   So the setpoint goes down as the standard SET_POSITION_TARGET_LOCAL_NED, and the full plan as
-  HARNESS_PLAN_CHUNK, 8 samples per message (213-byte payload, within MAVLink 2's 255).
+  HARNESS_PLAN_CHUNK, 4 samples per message (213-byte payload, within MAVLink 2's 255). Every value is an
+  IEEE double, so the plan the others hear and the vehicle flies is the plan made, bit for bit: DMPC's
+  coupling argument needs each vehicle to continue exactly the plan the others planned against, and the
+  checks hold plans to 1e-6 of L; float32 positions are off by up to 1 mm at 25 km from the origin (8 mm at
+  200 km), velocities by 2e-6 m/s, which over a route's continuation is more than that.
   Id 42950: outside every range used by the dialects that ship with pymavlink.
 -->
 <mavlink>
@@ -27,14 +31,14 @@
       <field type="uint8_t" name="plan_system">System ID of the vehicle whose plan this is.</field>
       <field type="uint8_t" name="n_samples">Number of position samples in the whole plan (N+1).</field>
       <field type="uint8_t" name="first_sample">Index of this chunk's first sample.</field>
-      <field type="uint8_t" name="n_valid">Samples valid in this chunk (1..8).</field>
+      <field type="uint8_t" name="n_valid">Samples valid in this chunk (1..4).</field>
       <field type="uint8_t" name="arrival_step">Planned arrival sample, 255: the plan does not reach the goal.</field>
-      <field type="float[8]" name="x" units="m">East position.</field>
-      <field type="float[8]" name="y" units="m">North position.</field>
-      <field type="float[8]" name="vx" units="m/s">East velocity.</field>
-      <field type="float[8]" name="vy" units="m/s">North velocity.</field>
-      <field type="float[8]" name="ax" units="m/s/s">East acceleration held over [t_j, t_j+1) (0 for the last sample).</field>
-      <field type="float[8]" name="ay" units="m/s/s">North acceleration held over [t_j, t_j+1) (0 for the last sample).</field>
+      <field type="double[4]" name="x" units="m">East position.</field>
+      <field type="double[4]" name="y" units="m">North position.</field>
+      <field type="double[4]" name="vx" units="m/s">East velocity.</field>
+      <field type="double[4]" name="vy" units="m/s">North velocity.</field>
+      <field type="double[4]" name="ax" units="m/s/s">East acceleration held over [t_j, t_j+1) (0 for the last sample).</field>
+      <field type="double[4]" name="ay" units="m/s/s">North acceleration held over [t_j, t_j+1) (0 for the last sample).</field>
     </message>
   </messages>
 </mavlink>
