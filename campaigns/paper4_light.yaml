@@ -1,0 +1,16 @@
+name: paper4_light
+description: >-
+  Light turbulence (MIL-SPEC severity 3, 20-ft wind 7.7 m/s, as the c172p calibration flew it) on paper4 in
+  the JSBSim world, with the profile's bound F_w = 0.05 (calibrated for calm air to severity 2) against
+  the bound its calibration gives for severity 3 (0.085 measured, 0.09 designed with): what the guarantee
+  costs in rougher air.
+base: ../scenarios/paper4.yaml
+seed: 0
+seeds: 20
+axes:
+  planner.disturbance_bound_mps2: [0.05, 0.09]
+set:
+  simulation.turbulence.severity: 3
+  simulation.turbulence.windspeed_20ft_mps: 7.7
+worlds: jsbsim
+keep: report
