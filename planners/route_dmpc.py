@@ -275,6 +275,11 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
     # absolute MILP gap in steps: the route objective carries the rest of the route, a relative gap would
     # leave whole steps of delay unexamined
     gap = opts.mip_abs_gap if opts.mip_abs_gap is not None else ROUTE_ABS_GAP
+    if first:
+        # the initial solution needs to be feasible, not optimal (every later step re-optimises it): the
+        # initialising gap, init_mip_rel_gap of a horizon, in steps. A 20-km crossing's initial MILP ran
+        # out of its node budget proving a 0.25-step gap; with 6 steps it stops, with the same plans flown.
+        gap = max(gap, opts.init_mip_rel_gap * setup.horizon)
     w_in = opts.input_weight if opts.input_weight > 0 else ROUTE_INPUT_WEIGHT
     heard = {} if first else planner._heard(inp)
     # The initial solution: every vehicle in order against the plans of those before it (sequential). When
