@@ -211,6 +211,8 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
         tr, fb = fallback, True  # e.g. the old-goal candidate while a goal change waits for a plan
     if tr is None and not soften:
         infeasible = True
+        tr = coast(x0, vm.N, vm.T_s)
+        extra["coast"] = True
     elif tr is None:
         # neither a solution nor a feasible candidate: the assumptions broke. Softened re-solve (slack on
         # every tightened constraint, priced so physics is given up last), started from the candidate (or
