@@ -46,12 +46,12 @@ class _Sequential:
         st.extra["init"] = "sequential"
         return tr, st
 
-    def run(self, order: list[str], pass_setup: PlannerSetup, probe: bool, done0: dict[str, Traj] | None = None
+    def run(self, order: list[str], pass_setup: PlannerSetup, probe: bool
             ) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
-        """Each vehicle in ``order`` against ``done0`` and the earlier ones; the trajectories, the stats and
-        the vehicles left with no feasible plan. ``probe``: stop at the first such vehicle, without its
+        """Each vehicle in ``order`` against the earlier ones; the trajectories, the stats and the vehicles
+        left with no feasible plan. ``probe``: stop at the first such vehicle, without its
         softened re-solve (proving infeasibility is quick, the softened re-solve is not)."""
-        done = dict(done0 or {})
+        done: dict[str, Traj] = {}
         sts: list[SolveStats] = []
         failed: list[str] = []
         for p in order:
