@@ -7,7 +7,9 @@ output is in place; every file is written atomically.
 """
 from __future__ import annotations
 
+import contextlib
 import json
+import pickle
 import re
 import shutil
 import time
@@ -65,9 +67,7 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only).
     parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs)."""
     from harness import report as rpt
-    from harness.analysis import analyse_run
     from harness.audit import solve_timing
-    from harness.result import RunResult
     from harness.run import load_profiles, run_scenario, vehicle_limits
 
     full = keep == "full"
@@ -78,14 +78,57 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     if not full or not outs.tlog:
         scn = scn.model_copy(update={"outputs": outs.model_copy(update={"tlog": False})})
     phases: dict[str, float] = {}  # wall seconds per phase of the run, in report.json's timing
+    with _pool(parallel and set(worlds) == {"linear", "jsbsim"} and full and outs.plots) as pool:
+        t = time.perf_counter()
+        result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
+                              mirror=mirror, realtime=realtime, parallel=parallel, pool=pool)
+        phases["worlds"], t = time.perf_counter() - t, time.perf_counter()
+        rep, analyses, rec, plots = _outputs(scn, result, run_dir, limits, full, pool, phases)
+    rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,
+                     "per_world": {n: solve_timing(w) for n, w in result.worlds.items()}, "recording": rec}
+    rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
+    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
+    (run_dir / PARTIAL).unlink()
+    return rep
+
+
+def _draw(payload: bytes) -> list[tuple[str, bytes]]:
+    """The report's figures (name, PNG bytes) of a pickled (RunResult, analyses), in the pool's process."""
+    from harness import plots
+
+    return plots.figures(*pickle.loads(payload))
+
+
+def _pool(wanted: bool):
+    """The one-process spawn executor the linear twin flies in and the plots are drawn in afterwards, while
+    this process writes the recording (spawn: this process holds HiGHS and JSBSim state a fork must not
+    share); a null context when not wanted."""
+    if not wanted:
+        return contextlib.nullcontext()
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"))
+
+
+def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, phases: dict[str, float]):
+    """Analysis, counterfactual, truth.csv, recording and plots of a flown run (the plots in ``pool`` when
+    given, beside the recording); returns (report dict, analyses, recording info, plot names)."""
+    from harness import report as rpt
+    from harness.analysis import analyse_run
+    from harness.result import RunResult
+    from harness.run import load_profiles
+
     t = time.perf_counter()
-    result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
-                          mirror=mirror, realtime=realtime, parallel=parallel)
-    phases["worlds"], t = time.perf_counter() - t, time.perf_counter()
+    outs = scn.outputs
     if full:
         for name, w in result.worlds.items():
             rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
     analyses = analyse_run(result, limits)
+    drawing = None
+    if pool is not None:
+        # pickled here, before anything below touches the analyses or the result
+        drawing = pool.submit(_draw, pickle.dumps((RunResult(scenario=result.scenario, worlds=result.worlds), analyses)))
     base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
     rep = rpt.build_report(result, analyses, limits, base)
     phases["analysis"], t = time.perf_counter() - t, time.perf_counter()
@@ -104,11 +147,9 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
 
         rec = write_recording(result, run_dir / "recording.rrd", limits, analyses)
     phases["recording"], t = time.perf_counter() - t, time.perf_counter()
-    plots = rpt.plot(result, analyses, run_dir) if (full and outs.plots) else []
-    phases["plots"] = time.perf_counter() - t
-    rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,
-                     "per_world": {n: solve_timing(w) for n, w in result.worlds.items()}, "recording": rec}
-    rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
-    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
-    (run_dir / PARTIAL).unlink()
-    return rep
+    if drawing is not None:
+        plots = rpt.save_figures(run_dir, drawing.result())
+    else:
+        plots = rpt.plot(result, analyses, run_dir) if (full and outs.plots) else []
+    phases["plots"] = time.perf_counter() - t  # with a pool: what drawing beside the recording left to wait
+    return rep, analyses, rec, plots

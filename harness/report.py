@@ -195,7 +195,12 @@ def plot(result: RunResult, analyses: Mapping[str, WorldAnalysis], run_dir: Path
     """The report's figures (harness/plots.py), written atomically into run_dir; returns their names."""
     from harness import plots
 
-    return [_save(run_dir, name, data) for name, data in plots.figures(result, analyses)]
+    return save_figures(run_dir, plots.figures(result, analyses))
+
+
+def save_figures(run_dir: Path, figures: list[tuple[str, bytes]]) -> list[str]:
+    """Write (name, PNG bytes) figures atomically into run_dir; returns their names."""
+    return [_save(run_dir, name, data) for name, data in figures]
 
 
 def _save(run_dir: Path, name: str, data: bytes) -> str:

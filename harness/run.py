@@ -165,20 +165,28 @@ def baseline_scenario(scn: Scenario) -> Scenario | None:
     return scn.model_copy(update={"planner": scn.planner.model_copy(update={"options": opts})})
 
 
-def _linear_in_child(scn: Scenario) -> WorldResult:
-    """Entry point of the child process that flies the linear twin (module level: it is pickled by name)."""
-    return run_one_world(scn, "linear", load_profiles(scn))
+def _linear_in_child(scn: Scenario, warm_plots: bool = False) -> WorldResult:
+    """Entry point of the child process that flies the linear twin (module level: it is pickled by name).
+    warm_plots: then import matplotlib, while the JSBSim world still flies, for the plots drawn here next."""
+    out = run_one_world(scn, "linear", load_profiles(scn))
+    if warm_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+    return out
 
 
 def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Path | None = None,
                  progress_factory=None, mirror: str | None = None, realtime: bool = False,
-                 parallel: bool = True) -> RunResult:
+                 parallel: bool = True, pool=None) -> RunResult:
     """Run the requested worlds of a scenario with one seed. progress_factory(world, duration_s) -> callable.
 
     parallel: with both worlds, fly the linear twin in a child process beside the JSBSim world (the
     worlds are independent given the scenario and each draws its own seeded streams, so the result is
     the same as the serial run's); the JSBSim world stays in this process, with the link, the mirror
-    and the progress bar."""
+    and the progress bar. pool: a one-process spawn executor of the caller's to fly the linear twin in
+    (it is left warm for the plots), else one of its own for the run."""
     profiles = load_profiles(scn)
 
     def fly(s: Scenario, w: str, label: str, rdir: Path | None, mir: str | None, rt: bool) -> WorldResult:
@@ -195,9 +203,13 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
+        if pool is not None:  # the caller's (it draws the plots there next)
+            lin = pool.submit(_linear_in_child, s, True)
+            res = {"jsbsim": fly(s, "jsbsim", label_of("jsbsim"), rdir, mir, rt), "linear": lin.result()}
+            return {w: res[w] for w in worlds}
         # spawn, not fork: the parent holds HiGHS and JSBSim state that a forked child must not share
-        with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as pool:
-            lin = pool.submit(_linear_in_child, s)
+        with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as own:
+            lin = own.submit(_linear_in_child, s)
             jsb = fly(s, "jsbsim", label_of("jsbsim"), rdir, mir, rt)
             res = {"linear": lin.result(), "jsbsim": jsb}
         return {w: res[w] for w in worlds}
