@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from planners.milp import INF
-from planners.problem import FACES, Build, VehVars
+from planners.problem import FACES, Build, RowBlock, VehVars
 
 
 def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | None = None,
@@ -39,23 +39,8 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
     can = pmx >= lb_t - bd.tol
     certain_int = certain[:-1] & certain[1:]  # (n_int, 4): the face holds at both ends of the interval
     can_int = can[:-1] & can[1:]
-    rows_r: list[int] = []
-    rows_c: list[int] = []
-    rows_v: list[float] = []
-    lo_r: list[float] = []
-    hi_r: list[float] = []
-    k = 0  # rows so far in this block
-
-    def row(cols, vals, lo, hi, z=None):
-        nonlocal k
-        rows_r.extend([k] * len(cols))
-        rows_c.extend(int(c) for c in cols)
-        rows_v.extend(float(v) for v in vals)
-        lo_r.append(lo)
-        hi_r.append(hi)
-        if z is not None:
-            bd.row_bin[m.n_rows + k] = z
-        k += 1
+    block = RowBlock(bd)
+    row = block.row
 
     for j in range(n_int):
         bd.n_intervals += 1
@@ -100,7 +85,5 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
         if vq is None:
             bd.avoid_groups.append((rq, Lb, j, list(zc), list(possible)))
         bd.fixed_bins.extend(zc)
-    if k:
-        m.add_rows(np.array(rows_r, np.int64), np.array(rows_c, np.int64), np.array(rows_v), np.array(lo_r),
-                   np.array(hi_r))
+    block.flush()
     return True

@@ -19,7 +19,7 @@ from planners.avoidance import add_avoidance
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
 from planners.checks import candidate_from
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast,
-                             intake, online_budget, pair_separation, plan_age, plan_tolerance,
+                             intake, online_budget, pair_bounds, plan_age, plan_tolerance,
                              plan_to_traj, traj_to_plan)
 from planners.milp import Budget
 from planners.problem import Build, Traj, add_vehicle
@@ -27,9 +27,7 @@ from planners.solution import extract, start_vector
 
 
 def _centralized_lb(setup: PlannerSetup, models, p: str, q: str, n: int) -> np.ndarray:
-    vp, vq = models[p], models[q]
-    Lp = pair_separation(setup, vp, vq)
-    return np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j) for j in range(n + 1)])
+    return pair_bounds(setup, models[p], models[q], 0, n)
 
 
 def check_joint(setup: PlannerSetup, models, names, trajs: dict[str, Traj], goals, tol: float,

@@ -66,6 +66,13 @@ def pair_separation(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel) -> 
                               vp.limits.f_w_mps2, vq.limits.f_w_mps2)
 
 
+def pair_bounds(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel, age: int, n: int) -> np.ndarray:
+    """Lb[j] = L' + a_p(j) + a_q(j + age), j = 0..n (m): what p keeps from a plan of q made ``age`` steps
+    ago (0: both made now, the centralized margins; see planners/margins.py:pair_margin_decentralized)."""
+    Lp = pair_separation(setup, vp, vq)
+    return np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
+
+
 def online_budget(setup: PlannerSetup, opts: MilpOptions) -> Budget:
     """Budget of an on-line MILP solve: the node/leaf budget, plus the run's wall-clock limit if any."""
     return Budget(max_nodes=opts.mip_max_nodes, max_leaves=opts.mip_max_leaves, time_limit_s=setup.time_limit_s)

@@ -31,7 +31,7 @@ import numpy as np
 
 from planners.base import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup
 from planners.common import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake,
-                             pair_separation, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
+                             pair_bounds, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
                              traj_to_plan)
 from planners.checks import candidate_from
 from planners.route_dmpc import route_step, wants_routes
@@ -75,9 +75,7 @@ class DMPCPlanner:
             T_q = max(plan_remaining(plan, t, T), 1)
             rq = plan_grid(plan, t, T, T_q)
             vq = self.models[q]
-            Lp = pair_separation(self.setup, vp, vq)
-            n = self.setup.horizon + 1
-            Lb = np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
+            Lb = pair_bounds(self.setup, vp, vq, age, self.setup.horizon + 1)
             out.append(Other(name=q, rq=rq, T_q=T_q, Lb=Lb))
         return out
 

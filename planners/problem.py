@@ -199,6 +199,37 @@ class Build:
             m.add_row(cols, vals, lo=lo)
 
 
+class RowBlock:
+    """Rows of ``bd``'s MILP gathered one by one and added in one call (Milp.add_rows): the avoidance
+    constraints make many small rows, and adding them one at a time costs more than building them. A row
+    given ``z`` is that binary's big-M row (bd.row_bin). The MILP must gain no other rows before flush()."""
+
+    def __init__(self, bd: "Build") -> None:
+        self.bd = bd
+        self.k = 0  # rows so far
+        self._r: list[int] = []
+        self._c: list[int] = []
+        self._v: list[float] = []
+        self._lo: list[float] = []
+        self._hi: list[float] = []
+
+    def row(self, cols, vals, lo: float, hi: float, z=None) -> None:
+        """One row lo <= sum vals * x[cols] <= hi."""
+        self._r.extend([self.k] * len(cols))
+        self._c.extend(int(c) for c in cols)
+        self._v.extend(float(v) for v in vals)
+        self._lo.append(lo)
+        self._hi.append(hi)
+        if z is not None:
+            self.bd.row_bin[self.bd.milp.n_rows + self.k] = z
+        self.k += 1
+
+    def flush(self) -> None:
+        if self.k:
+            self.bd.milp.add_rows(np.array(self._r, np.int64), np.array(self._c, np.int64), np.array(self._v),
+                                  np.array(self._lo), np.array(self._hi))
+
+
 def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int,
                 jmax: int | None = None, input_weight: float = 0.5, soft: bool = False,
                 jmin: int = 1, open_terminal: bool = False) -> VehVars | None:

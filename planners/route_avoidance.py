@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from planners.milp import INF
-from planners.problem import Build, Traj, VehVars
+from planners.problem import Build, RowBlock, Traj, VehVars
 
 # Integer face normals n: the half-plane n . (r_p - r_q) >= (L' + b) |n|_1.
 FACES8 = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)], float)
@@ -50,19 +50,8 @@ def add_avoidance8(bd: Build, vp: VehVars, Lb: np.ndarray, rq: np.ndarray, T_q: 
     can = pmx >= thr - bd.tol
     certain_int = certain[:-1] & certain[1:]
     can_int = can[:-1] & can[1:]
-    rows_r, rows_c, rows_v, lo_r, hi_r = [], [], [], [], []
-    k = 0
-
-    def row(cols, vals, lo, hi, z=None):
-        nonlocal k
-        rows_r.extend([k] * len(cols))
-        rows_c.extend(int(c) for c in cols)
-        rows_v.extend(float(v) for v in vals)
-        lo_r.append(lo)
-        hi_r.append(hi)
-        if z is not None:
-            bd.row_bin[m.n_rows + k] = z
-        k += 1
+    block = RowBlock(bd)
+    row = block.row
 
     for j in range(n_int):
         bd.n_intervals += 1
@@ -92,9 +81,7 @@ def add_avoidance8(bd: Build, vp: VehVars, Lb: np.ndarray, rq: np.ndarray, T_q: 
         bd.groups.append(list(zc))
         bd.fixed_bins.extend(zc)
         groups.append((j, list(zc), list(possible), r, Lb))
-    if k:
-        m.add_rows(np.array(rows_r, np.int64), np.array(rows_c, np.int64), np.array(rows_v), np.array(lo_r),
-                   np.array(hi_r))
+    block.flush()
 
 
 def _faces_held(xs: np.ndarray, rq: np.ndarray, Lb: np.ndarray, n: int, tol: float) -> np.ndarray:

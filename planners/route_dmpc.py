@@ -26,8 +26,8 @@ import numpy as np
 
 from planners.base import Plan, PlannerInput, PlannerOutput
 from planners.checks import candidate_from
-from planners.common import (Other, check_reachable, init_budget, intake, online_budget, pair_separation, plan_age,
-                             plan_grid, plan_remaining, plan_to_traj, plan_tolerance, traj_to_plan)
+from planners.common import (Other, check_reachable, init_budget, intake, online_budget, pair_bounds, pair_separation,
+                             plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance, traj_to_plan)
 from planners.linear_model import simulate
 from planners.problem import Traj, VehicleModel
 from planners.route import Route
@@ -173,8 +173,7 @@ def _others(planner, p: str, t: float, new: dict, heard: dict, active: list, goa
         else:
             T_q = max(plan_remaining(plan, t, T), 1)
         rq = _grid(plan, t, T, T_q)
-        Lp = pair_separation(setup, vp, vq)
-        Lb = np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
+        Lb = pair_bounds(setup, vp, vq, age, n)
         out.append(RouteOther(other=Other(name=q, rq=rq, T_q=T_q, Lb=Lb), ray=ray, vm=vq))
     return out
 
