@@ -170,6 +170,9 @@ class Simulation(_Strict):
     fdm_hz: float = Field(default=120.0, ge=10, le=1000)
     autopilot_hz: float = Field(default=40.0, gt=0, le=1000)
     truth_hz: float = Field(default=10.0, ge=10)  # the separation analysis assumes >= 10 Hz
+    # JSBSim world: seconds each aircraft flies straight and level on its own autopilot before t = 0, so
+    # that the autopilot's integrators and filters are in steady state when the planner takes over
+    settle_s: float = Field(default=0.0, ge=0, le=600)
     wind: Wind = Wind()
     turbulence: Turbulence = Turbulence()
     linear_disturbance: LinearDisturbance = LinearDisturbance()

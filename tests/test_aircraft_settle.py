@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -104,3 +105,24 @@ def test_bad_settle_arguments():
     with pytest.raises(AircraftInitError, match="stall while settling"):
         settled_aircraft(slow, Autopilot(slow, 0.025), settle_s=5.0, autopilot_ticks=3, start_enu_m=(0.0, 0.0),
                          heading_deg=0.0, speed_mps=50.0, **COMMON)
+
+
+def test_scenario_settle_option_flies_the_lead_in_in_the_jsbsim_world():
+    # simulation.settle_s reaches the JSBSim world: every aircraft is at its start at t = 0 in both cases,
+    # but only with the lead-in has its autopilot already flown it (last_debug is filled by a step).
+    from harness import scenario as S
+    from harness.run import derive_seeds, load_profiles
+    from harness.worlds.jsbsim import build_jsbsim_world
+
+    root = Path(__file__).resolve().parents[1]
+    flown = {}
+    for settle in (0.0, 4.0):
+        scn = S.load(root / "scenarios" / "headon2.yaml", [f"simulation.settle_s={settle}", "link.enabled=false"])
+        seeds = derive_seeds(scn.seed, len(scn.aircraft))
+        w = build_jsbsim_world(scn, load_profiles(scn), seeds.turbulence, seeds.link, None, None, False)
+        for a in scn.aircraft:
+            s = w._ac[a.id].state()
+            assert s.t_s == pytest.approx(0.0, abs=1e-9)
+            assert np.allclose(s.pos_enu_m[:2], (a.start.x_m, a.start.y_m), atol=0.5)
+        flown[settle] = [bool(w._ap[a.id].last_debug) for a in scn.aircraft]
+    assert flown == {0.0: [False, False], 4.0: [True, True]}

@@ -180,7 +180,7 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
                        run_dir: Path | None, mirror: str | None, realtime: bool) -> JSBSimWorld:
     """Construct (trim) every aircraft, its autopilot and the link of a scenario."""
     from aircraft.autopilot import Autopilot
-    from aircraft.jsbsim_aircraft import JSBSimAircraft
+    from aircraft.settle import settled_aircraft
 
     sim = scn.simulation
     fdm_hz = sim.fdm_hz
@@ -190,14 +190,16 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
     aircraft, autopilots = {}, {}
     for i, a in enumerate(scn.aircraft):
         prof = profiles[a.id]
-        aircraft[a.id] = JSBSimAircraft(
-            prof, origin_lat_deg=scn.origin.lat_deg, origin_lon_deg=scn.origin.lon_deg, ground_alt_m=scn.origin.alt_m,
+        autopilots[a.id] = Autopilot(prof, n_ap / fdm_hz, wind_ned_mps=wind_ned)  # the steady wind is known
+        # with settle_s > 0 the aircraft flies a lead-in on this autopilot and arrives at its start at t = 0
+        aircraft[a.id] = settled_aircraft(
+            prof, autopilots[a.id], settle_s=sim.settle_s, autopilot_ticks=n_ap,
+            origin_lat_deg=scn.origin.lat_deg, origin_lon_deg=scn.origin.lon_deg, ground_alt_m=scn.origin.alt_m,
             start_enu_m=(a.start.x_m, a.start.y_m), alt_msl_m=a.altitude_m, heading_deg=a.heading_deg,
             speed_mps=float(a.speed_mps if a.speed_mps is not None else prof.cruise_mps), fdm_hz=fdm_hz,
             seed=turbulence_seeds[i], wind_ned_mps=wind_ned, turbulence_severity=sim.turbulence.severity,
             turbulence_windspeed_20ft_mps=sim.turbulence.windspeed_20ft_mps,
         )
-        autopilots[a.id] = Autopilot(prof, n_ap / fdm_hz, wind_ned_mps=wind_ned)  # the steady wind is known
     link = None
     if scn.link.enabled:
         from harness.link import MavLinkNetwork
