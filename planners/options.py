@@ -27,7 +27,10 @@ class MilpOptions(BaseModel):
       programmatic only, excluded from dumps.
     init_passes: passes of the sequential initialisation at most (>= 1): when a pass leaves a vehicle
       with no feasible plan, the next one puts the vehicles stuck so far first and re-seeds HiGHS (1 =
-      one greedy pass, as the paper's initialisation).
+      one greedy pass, as the paper's initialisation). Each pass is fixed by the seed, so more passes
+      change only runs that the earlier ones left stuck. 20: cross5 designed for light turbulence (F_w
+      0.09, 40 steps, in its wind) has a start that 1 pass in 4 finds, and seeds that need 11 or 16;
+      a stuck pass costs 1-3 s there (it stops at the first vehicle with no plan).
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).
@@ -72,7 +75,7 @@ class MilpOptions(BaseModel):
 
     init: Literal["sequential", "centralized"] = "sequential"
     initial_plans: Any = Field(default=None, exclude=True)
-    init_passes: int = Field(default=6, ge=1)
+    init_passes: int = Field(default=20, ge=1)
     init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
     init_mip_max_nodes: int = Field(default=2000, ge=1)
     init_time_limit_s: float | None = Field(default=None, gt=0.0)
