@@ -69,9 +69,11 @@ def counterfactual(scn, profiles: Mapping[str, Any], limits: Mapping[str, Vehicl
                min_separation_m=an.min_separation_m, mean_arrival_s=cf_t, arrival_cost_s=cost)
     fw = ", ".join(f"{v} {x:.3g}" for v, x in f_max.items())
     if feasible and out["arrived"] == out["of"]:
+        cost_text = (f"at a cost of {cost:+.1f} s of mean arrival time in the linear twin" if cost is not None else
+                     f"with a mean arrival time of {cf_t:.1f} s in the linear twin (this run flew no linear twin "
+                     f"with the assumed bound to compare with)")
         out["statement"] = (f"This run would have been guaranteed with F_w = {fw} m/s^2 (max over its steps; p99 "
-                            f"{', '.join(f'{v} {x:.3g}' for v, x in f_p99.items())}), at a cost of "
-                            f"{'n/a' if cost is None else f'{cost:+.1f} s'} of mean arrival time in the linear twin.")
+                            f"{', '.join(f'{v} {x:.3g}' for v, x in f_p99.items())}), {cost_text}.")
     else:
         out["statement"] = (f"With F_w = {fw} m/s^2 (the bound that covers this run) the planner is not feasible at "
                             f"L = {scn.planner.separation_L_m:g} m: {h['infeasible']} infeasible sub-problems, "

@@ -22,6 +22,9 @@ def test_a_bound_the_planner_can_carry_gives_a_guarantee_and_its_cost():
     assert cf["needed"] and cf["feasible"] and cf["arrived"] == cf["of"] == 2
     assert cf["f_w_max_mps2"] == {"west": 0.09, "east": 0.08}
     assert "would have been guaranteed with F_w = west 0.09, east 0.08" in cf["statement"]
+    # no linear twin with the assumed bound was given: the arrival time is stated, not a cost against nothing
+    assert cf["arrival_cost_s"] is None and "n/a" not in cf["statement"]
+    assert f"mean arrival time of {cf['mean_arrival_s']:.1f} s in the linear twin" in cf["statement"]
 
 
 def test_a_bound_beyond_the_force_margin_is_no_feasible_bound():
