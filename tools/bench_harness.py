@@ -4,6 +4,8 @@ Three figures for the same fleet and simulated time:
   bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
   loop     the JSBSim world of the run loop with a closed-form planner (tests.user_planners:GoStraight):
            autopilot, link, truth logging, but no MILP
+  no link  the same loop with link.enabled=false: what the MAVLink link (pymavlink encoding and decoding
+           the telemetry at the scenario's rates, plan chunks, the tlog) adds to it
   full     `harness run SCENARIO` end to end in a subprocess (both worlds, DMPC, link, recording, report)
 
     python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
@@ -80,6 +82,17 @@ def main() -> int:
                    "vs_bare": (t_loop / loop_sim) / (t_bare / sim_s)}
     print(f"run loop without solver (autopilot + link + truth): {loop_sim:.0f} sim s in {t_loop:.2f} s = "
           f"{loop_sim / t_loop:.0f}x real time, {res['loop']['vs_bare']:.2f}x the cost of bare stepping")
+
+    nolink_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}",
+                                         "link.enabled=false"], ("tests.user_planners",))
+    t0 = time.perf_counter()
+    r = run_scenario(nolink_scn, worlds=("jsbsim",))
+    t_nl = time.perf_counter() - t0
+    nl_sim = r.worlds["jsbsim"].info["sim_time_s"]
+    res["loop_no_link"] = {"sim_s": nl_sim, "wall_s": t_nl, "x_real_time": nl_sim / t_nl,
+                           "vs_bare": (t_nl / nl_sim) / (t_bare / sim_s)}
+    print(f"the same loop without the MAVLink link: {nl_sim:.0f} sim s in {t_nl:.2f} s = {nl_sim / t_nl:.0f}x real time, "
+          f"{res['loop_no_link']['vs_bare']:.2f}x the cost of bare stepping")
 
     if not args.skip_full:
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
