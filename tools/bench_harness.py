@@ -72,6 +72,11 @@ def main() -> int:
     res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
     print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
 
+    # the modules the loop imports lazily (the 17,000-line MAVLink dialect among them), imported untimed:
+    # the figures are the loop's, not a first import's
+    import harness.link  # noqa: F401
+    import harness.worlds.jsbsim  # noqa: F401
+
     loop_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}"],
                        ("tests.user_planners",))
     t0 = time.perf_counter()
