@@ -51,6 +51,21 @@ def bare(scn, profiles, sim_s: float) -> float:
     return time.perf_counter() - t0
 
 
+def loop(scenario: str, sim_s: float, extra: list[str], bare_s_per_sim_s: float) -> dict:
+    """The JSBSim world of the run loop with the closed-form GoStraight planner (overrides ``extra``):
+    sim_s, wall_s, x_real_time, vs_bare (its wall time per simulated second over bare stepping's)."""
+    from harness import scenario as sc
+    from harness.run import run_scenario
+
+    scn = sc.load(scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}", *extra],
+                  ("tests.user_planners",))
+    t0 = time.perf_counter()
+    r = run_scenario(scn, worlds=("jsbsim",))
+    wall = time.perf_counter() - t0
+    sim = r.worlds["jsbsim"].info["sim_time_s"]
+    return {"sim_s": sim, "wall_s": wall, "x_real_time": sim / wall, "vs_bare": (wall / sim) / bare_s_per_sim_s}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenario")
@@ -60,7 +75,7 @@ def main() -> int:
     args = ap.parse_args()
 
     from harness import scenario as sc
-    from harness.run import load_profiles, run_scenario
+    from harness.run import load_profiles
 
     scn = sc.load(args.scenario)
     sim_s = args.sim_s or scn.simulation.duration_s
@@ -77,27 +92,12 @@ def main() -> int:
     import harness.link  # noqa: F401
     import harness.worlds.jsbsim  # noqa: F401
 
-    loop_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}"],
-                       ("tests.user_planners",))
-    t0 = time.perf_counter()
-    r = run_scenario(loop_scn, worlds=("jsbsim",))
-    t_loop = time.perf_counter() - t0
-    loop_sim = r.worlds["jsbsim"].info["sim_time_s"]
-    res["loop"] = {"sim_s": loop_sim, "wall_s": t_loop, "x_real_time": loop_sim / t_loop,
-                   "vs_bare": (t_loop / loop_sim) / (t_bare / sim_s)}
-    print(f"run loop without solver (autopilot + link + truth): {loop_sim:.0f} sim s in {t_loop:.2f} s = "
-          f"{loop_sim / t_loop:.0f}x real time, {res['loop']['vs_bare']:.2f}x the cost of bare stepping")
-
-    nolink_scn = sc.load(args.scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}",
-                                         "link.enabled=false"], ("tests.user_planners",))
-    t0 = time.perf_counter()
-    r = run_scenario(nolink_scn, worlds=("jsbsim",))
-    t_nl = time.perf_counter() - t0
-    nl_sim = r.worlds["jsbsim"].info["sim_time_s"]
-    res["loop_no_link"] = {"sim_s": nl_sim, "wall_s": t_nl, "x_real_time": nl_sim / t_nl,
-                           "vs_bare": (t_nl / nl_sim) / (t_bare / sim_s)}
-    print(f"the same loop without the MAVLink link: {nl_sim:.0f} sim s in {t_nl:.2f} s = {nl_sim / t_nl:.0f}x real time, "
-          f"{res['loop_no_link']['vs_bare']:.2f}x the cost of bare stepping")
+    for key, extra, label in (("loop", [], "run loop without solver (autopilot + link + truth)"),
+                              ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link")):
+        res[key] = loop(args.scenario, sim_s, extra, t_bare / sim_s)
+        f = res[key]
+        print(f"{label}: {f['sim_s']:.0f} sim s in {f['wall_s']:.2f} s = {f['x_real_time']:.0f}x real time, "
+              f"{f['vs_bare']:.2f}x the cost of bare stepping")
 
     if not args.skip_full:
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
