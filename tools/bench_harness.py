@@ -11,6 +11,8 @@ Three figures for the same fleet and simulated time:
     python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
 
 Prints the figures and writes them as JSON. Timings are wall-clock of this machine; run on an idle machine.
+Bare stepping and each loop run --repeat times and the fastest run is kept (a one-shot figure moves by
+25 % between identical runs here, and a slow bare run alone would make the loop look cheap).
 The end-to-end run is timed as a user's second run is: with Python's bytecode cache written (a first,
 untimed run writes it even where PYTHONDONTWRITEBYTECODE is set, which would make every process compile
 the 17,000-line MAVLink dialect again).
@@ -72,6 +74,8 @@ def main() -> int:
     ap.add_argument("--out", default="bench_harness.json")
     ap.add_argument("--sim-s", type=float, default=None, help="simulated seconds for bare/loop (default: scenario duration)")
     ap.add_argument("--skip-full", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs of the bare stepping and of each loop; the fastest is kept (default 3)")
     args = ap.parse_args()
 
     from harness import scenario as sc
@@ -83,7 +87,7 @@ def main() -> int:
     res: dict = {"scenario": args.scenario, "aircraft": len(scn.aircraft), "machine": platform.processor() or platform.machine(),
                  "cpus": os.cpu_count(), "python": platform.python_version()}
 
-    t_bare = bare(scn, profiles, sim_s)
+    t_bare = min(bare(scn, profiles, sim_s) for _ in range(max(args.repeat, 1)))
     res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
     print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
 
@@ -94,7 +98,8 @@ def main() -> int:
 
     for key, extra, label in (("loop", [], "run loop without solver (autopilot + link + truth)"),
                               ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link")):
-        res[key] = loop(args.scenario, sim_s, extra, t_bare / sim_s)
+        res[key] = min((loop(args.scenario, sim_s, extra, t_bare / sim_s) for _ in range(max(args.repeat, 1))),
+                       key=lambda f: f["wall_s"])
         f = res[key]
         print(f"{label}: {f['sim_s']:.0f} sim s in {f['wall_s']:.2f} s = {f['x_real_time']:.0f}x real time, "
               f"{f['vs_bare']:.2f}x the cost of bare stepping")
