@@ -28,9 +28,9 @@ class MilpOptions(BaseModel):
     init_passes: passes of the sequential initialisation at most (>= 1): when a pass leaves a vehicle
       with no feasible plan, the next one puts the vehicles stuck so far first and re-seeds HiGHS (1 =
       one greedy pass, as the paper's initialisation). Each pass is fixed by the seed, so more passes
-      change only runs that the earlier ones left stuck. 20: cross5 designed for light turbulence (F_w
-      0.09, 40 steps, in its wind) has a start that 1 pass in 4 finds, and seeds that need 11 or 16;
-      a stuck pass costs 1-3 s there (it stops at the first vehicle with no plan).
+      change only runs that the earlier ones left stuck. 20: for cross5 designed for light turbulence
+      (F_w 0.09, 40 steps, in its wind) the first pass finds a start for 5 of 20 seeds and others need
+      up to 16 passes; a stuck pass costs 1-3 s there (it stops at the first vehicle with no plan).
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).

@@ -1,6 +1,6 @@
 """Harness speed: simulated seconds per wall second, against bare JSBSim stepping of the same fleet.
 
-Three figures for the same fleet and simulated time:
+Four figures for the same fleet and simulated time:
   bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
   loop     the JSBSim world of the run loop with a closed-form planner (tests.user_planners:GoStraight):
            autopilot, link, truth logging, but no MILP
