@@ -149,22 +149,29 @@ def markdown(summary: dict, plots: Sequence[str]) -> str:
              f"({s['seed_pairing']} seeds across axis values).", "",
              f"Runs: {s['runs_done']} of {s['runs_total']} done, {s['runs_failed']} failed, {s['runs_pending']} pending.",
              "", "'held' counts runs whose separation held with every audited assumption holding (disturbance "
-             "within F_w, feasible sub-problems, fresh states, speeds in the band).", ""]
+             "within F_w, feasible sub-problems, fresh states, speeds in the band). 'covering F_w': the smallest "
+             "bound that covers every planner step of a run (its largest ||w||_inf); 'feasible with it': of the runs "
+             "that needed more than the bound they flew with, those whose linear twin, flown again with their "
+             "covering bound, has no infeasible sub-problem and every aircraft arriving (the counterfactual).", ""]
     for w in s["worlds"]:
         lines += [f"## {w}", "",
                   "| axes | n | held | rate (Wilson 95 %) | min sep p05 / p50 (m) | margin over L min (m) | "
-                  "max ratio p50 / max | runs over F_w | runs infeasible | all arrived | step time mean / max (s) |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "max ratio p50 / max | runs over F_w | covering F_w p50 / max (m/s^2) | "
+                  "feasible with it | runs infeasible | all arrived | step time mean / max (s) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for g in [*s["groups"], {**s["all"], "axes": {"all": "runs"}}]:
             st = g["worlds"][w]
             ci = st["held_wilson95"]
             ms, mg, mr = st["min_separation_m"] or {}, st["margin_over_L_m"] or {}, st["max_ratio"] or {}
+            cov = st.get("covering_f_w_mps2") or {}
             label = "**all**" if g["axes"] == {"all": "runs"} else _group_label(g["axes"])
             lines.append(
                 f"| {label} | {st['n']}{failed_note(g)} "
                 f"| {st['held']} | {_fmt(st['held_rate'], '.0%')} ({_fmt(ci[0] if ci else None, '.0%')}-{_fmt(ci[1] if ci else None, '.0%')}) "
                 f"| {_fmt(ms.get('p05'))} / {_fmt(ms.get('p50'))} | {_fmt(mg.get('min'))} "
                 f"| {_fmt(mr.get('p50'), '.2f')} / {_fmt(mr.get('max'), '.2f')} | {st['runs_exceeding_F_w']} "
+                f"| {_fmt(cov.get('p50'), '.3f')} / {_fmt(cov.get('max'), '.3f')} "
+                f"| {st.get('runs_feasible_with_covering_f_w', 0)} of {st.get('runs_needing_larger_f_w', 0)} "
                 f"| {st['runs_infeasible']} | {st['runs_all_arrived']} "
                 f"| {_fmt(st['solve']['step_time_mean_s'], '.3f')} / {_fmt(st['solve']['step_time_max_s'], '.3f')} |")
         lines.append("")

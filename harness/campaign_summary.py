@@ -63,6 +63,10 @@ def world_stats(recs: Sequence[dict], world: str) -> dict[str, Any]:
         "margin_over_L_m": quantiles(margins),
         "max_ratio": quantiles(w["max_ratio"] for w in ws),
         "runs_exceeding_F_w": sum(1 for w in ws if w["steps_exceeding"] > 0),
+        # the counterfactual over the runs (records written before it existed have neither key)
+        "covering_f_w_mps2": quantiles(w.get("covering_f_w_mps2") for w in ws),
+        "runs_needing_larger_f_w": sum(1 for w in ws if w.get("covering_bound_feasible") is not None),
+        "runs_feasible_with_covering_f_w": sum(1 for w in ws if w.get("covering_bound_feasible")),
         "runs_infeasible": sum(1 for w in ws if w["infeasible"] > 0),
         "runs_all_arrived": sum(1 for w in ws if w["arrived"] == w["aircraft"]),
         "solve": {

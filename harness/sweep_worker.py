@@ -53,6 +53,8 @@ def world_record(w: dict, timing: dict) -> dict[str, Any]:
     audit, health = w.get("disturbance_audit", {}), w.get("planner_health", {})
     arrivals = w.get("arrivals", {})
     step = timing.get("step_time_s", {}) or {}
+    per_vehicle = audit.get("per_vehicle", {})
+    cf = w.get("counterfactual") or {}
     return {
         "verdict": w["verdict"],
         "min_separation_m": _num(w.get("min_separation_m")),
@@ -61,6 +63,13 @@ def world_record(w: dict, timing: dict) -> dict[str, Any]:
         "infeasible": int(health.get("infeasible", 0)),
         "timeouts": int(health.get("timeouts", 0)),
         "work": int(health.get("work_total", 0)),  # the planner's deterministic work count (HiGHS)
+        # the counterfactual: the smallest F_w that covers every step of the run (m/s^2, the largest
+        # ||w||_inf of any aircraft), and, when that is more than the bound flown, whether the linear twin
+        # is still feasible with it (every aircraft arriving); None when no larger bound was needed
+        "covering_f_w_mps2": _num(max((d.get("max_w_inf_mps2") for d in per_vehicle.values()
+                                       if d.get("steps") and d.get("max_w_inf_mps2") is not None), default=None)),
+        "covering_bound_feasible": (bool(cf.get("feasible")) and cf.get("arrived") == cf.get("of"))
+                                   if cf.get("needed") else None,
         "arrived": sum(1 for a in arrivals.values() if a.get("reached")),
         "aircraft": len(arrivals),
         # wall-clock figures: they vary with the machine's load, everything above does not

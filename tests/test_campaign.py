@@ -153,7 +153,8 @@ def test_summary_groups_rates_and_worst(tmp_path):
         r = next(r for r in plan.runs if r.key == key)
         w = {"verdict": verdict, "min_separation_m": sep, "max_ratio": ratio, "steps_exceeding": int(ratio > 1),
              "infeasible": 0, "timeouts": 0, "work": 10, "arrived": 2, "aircraft": 2, "step_time_mean_s": 0.1,
-             "step_time_max_s": 0.2, "wall_s": 1.0}
+             "step_time_max_s": 0.2, "wall_s": 1.0, "covering_f_w_mps2": 0.05 * ratio,
+             "covering_bound_feasible": (ratio < 5) if ratio > 1 else None}
         return {"key": key, "axes": r.axes, "seed": r.seed, "separation_L_m": 500.0, "failure": failure,
                 "worlds": {} if failure else {"linear": w}, "wall_s": 1.0}
 
@@ -167,6 +168,10 @@ def test_summary_groups_rates_and_worst(tmp_path):
     assert g3["n"] == 2 and g3["failed"] == 1 and g3["worlds"]["linear"]["n"] == 1
     assert g3["worlds"]["linear"]["verdicts"] == {"lost_assumption_broke": 1}
     assert g3["worlds"]["linear"]["margin_over_L_m"]["min"] == -50.0
+    # the counterfactual: the covering bound's spread, and the runs that needed more than F_w
+    assert g0["worlds"]["linear"]["covering_f_w_mps2"]["max"] == pytest.approx(0.045)
+    assert g0["worlds"]["linear"]["runs_needing_larger_f_w"] == 0
+    assert (g3["worlds"]["linear"]["runs_needing_larger_f_w"], g3["worlds"]["linear"]["runs_feasible_with_covering_f_w"]) == (1, 1)
     assert s["worst"]["linear"][0]["key"] == "severity=3,rep=0"
     assert s["failures"] == [{"key": "severity=3,rep=1", "failure": "boom"}]
     assert [m["value"] for m in s["marginals"]["simulation.turbulence.severity"]] == [0, 3]

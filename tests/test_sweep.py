@@ -97,6 +97,10 @@ def test_local_sweep_records_every_run(reference):
     by = comparable(recs)
     assert by["mode=worst_case,fraction=1,rep=0"]["worlds"]["linear"]["max_ratio"] == pytest.approx(1.0, abs=1e-6)
     assert by["mode=random,fraction=0.5,rep=0"]["worlds"]["linear"]["max_ratio"] <= 0.5 + 1e-9
+    # the covering bound is the run's largest ||w||: the profile's F_w under the worst case (the linear
+    # world has no counterfactual, so nothing says whether a larger bound would be feasible)
+    wc = by["mode=worst_case,fraction=1,rep=0"]["worlds"]["linear"]
+    assert wc["covering_f_w_mps2"] == pytest.approx(0.05, rel=1e-6) and wc["covering_bound_feasible"] is None
     s = json.loads((out / "summary.json").read_text())
     assert (s["runs_total"], s["runs_done"], s["runs_failed"]) == (8, 8, 0)
     assert len(s["groups"]) == 4 and all(g["n"] == 2 for g in s["groups"])
