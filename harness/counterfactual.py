@@ -4,7 +4,9 @@ planner would have made of that bound.
 From the JSBSim world's audit, per aircraft, the smallest F_w that covers every step (the maximum of
 ||w_k||_inf) and the one that covers 99 % of them. The linear twin is then flown again with the
 maximum as its bound (margins and disturbance alike): if the planner still finds plans at every step,
-the run "would have been guaranteed with F_w = x", at the cost in arrival time of the larger margins;
+the run "would have been guaranteed with F_w = x", at the cost in arrival time of the larger margins.
+The twin's planner bounds airspeed in the scenario's steady wind, as the JSBSim world's does, so the
+problem judged is the one the 6-DOF run planned (the twin's aircraft themselves fly in still air);
 if the robust margins leave no room (3 sqrt2 F_w >= F, or a speed band narrower than its margins), or
 the tightened problem is infeasible, no bound covers this airframe at this L.
 Units: m/s^2, s.
@@ -50,8 +52,10 @@ def counterfactual(scn, profiles: Mapping[str, Any], limits: Mapping[str, Vehicl
     margins = {v: 3 * math.sqrt(2) * b.f_w_mps2 for v, b in bound.items()}
     out["force_margin_mps2"] = margins
     out["needed"] = True
+    out["planner_wind_mps"] = [scn.simulation.wind.east_mps, scn.simulation.wind.north_mps]
     try:
-        lin = run_one_world(scn, "linear", dict(profiles), limits=bound)
+        # the JSBSim world's planning problem (its speed band in the steady wind), flown on the linear model
+        lin = run_one_world(scn, "linear", dict(profiles), limits=bound, planner_wind=True)
     except ValueError as exc:
         out.update(feasible=False, reason=" ".join(str(exc).split()),
                    statement=f"No feasible bound exists for this airframe at L = {scn.planner.separation_L_m:g} m: "

@@ -121,9 +121,12 @@ def timeline(scn: Scenario, realtime: bool = False) -> Timeline:
 
 def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | None = None,
                   progress: Callable[[float], None] | None = None, mirror: str | None = None,
-                  realtime: bool = False, limits: dict[str, VehicleLimits] | None = None) -> WorldResult:
+                  realtime: bool = False, limits: dict[str, VehicleLimits] | None = None,
+                  planner_wind: bool = False) -> WorldResult:
     """Build one world of the scenario with fresh seeded streams and fly it through the loop.
-    limits: the planner's envelope per aircraft instead of the profiles' (a counterfactual bound)."""
+    limits: the planner's envelope per aircraft instead of the profiles' (a counterfactual bound).
+    planner_wind: the linear twin's planner bounds airspeed in the scenario's steady wind, as the JSBSim
+    world's does (the twin itself flies in still air): the planning problem of the JSBSim run."""
     seeds = derive_seeds(scn.seed, len(scn.aircraft))
     limits = vehicle_limits(profiles) if limits is None else limits
     sim = scn.simulation
@@ -138,7 +141,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
         w = LinearWorld(x0, {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}, limits,
                         sim.linear_disturbance.mode, sim.linear_disturbance.fraction, seeds.linear,
                         sim.fdm_hz, int(round(sim.fdm_hz / sim.truth_hz)))
-        setup = planner_setup(scn, limits, seeds.planner, link=False, realtime=False)
+        setup = planner_setup(scn, limits, seeds.planner, link=False, realtime=False, wind=planner_wind)
     elif world == "jsbsim":
         from harness.worlds.jsbsim import build_jsbsim_world
 

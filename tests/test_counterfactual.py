@@ -41,3 +41,17 @@ def test_a_run_inside_its_bound_needs_no_counterfactual():
     prof = load_profiles(scn)
     cf = counterfactual(scn, prof, vehicle_limits(prof), _jsbsim_report({"west": 0.01, "east": 0.02}), None)
     assert cf["needed"] is False and "covered every step" in cf["statement"]
+
+
+def test_the_counterfactual_plans_in_the_jsbsim_worlds_wind():
+    # the JSBSim world's planner bounds airspeed in the steady wind: so does the twin flown with the
+    # covering bound, and the report says in which wind it planned
+    scn = sc.load(ROOT / "scenarios/headon2.yaml", ["simulation.duration_s=200", "simulation.wind.east_mps=3"])
+    prof = load_profiles(scn)
+    cf = counterfactual(scn, prof, vehicle_limits(prof), _jsbsim_report({"west": 0.09, "east": 0.08}), None)
+    assert cf["needed"] and cf["planner_wind_mps"] == [3.0, 0.0]
+    calm = counterfactual(sc.load(ROOT / "scenarios/headon2.yaml", ["simulation.duration_s=200"]), prof,
+                          vehicle_limits(prof), _jsbsim_report({"west": 0.09, "east": 0.08}), None)
+    # into a 3 m/s headwind the west-bound aircraft's ground speed band is lower: its arrival is later
+    assert cf["mean_arrival_s"] > calm["mean_arrival_s"]
+
