@@ -144,13 +144,20 @@ class Autopilot:
 
     def step(self, state: AircraftState, ref: Reference) -> ControlCommands:
         """One autopilot period: commands to hold until the next call."""
-        g = self.gains
-        dt = self.dt_s
         # tolist(): one call to get Python floats (indexing numpy arrays element by element costs more).
         rpx, rpy, rpz = ref.pos_m.tolist()
         rvx, rvy, rvz = ref.vel_mps.tolist()
         ff = ref.acc_ahead_mps2 if ref.acc_ahead_mps2 is not None else ref.acc_mps2
         rax, ray, _ = ff.tolist()
+        return self.step_floats(state, rpx, rpy, rpz, rvx, rvy, rvz, rax, ray)
+
+    def step_floats(self, state: AircraftState, rpx: float, rpy: float, rpz: float, rvx: float, rvy: float,
+                    rvz: float, rax: float, ray: float) -> ControlCommands:
+        """:meth:`step` with the reference as Python floats: position (ENU, m; z the assigned height as in
+        ``Reference.pos_m``), velocity (m/s) and the horizontal acceleration to feed forward (m/s^2, the
+        plan's ``preview_s`` ahead). The run loop calls this every tick of every aircraft."""
+        g = self.gains
+        dt = self.dt_s
         px, py, _ = state.pos_enu_m.tolist()
         vx, vy, vz = state.vel_enu_mps.tolist()
         phi, theta = state.roll_rad, state.pitch_rad

@@ -116,26 +116,32 @@ class Plan:
 
     def reference(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (m), velocity (m/s), acceleration (m/s^2) at time t_s, exact between samples."""
-        # Called by every autopilot tick of every aircraft: scalar arithmetic on Python floats, one
-        # array per result (numpy on 2-vectors costs more than the arithmetic itself).
+        px, py, vx, vy, ax, ay = self.reference_xy(t_s)
+        return np.array((px, py)), np.array((vx, vy)), np.array((ax, ay))
+
+    def reference_xy(self, t_s: float) -> tuple[float, float, float, float, float, float]:
+        """(px, py, vx, vy, ax, ay) at time t_s as Python floats (m, m/s, m/s^2): what :meth:`reference`
+        gives, for callers on a per-tick path (every autopilot tick of every aircraft), where building
+        numpy 2-vectors costs more than the arithmetic itself."""
         tau = t_s - self.t0_s
         n = self.n_steps
         if tau <= 0.0:
             # Before the time base: the plan's first sample is the best reference there is.
-            return self.positions_m[0].copy(), self.velocities_mps[0].copy(), np.zeros(2)
+            px, py = self.positions_m[0].tolist()
+            vx, vy = self.velocities_mps[0].tolist()
+            return px, py, vx, vy, 0.0, 0.0
         j = int(tau // self.dt_s)
         if j >= n:
             vx, vy = self.velocities_mps[n].tolist()
             px, py = self.positions_m[n].tolist()
             d = tau - n * self.dt_s
-            return np.array((px + vx * d, py + vy * d)), np.array((vx, vy)), np.zeros(2)
+            return px + vx * d, py + vy * d, vx, vy, 0.0, 0.0
         tj = tau - j * self.dt_s
         ax, ay = self.accels_mps2[j].tolist()
         px, py = self.positions_m[j].tolist()
         vx, vy = self.velocities_mps[j].tolist()
         h = 0.5 * tj * tj
-        return (np.array((px + vx * tj + ax * h, py + vy * tj + ay * h)), np.array((vx + ax * tj, vy + ay * tj)),
-                np.array((ax, ay)))
+        return px + vx * tj + ax * h, py + vy * tj + ay * h, vx + ax * tj, vy + ay * tj, ax, ay
 
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Positions (len(times), 2) at the given times (m)."""

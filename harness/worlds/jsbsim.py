@@ -13,7 +13,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from aircraft.state import AircraftState, Reference
+from aircraft.state import AircraftState
 from harness.result import Track
 from harness.worlds.base import Measurement, WorldOutput
 from planners.base import Plan, PlannerOutput, VehicleState
@@ -103,14 +103,11 @@ class JSBSimWorld:
         link = self._link
         for v in self._alive:
             plan = (link.vehicle_plan(v) if link is not None else None) or self._own[v]
-            p, vel, acc = plan.reference(t)
+            px, py, vx, vy, _, _ = plan.reference_xy(t)
             ap = self._ap[v]
             # the plan's acceleration one airframe lag ahead: the flown acceleration switches with the plan
-            ahead = plan.reference(t + ap.preview_s)[2]
-            z = self._z[v]
-            ref = Reference(np.array([p[0], p[1], z]), np.array([vel[0], vel[1], 0.0]), np.array([acc[0], acc[1], 0.0]),
-                            np.array([ahead[0], ahead[1], 0.0]))
-            self._ac[v].apply(ap.step(self._states[v], ref))
+            ax, ay = plan.reference_xy(t + ap.preview_s)[4:]
+            self._ac[v].apply(ap.step_floats(self._states[v], px, py, self._z[v], vx, vy, 0.0, ax, ay))
             self._bank_cmd[v] = float(ap.last_debug.get("bank_cmd_rad", 0.0))
 
     def advance_to(self, n: int, active: Sequence[str]) -> None:
