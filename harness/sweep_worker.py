@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from harness.campaign import Generator, RunSpec
+from harness.counterfactual import covering_bounds
 
 RECORD = "record.json"
 
@@ -53,7 +54,7 @@ def world_record(w: dict, timing: dict) -> dict[str, Any]:
     audit, health = w.get("disturbance_audit", {}), w.get("planner_health", {})
     arrivals = w.get("arrivals", {})
     step = timing.get("step_time_s", {}) or {}
-    per_vehicle = audit.get("per_vehicle", {})
+    cover = covering_bounds(audit)[0]
     cf = w.get("counterfactual") or {}
     return {
         "verdict": w["verdict"],
@@ -66,8 +67,7 @@ def world_record(w: dict, timing: dict) -> dict[str, Any]:
         # the counterfactual: the smallest F_w that covers every step of the run (m/s^2, the largest
         # ||w||_inf of any aircraft), and, when that is more than the bound flown, whether the linear twin
         # is still feasible with it (every aircraft arriving); None when no larger bound was needed
-        "covering_f_w_mps2": _num(max((d.get("max_w_inf_mps2") for d in per_vehicle.values()
-                                       if d.get("steps") and d.get("max_w_inf_mps2") is not None), default=None)),
+        "covering_f_w_mps2": _num(max(cover.values(), default=None)),
         "covering_bound_feasible": (bool(cf.get("feasible")) and cf.get("arrived") == cf.get("of"))
                                    if cf.get("needed") else None,
         "arrived": sum(1 for a in arrivals.values() if a.get("reached")),
