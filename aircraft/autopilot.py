@@ -103,7 +103,8 @@ class Autopilot:
     takes it: the air track the autopilot banks and accelerates along is the ground velocity less it
     (turbulence is left to the feedback). ``preview_s``: how far ahead (s) the caller should sample the
     plan's acceleration for ``Reference.acc_ahead_mps2``. ``last_debug`` holds the intermediate commands
-    of the last step (SI: rad, m/s, m/s^2).
+    of the last step (SI: rad, m/s, m/s^2). The gains are read at construction (the per-tick constants
+    are derived from them once).
     """
 
     def __init__(self, profile: Profile, dt_s: float, *, wind_ned_mps: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
@@ -121,7 +122,13 @@ class Autopilot:
         self._wind_e, self._wind_n = wind[1], wind[0]
         self._max_bank = profile.max_bank_rad
         self._max_pitch = profile.max_pitch_rad
-        self.last_debug: dict[str, float] = {}
+        # The per-tick constants, computed once (the same float operations as per tick, so the same values).
+        wl, wa = g["pos_wn_radps"], g["along_wn_radps"]
+        self._k_acc = self.dt_s / (g["acc_tau_s"] + self.dt_s)
+        self._kpl, self._kdl = wl * wl, 2.0 * g["pos_zeta"] * wl
+        self._kpa, self._kda = wa * wa, 2.0 * g["along_zeta"] * wa
+        self._slew = math.radians(g["bank_rate_max_dps"]) * self.dt_s
+        self._dbg: tuple = ()
         self.reset()
 
     @property
@@ -140,7 +147,26 @@ class Autopilot:
         self._bank_cmd = 0.0
         self._v_prev = (0.0, 0.0)
         self._a_meas = (0.0, 0.0)
-        self.last_debug = {}
+        self._dbg = ()
+
+    @property
+    def last_debug(self) -> dict[str, float]:
+        """The intermediate commands of the last step (SI: rad, m/s, m/s^2); {} before the first step.
+        Built on request: the run loop needs only :attr:`bank_cmd_rad`."""
+        if not self._dbg:
+            return {}
+        (a_along, a_lat, tx, ty, nx, ny, am_along, am_lat, bank_cmd, pitch_cmd, hdot_cmd, e_h) = self._dbg
+        return {
+            "a_cmd_x_mps2": a_along * tx + a_lat * nx, "a_cmd_y_mps2": a_along * ty + a_lat * ny,
+            "a_along_mps2": a_along, "a_lat_mps2": a_lat, "a_meas_along_mps2": am_along, "a_meas_lat_mps2": am_lat,
+            "bank_cmd_rad": bank_cmd, "pitch_cmd_rad": pitch_cmd, "hdot_cmd_mps": hdot_cmd,
+            "alt_err_m": e_h, "throttle_int": self._i_thr,
+        }
+
+    @property
+    def bank_cmd_rad(self) -> float:
+        """The bank command of the last step (rad); 0 before the first step."""
+        return self._dbg[8] if self._dbg else 0.0
 
     def step(self, state: AircraftState, ref: Reference) -> ControlCommands:
         """One autopilot period: commands to hold until the next call."""
@@ -155,7 +181,8 @@ class Autopilot:
                     rvz: float, rax: float, ray: float) -> ControlCommands:
         """:meth:`step` with the reference as Python floats: position (ENU, m; z the assigned height as in
         ``Reference.pos_m``), velocity (m/s) and the horizontal acceleration to feed forward (m/s^2, the
-        plan's ``preview_s`` ahead). The run loop calls this every tick of every aircraft."""
+        plan's ``preview_s`` ahead). The run loop calls this every tick of every aircraft, so the gains are
+        read into locals once and the limits are inline comparisons (each as :func:`_clip`)."""
         g = self.gains
         dt = self.dt_s
         px, py, _ = state.pos_enu_m.tolist()
@@ -164,6 +191,7 @@ class Autopilot:
         va = max(state.airspeed_mps, 1.0)
         cphi = math.cos(phi)
         load = 1.0 / max(cphi, 0.3) - 1.0  # extra load factor in a bank
+        max_bank, max_pitch = self._max_bank, self._max_pitch
 
         if not self._init:
             # Bumpless start: integrators take the trimmed values the aircraft already has.
@@ -177,9 +205,11 @@ class Autopilot:
             self._init = True
 
         # -- measured ground acceleration: filtered difference of the ground velocity --------------------
-        k = dt / (g["acc_tau_s"] + dt)
-        amx = self._a_meas[0] + k * ((vx - self._v_prev[0]) / dt - self._a_meas[0])
-        amy = self._a_meas[1] + k * ((vy - self._v_prev[1]) / dt - self._a_meas[1])
+        k = self._k_acc
+        amx0, amy0 = self._a_meas
+        vpx, vpy = self._v_prev
+        amx = amx0 + k * ((vx - vpx) / dt - amx0)
+        amy = amy0 + k * ((vy - vpy) / dt - amy0)
         self._a_meas = (amx, amy)
         self._v_prev = (vx, vy)
 
@@ -195,9 +225,7 @@ class Autopilot:
         # -- horizontal command: feed-forward + PD on the tracking error ---------------------------------
         ex, ey = rpx - px, rpy - py
         evx, evy = rvx - vx, rvy - vy
-        wl, wa = g["pos_wn_radps"], g["along_wn_radps"]
-        kpl, kdl = wl * wl, 2.0 * g["pos_zeta"] * wl
-        kpa, kda = wa * wa, 2.0 * g["along_zeta"] * wa
+        kpl, kdl, kpa, kda = self._kpl, self._kdl, self._kpa, self._kda
         a_along = rax * tx + ray * ty + kpa * (ex * tx + ey * ty) + kda * (evx * tx + evy * ty)
         a_lat = rax * nx + ray * ny + kpl * (ex * nx + ey * ny) + kdl * (evx * nx + evy * ny)
         amag = math.hypot(a_along, a_lat)
@@ -206,46 +234,57 @@ class Autopilot:
             a_along, a_lat = a_along * amax / amag, a_lat * amax / amag
         # The along-track command stays near what thrust can sustain: beyond it the elevator would only
         # trade height for a speed error the plan will not ask of the aircraft (large offsets, recoveries).
-        a_along = _clip(a_along, -g["along_cmd_max_mps2"], g["along_cmd_max_mps2"])
+        c = g["along_cmd_max_mps2"]
+        a_along = -c if a_along < -c else c if a_along > c else a_along
         am_along = amx * tx + amy * ty
         am_lat = amx * nx + amy * ny
 
         # -- lateral: acceleration -> bank -> aileron ------------------------------------------------------
         e_lat = a_lat - am_lat
         bank_raw = math.atan((a_lat + g["lat_acc_k"] * e_lat + self._i_lat) / G0_MPS2)
-        bank_target = _clip(bank_raw, -self._max_bank, self._max_bank)
+        bank_target = -max_bank if bank_raw < -max_bank else max_bank if bank_raw > max_bank else bank_raw
         # Anti-windup: the lateral integral stops while the bank limit holds it back.
-        if not ((bank_raw >= self._max_bank and e_lat > 0) or (bank_raw <= -self._max_bank and e_lat < 0)):
-            self._i_lat = _clip(self._i_lat + g["lat_acc_ki"] * e_lat * dt, -_LAT_INT_MAX_MPS2, _LAT_INT_MAX_MPS2)
-        slew = math.radians(g["bank_rate_max_dps"]) * dt
-        self._bank_cmd += _clip(bank_target - self._bank_cmd, -slew, slew)
+        if not ((bank_raw >= max_bank and e_lat > 0) or (bank_raw <= -max_bank and e_lat < 0)):
+            i_lat = self._i_lat + g["lat_acc_ki"] * e_lat * dt
+            self._i_lat = -_LAT_INT_MAX_MPS2 if i_lat < -_LAT_INT_MAX_MPS2 else (
+                _LAT_INT_MAX_MPS2 if i_lat > _LAT_INT_MAX_MPS2 else i_lat)
+        slew = self._slew
+        d_bank = bank_target - self._bank_cmd
+        self._bank_cmd += -slew if d_bank < -slew else slew if d_bank > slew else d_bank
         bank_cmd = self._bank_cmd
         e_phi = bank_cmd - phi
-        self._i_roll = _clip(self._i_roll + g["roll_ki"] * e_phi * dt, -0.3, 0.3)  # aileron units
-        aileron = g["roll_kp"] * e_phi - g["roll_kd"] * state.p_radps + self._i_roll
+        i_roll = self._i_roll + g["roll_ki"] * e_phi * dt
+        self._i_roll = i_roll = -0.3 if i_roll < -0.3 else 0.3 if i_roll > 0.3 else i_roll  # aileron units
+        aileron = g["roll_kp"] * e_phi - g["roll_kd"] * state.p_radps + i_roll
 
         # -- turn coordination: yaw rate to the coordinated value -------------------------------------------
-        r_coord = G0_MPS2 / va * math.sin(phi)
+        sphi = math.sin(phi)
+        r_coord = G0_MPS2 / va * sphi
         rudder = self._rudder0 + g["yaw_kr"] * (state.r_radps - r_coord)
 
         # -- energy: flight-path angle and along-track acceleration ---------------------------------------
         e_h = rpz - state.agl_m
         cmax = g["climb_max_mps"]
-        hdot_cmd = _clip(rvz + g["alt_kp"] * e_h, -cmax, cmax)
-        gamma_cmd = math.asin(_clip(hdot_cmd / va, -0.5, 0.5))
-        gamma = math.asin(_clip(vz / va, -1.0, 1.0))
+        hdot_cmd = rvz + g["alt_kp"] * e_h
+        hdot_cmd = -cmax if hdot_cmd < -cmax else cmax if hdot_cmd > cmax else hdot_cmd
+        s_gam = hdot_cmd / va
+        gamma_cmd = math.asin(-0.5 if s_gam < -0.5 else 0.5 if s_gam > 0.5 else s_gam)
+        s_gam = vz / va
+        gamma = math.asin(-1.0 if s_gam < -1.0 else 1.0 if s_gam > 1.0 else s_gam)
         e_gamma = gamma_cmd - gamma  # rad
         e_acc = (a_along - am_along) / G0_MPS2  # rad-equivalent: the flight-path change that gives it
         # Height guard: beyond alt_guard_m of height error the elevator's speed share fades out, reaching 0
         # (plain altitude hold) at twice the guard, so trading height for speed stays bounded.
-        s = g["speed_weight"] * _clip(2.0 - abs(e_h) / g["alt_guard_m"], 0.0, 1.0)
+        share = 2.0 - abs(e_h) / g["alt_guard_m"]
+        s = g["speed_weight"] * (0.0 if share < 0.0 else 1.0 if share > 1.0 else share)
 
         # elevator: the balance between height and speed
         e_bal = (1.0 - s) * e_gamma - s * e_acc
-        self._i_bal = _clip(self._i_bal + g["balance_ki"] * e_bal * dt, -self._max_pitch, self._max_pitch)
-        pitch_cmd = (1.0 - s) * gamma_cmd + self._i_bal + g["balance_kp"] * e_bal + g["pitch_turn_ff"] * load
-        pitch_cmd = _clip(pitch_cmd, -self._max_pitch, self._max_pitch)
-        q_turn = G0_MPS2 / va * math.sin(phi) * math.tan(phi) if cphi > 0.3 else 0.0
+        i_bal = self._i_bal + g["balance_ki"] * e_bal * dt
+        self._i_bal = i_bal = -max_pitch if i_bal < -max_pitch else max_pitch if i_bal > max_pitch else i_bal
+        pitch_cmd = (1.0 - s) * gamma_cmd + i_bal + g["balance_kp"] * e_bal + g["pitch_turn_ff"] * load
+        pitch_cmd = -max_pitch if pitch_cmd < -max_pitch else max_pitch if pitch_cmd > max_pitch else pitch_cmd
+        q_turn = G0_MPS2 / va * sphi * math.tan(phi) if cphi > 0.3 else 0.0
         # Nose-down positive: more pitch wanted -> negative elevator.
         elevator = -(g["pitch_kp"] * (pitch_cmd - theta) - g["pitch_kd"] * (state.q_radps - q_turn))
 
@@ -253,20 +292,16 @@ class Autopilot:
         tlo, thi = g["throttle_min"], g["throttle_max"]
         e_energy = G0_MPS2 * (e_gamma + e_acc)  # m/s^2 of specific energy rate over airspeed
         throttle_raw = self._i_thr + g["thr_kp"] * e_energy + g["thr_turn_ff"] * load
-        throttle = _clip(throttle_raw, tlo, thi)
+        throttle = tlo if throttle_raw < tlo else thi if throttle_raw > thi else throttle_raw
         # Anti-windup: integrate only while not pushing further into a saturated limit.
         if not ((throttle_raw >= thi and e_energy > 0) or (throttle_raw <= tlo and e_energy < 0)):
-            self._i_thr = _clip(self._i_thr + g["thr_ki"] * e_energy * dt, tlo, thi)
+            i_thr = self._i_thr + g["thr_ki"] * e_energy * dt
+            self._i_thr = tlo if i_thr < tlo else thi if i_thr > thi else i_thr
 
-        self.last_debug = {
-            "a_cmd_x_mps2": a_along * tx + a_lat * nx, "a_cmd_y_mps2": a_along * ty + a_lat * ny,
-            "a_along_mps2": a_along, "a_lat_mps2": a_lat, "a_meas_along_mps2": am_along, "a_meas_lat_mps2": am_lat,
-            "bank_cmd_rad": bank_cmd, "pitch_cmd_rad": pitch_cmd, "hdot_cmd_mps": hdot_cmd,
-            "alt_err_m": e_h, "throttle_int": self._i_thr,
-        }
+        self._dbg = (a_along, a_lat, tx, ty, nx, ny, am_along, am_lat, bank_cmd, pitch_cmd, hdot_cmd, e_h)
         return ControlCommands(
-            aileron=_clip(aileron, -1.0, 1.0),
-            elevator=_clip(elevator, -1.0, 1.0),
-            rudder=_clip(rudder, -1.0, 1.0),
+            aileron=-1.0 if aileron < -1.0 else 1.0 if aileron > 1.0 else aileron,
+            elevator=-1.0 if elevator < -1.0 else 1.0 if elevator > 1.0 else elevator,
+            rudder=-1.0 if rudder < -1.0 else 1.0 if rudder > 1.0 else rudder,
             throttle=throttle,
         )

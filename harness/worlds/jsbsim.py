@@ -108,7 +108,7 @@ class JSBSimWorld:
             # the plan's acceleration one airframe lag ahead: the flown acceleration switches with the plan
             ax, ay = plan.reference_xy(t + ap.preview_s)[4:]
             self._ac[v].apply(ap.step_floats(self._states[v], px, py, self._z[v], vx, vy, 0.0, ax, ay))
-            self._bank_cmd[v] = float(ap.last_debug.get("bank_cmd_rad", 0.0))
+            self._bank_cmd[v] = ap.bank_cmd_rad
 
     def advance_to(self, n: int, active: Sequence[str]) -> None:
         act = frozenset(active)
