@@ -11,7 +11,9 @@ candidate to HiGHS as a MIP start, and with the start plus primal heuristics off
 from 1.4 s to 0.27 s; (3) on a time-out without an incumbent cvxpy fills the variables with zeros, while
 highspy gives the primal solution status directly (checked below: no feasible status, no solution).
 
-Rows are accumulated as COO triplets and passed once, column-wise, per solve.
+Rows are accumulated as COO triplets and passed once, row by row, per solve (HiGHS takes a row-wise
+matrix and makes it column-wise itself; scipy.sparse, whose import alone costs a run ~0.13 s here, is
+imported only by the checks and tools that want a matrix object).
 
 Every solve runs on one thread with a fixed random seed and is bounded by a :class:`Budget` of
 deterministic work (branch-and-bound nodes and leaves, simplex iterations), so that the same model gives
@@ -27,7 +29,6 @@ from dataclasses import dataclass, field
 
 import highspy
 import numpy as np
-from scipy import sparse
 
 INF = highspy.kHighsInf
 NO_HEURISTICS = ("mip_heuristic_run_rins", "mip_heuristic_run_rens", "mip_heuristic_run_feasibility_jump",
@@ -95,7 +96,8 @@ class Milp:
     _rlo: list = field(default_factory=list)
     _rhi: list = field(default_factory=list)
     n_rows: int = 0
-    _csc: sparse.csc_matrix | None = field(default=None, repr=False)  # matrix() until the next row/column
+    _csc: object | None = field(default=None, repr=False)  # matrix() until the next row/column
+    _csr: tuple | None = field(default=None, repr=False)  # _rowwise() until the next row/column
 
     @property
     def n_cols(self) -> int:
@@ -104,7 +106,7 @@ class Milp:
     def add_vars(self, n: int, lb=-INF, ub=INF, cost=0.0, integer: bool = False) -> np.ndarray:
         """Add n columns; returns their indices."""
         start = len(self.lb)
-        self._csc = None
+        self._csc = self._csr = None
         for dst, v in ((self.lb, lb), (self.ub, ub), (self.cost, cost)):
             if np.ndim(v) == 0:  # (the common case, many times per model: no array round trip)
                 dst.extend([float(v)] * n)
@@ -120,7 +122,7 @@ class Milp:
         """One row lo <= sum vals * x[cols] <= hi."""
         cols = np.asarray(cols, dtype=np.int64).ravel()
         vals = np.asarray(vals, dtype=float).ravel()
-        self._csc = None
+        self._csc = self._csr = None
         self._rows.append((np.full(cols.size, self.n_rows, dtype=np.int64), cols, vals))
         self._rlo.append(float(lo))
         self._rhi.append(float(hi))
@@ -132,34 +134,77 @@ class Milp:
         lo = np.atleast_1d(np.asarray(lo, float))
         hi = np.atleast_1d(np.asarray(hi, float))
         n = max(lo.size, hi.size, int(rows_local.max()) + 1 if rows_local.size else 0)
-        self._csc = None
+        self._csc = self._csr = None
         self._rows.append((rows_local + self.n_rows, np.asarray(cols, np.int64).ravel(),
                            np.asarray(vals, float).ravel()))
         self._rlo.extend(np.broadcast_to(lo, (n,)).tolist())
         self._rhi.extend(np.broadcast_to(hi, (n,)).tolist())
         self.n_rows += n
 
-    def matrix(self) -> sparse.csc_matrix:
-        """The constraint matrix (built once per model state; do not modify it)."""
+    def _coo(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if not self._rows:
+            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+        return (np.concatenate([t[0] for t in self._rows]), np.concatenate([t[1] for t in self._rows]),
+                np.concatenate([t[2] for t in self._rows]))
+
+    def matrix(self):
+        """The constraint matrix as a scipy.sparse.csc_matrix (built once per model state; do not modify
+        it): for checks and tools, not used by the solves."""
+        from scipy import sparse
+
         if self._csc is not None and self._csc.shape == (self.n_rows, self.n_cols):
             return self._csc
-        if self._rows:
-            r = np.concatenate([t[0] for t in self._rows])
-            c = np.concatenate([t[1] for t in self._rows])
-            v = np.concatenate([t[2] for t in self._rows])
-        else:
-            r = c = np.zeros(0, np.int64)
-            v = np.zeros(0)
+        r, c, v = self._coo()
         self._csc = sparse.csc_matrix((v, (r, c)), shape=(self.n_rows, self.n_cols))
         return self._csc
+
+    def _rowwise(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """(row starts, column indices, values, row indices) with the entries ordered by row, then column
+        (int32, int32, float, int64), or None when an entry repeats a (row, column): those are summed the
+        way scipy sums them, through :meth:`matrix`. Built once per model state."""
+        if self._csr is not None:
+            return self._csr or None
+        r, c, v = self._coo()
+        order = np.lexsort((c, r))
+        r, c, v = r[order], c[order], v[order]
+        if r.size > 1 and np.any((r[1:] == r[:-1]) & (c[1:] == c[:-1])):
+            self._csr = ()
+            return None
+        starts = np.zeros(self.n_rows + 1, np.int64)
+        np.cumsum(np.bincount(r, minlength=self.n_rows), out=starts[1:])
+        self._csr = (starts.astype(np.int32), c.astype(np.int32), v, r)
+        return self._csr
+
+    def product(self, x: np.ndarray) -> np.ndarray:
+        """A @ x (the row activities of the column values x). Summed per row in increasing column order,
+        the order of scipy's column-wise product, so the two give the same floats."""
+        csr = self._rowwise()
+        if csr is None:
+            return self.matrix() @ x
+        _, c, v, r = csr
+        return np.bincount(r, weights=v * np.asarray(x, float)[c], minlength=self.n_rows)
+
+    def _pass(self, h: "highspy.Highs", cost: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+              integrality: np.ndarray) -> None:
+        """Hand the model to HiGHS: row by row, or column-wise through scipy when entries repeat."""
+        lo, hi = self.row_bounds()
+        csr = self._rowwise()
+        if csr is not None:
+            starts, index, value, _ = csr
+            fmt = highspy.MatrixFormat.kRowwise
+        else:
+            A = self.matrix()
+            starts, index, value = A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float)
+            fmt = highspy.MatrixFormat.kColwise
+        h.passModel(self.n_cols, self.n_rows, int(value.size), int(fmt), int(highspy.ObjSense.kMinimize), 0.0,
+                    cost, lb, ub, lo, hi, starts, index, value, integrality)
 
     def row_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array(self._rlo, float), np.array(self._rhi, float)
 
     def violation(self, x: np.ndarray) -> float:
         """Largest violation of rows, column bounds and integrality by x (for checks and tests)."""
-        A = self.matrix()
-        ax = A @ x
+        ax = self.product(x)
         lo, hi = self.row_bounds()
         v = max(float(np.max(lo - ax, initial=0.0)), float(np.max(ax - hi, initial=0.0)))
         lb, ub = np.array(self.lb), np.array(self.ub)
@@ -175,8 +220,6 @@ class Milp:
         """Solve with HiGHS (one thread, silent) within ``budget``. ``start``: a full MIP start (column
         values)."""
         t0 = time.perf_counter()
-        A = self.matrix()
-        lo, hi = self.row_bounds()
         h = _quiet_highs()
         h.setOptionValue("threads", 1)
         if budget.time_limit_s is not None:
@@ -204,13 +247,8 @@ class Milp:
             if h.setOptionValue(k, v) != highspy.HighsStatus.kOk:
                 raise ValueError(f"HiGHS rejected option {k}={v!r}")
         integ = np.array(self.integer, bool)
-        integrality = integ.astype(np.int32)
-        h.passModel(
-            self.n_cols, self.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise),
-            int(highspy.ObjSense.kMinimize), 0.0,
-            np.array(self.cost, float), np.array(self.lb, float), np.array(self.ub, float), lo, hi,
-            A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float), integrality,
-        )
+        self._pass(h, np.array(self.cost, float), np.array(self.lb, float), np.array(self.ub, float),
+                   integ.astype(np.int32))
         accepted = None
         verdicts: list[str] = []
         if start is not None:
@@ -243,8 +281,6 @@ class LpSession:
     (planners/anchored.py). ``zero_cost``: a feasibility LP (any feasible point will do)."""
 
     def __init__(self, milp: Milp, budget: Budget, seed: int = 0, zero_cost: bool = False) -> None:
-        A = milp.matrix()
-        lo, hi = milp.row_bounds()
         self._lb = np.array(milp.lb, float)
         self._ub = np.array(milp.ub, float)
         self._changed = np.zeros(0, np.int32)
@@ -259,12 +295,7 @@ class LpSession:
         if budget.time_limit_s is not None:
             h.setOptionValue("time_limit", float(max(budget.time_limit_s, 1e-3)))
         cost = np.zeros(milp.n_cols) if zero_cost else np.array(milp.cost, float)
-        h.passModel(
-            milp.n_cols, milp.n_rows, int(A.nnz), int(highspy.MatrixFormat.kColwise),
-            int(highspy.ObjSense.kMinimize), 0.0, cost, self._lb, self._ub, lo, hi,
-            A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(float),
-            np.zeros(milp.n_cols, np.int32),
-        )
+        milp._pass(h, cost, self._lb, self._ub, np.zeros(milp.n_cols, np.int32))
         self._h = h
 
     def solve(self, lb: dict[int, float], ub: dict[int, float]) -> tuple[np.ndarray | None, bool]:

@@ -34,9 +34,8 @@ def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:
     fb = np.array(bd.fixed_bins, dtype=np.int64)
     if fb.size:
         x[fb] = 1.0
-        A = m.matrix()
         lo, _ = m.row_bounds()
-        ax = A @ x
+        ax = m.product(x)
         bad = np.nonzero(ax < lo - 1e-9)[0]
         for r in bad:
             c = bd.row_bin.get(int(r))
