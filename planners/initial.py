@@ -42,7 +42,7 @@ class _Sequential:
         tr, st = solve_single(models[p], self.x[p], self.goals[p], plan_tolerance(setup, self.opts), others, None,
                               False, pass_setup, self.opts, self.inp.step, self.tol,
                               budget=init_budget(setup, self.opts), mip_rel_gap=self.opts.init_mip_rel_gap,
-                              soften=soften)
+                              soften=soften, goal_sectors=self.opts.init_goal_sectors)
         st.extra["init"] = "sequential"
         return tr, st
 

@@ -31,6 +31,13 @@ class MilpOptions(BaseModel):
       change only runs that the earlier ones left stuck. 20: for cross5 designed for light turbulence
       (F_w 0.09, 40 steps, in its wind) the first pass finds a start for 5 of 20 seeds and others need
       up to 16 passes; a stuck pass costs 1-3 s there (it stops at the first vehicle with no plan).
+    init_goal_sectors: each sequential initialising solve first fixes the minimum-speed sector of every
+      step to the one facing the vehicle's goal (where that sector is reachable), a restriction of the
+      sub-problem, so any plan it finds is one of the sub-problem's; only when the restriction has none is
+      the whole sub-problem solved. The minimum-speed binaries are most of an initialising MILP's, and
+      HiGHS spends its time there finding a first incumbent (cross5's initialisation in its JSBSim
+      world: 0.22 s instead of 1.24 s, the arrival steps summed over the five aircraft the same).
+      No effect without a minimum speed.
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).
@@ -76,6 +83,7 @@ class MilpOptions(BaseModel):
     init: Literal["sequential", "centralized"] = "sequential"
     initial_plans: Any = Field(default=None, exclude=True)
     init_passes: int = Field(default=20, ge=1)
+    init_goal_sectors: bool = True
     init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
     init_mip_max_nodes: int = Field(default=2000, ge=1)
     init_time_limit_s: float | None = Field(default=None, gt=0.0)

@@ -232,12 +232,14 @@ class RowBlock:
 
 def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int,
                 jmax: int | None = None, input_weight: float = 0.5, soft: bool = False,
-                jmin: int = 1, open_terminal: bool = False) -> VehVars | None:
+                jmin: int = 1, open_terminal: bool = False, goal_sectors: bool = False) -> VehVars | None:
     """Add one vehicle's variables and own constraints; returns None (and sets the reason) when the
     goal box cannot be reached within H steps. Arrival steps below ``jmin`` get no binary (a caller that
     proved them impossible, planners/anchored.py). ``open_terminal``: the caller adds terminal options
     that do not arrive (planners/route_problem.py): no arrival step need be reachable, the caller writes
-    the row that picks one terminal option, and there is no pruning by the backward reach from the goal."""
+    the row that picks one terminal option, and there is no pruning by the backward reach from the goal.
+    ``goal_sectors``: at every step whose minimum-speed sector facing the goal is reachable, that sector is
+    the only one allowed (a restriction: planners/initial.py tries it before the whole sub-problem)."""
     m = bd.milp
     T = vm.T_s
     lim = vm.limits
@@ -325,6 +327,10 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
         vmin = lim.v_min_mps
         v0 = x0[2:] - vm.wind  # air-relative, as the inner polygon bounds it
         gw = vm.G_in @ vm.wind
+        toward = None
+        if goal_sectors and not soft:
+            d = goal - x0[:2]
+            toward = int(np.argmax(vm.G_in @ d)) if np.any(d) else None
         for j in range(1, H + 1):
             thr = vmin + mg.c_at(j)
             half = vm.f_axis_mps2 * j * T * (3.0 if soft else 1.0)
@@ -347,6 +353,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
                 return None
             if not faces:
                 faces = list(range(vm.G_in.shape[0]))
+            elif toward in faces:
+                faces = [toward]
             ycols = m.add_binaries(len(faces))
             bd.n_bin_speed += len(faces)
             bd.speed_step.update((int(c), j) for c in ycols)

@@ -75,13 +75,15 @@ def _same(a: Traj, b: Traj) -> bool:
     return a.arrival == b.arrival and np.allclose(a.us, b.us, atol=1e-7)
 
 
-def _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, gap, t0) -> _Hard:
-    """The whole sub-problem as one MILP (horizon: the candidate's arrival when it is feasible)."""
+def _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, gap, t0,
+          goal_sectors: bool = False) -> _Hard:
+    """The whole sub-problem as one MILP (horizon: the candidate's arrival when it is feasible); with
+    ``goal_sectors`` its restriction to the minimum-speed sectors facing the goal (planners/problem.py)."""
     out = _Hard()
     H = cand.arrival if (cand is not None and cand_ok) else vm.N
     out.extra["horizon"] = H
     bd = Build(tol=tol)
-    vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight)
+    vv = add_vehicle(bd, vm, x0, goal, G_tol, H, input_weight=opts.input_weight, goal_sectors=goal_sectors)
     if vv is None:
         out.status = "unreachable"
         out.extra["reason"] = bd.infeasible_reason
@@ -167,8 +169,8 @@ def _anchored(vm, x0, goal, G_tol, others, cand: Traj, setup, opts, tol, budget,
 def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, others: list[Other],
                  cand: Traj | None, cand_ok: bool, setup: PlannerSetup, opts: MilpOptions, step: int,
                  tol: float, budget: Budget | None = None, mip_rel_gap: float | None = None,
-                 fallback: Traj | None = None, fallback_ok: bool = False, soften: bool = True
-                 ) -> tuple[Traj, SolveStats]:
+                 fallback: Traj | None = None, fallback_ok: bool = False, soften: bool = True,
+                 goal_sectors: bool = False) -> tuple[Traj, SolveStats]:
     """One vehicle's sub-problem: with a feasible candidate the anchored path (``opts.strategy``
     'anchored') or the full MILP with the candidate as MIP start; the candidate as anytime fallback; a
     softened re-solve when neither exists. Never raises on a bad state or disturbance.
@@ -178,7 +180,9 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     the softened re-solve). ``fallback`` (e.g. the old-goal candidate after a goal change) is flown when
     the solve fails and ``fallback_ok`` says it is feasible, and is the last resort otherwise.
     ``soften`` False: no softened re-solve; with no plan the result is a constant-velocity coast flagged
-    infeasible (a probe that only needs to know whether a feasible plan exists).
+    infeasible (a probe that only needs to know whether a feasible plan exists). ``goal_sectors``: with
+    no feasible candidate, solve the restriction to the minimum-speed sectors facing the goal first and
+    the whole sub-problem only when the restriction gives no plan (the work of both counted).
     """
     t0 = time.perf_counter()
     budget = online_budget(setup, opts) if budget is None else budget
@@ -198,7 +202,15 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
     if cand is not None and cand_ok and opts.strategy == "anchored":
         hard = _anchored(vm, x0, goal, G_tol, others, cand, setup, opts, tol, budget, gap, t0)
     else:
-        hard = _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, gap, t0)
+        hard = None
+        if goal_sectors and vm.G_in is not None and not (cand is not None and cand_ok):
+            hard = _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, gap, t0, True)
+            extra["goal_sectors"] = hard.tr is not None
+            if hard.tr is None:
+                work += hard.work
+                hard = None
+        if hard is None:
+            hard = _full(vm, x0, goal, G_tol, others, cand, cand_ok, setup, opts, tol, budget, gap, t0)
     extra.update(hard.extra)
     work += hard.work
     tr, status = hard.tr, hard.status

@@ -11,13 +11,16 @@ from harness import scenario as sc
 from harness.run import load_profiles, run_one_world
 
 ROOT = Path(__file__).resolve().parents[1]
-# cross5 with this seed: the scenario-order greedy pass leaves a5 with no feasible plan, and the pass
-# with a5 first leaves a4 with none (HiGHS's seed breaks the earlier vehicles' ties)
+# cross5 with this seed, each vehicle's whole sub-problem solved (init_goal_sectors off): the
+# scenario-order greedy pass leaves a5 with no feasible plan, and the pass with a5 first leaves a4 with
+# none (HiGHS's seed breaks the earlier vehicles' ties). With the goal sectors first (the default) the
+# first pass finds a start for this seed, so the restarts are tested without them.
 STUCK_SEED = 3612575918
 
 
 def _first_step(*overrides: str):
-    scn = sc.load(ROOT / "scenarios/cross5.yaml", [f"seed={STUCK_SEED}", "simulation.duration_s=1", *overrides])
+    scn = sc.load(ROOT / "scenarios/cross5.yaml", [f"seed={STUCK_SEED}", "simulation.duration_s=1",
+                                                   "planner.options.init_goal_sectors=false", *overrides])
     w = run_one_world(scn, "linear", load_profiles(scn))
     return w.steps[0]
 
