@@ -33,6 +33,7 @@ class _Sequential:
     def __init__(self, planner, inp: PlannerInput, x: dict, goals: dict) -> None:
         self.setup, self.opts, self.models = planner.setup, planner.opts, planner.models
         self.inp, self.x, self.goals, self.tol = inp, x, goals, planner.tol
+        self.goal_sectors = bool(planner.opts.init_goal_sectors)  # each solve tries them first
 
     def solve(self, p: str, done: dict[str, Traj], pass_setup: PlannerSetup, soften: bool) -> tuple[Traj, SolveStats]:
         """Vehicle p against the plans in ``done`` (age 0: centralized margins)."""
@@ -42,7 +43,7 @@ class _Sequential:
         tr, st = solve_single(models[p], self.x[p], self.goals[p], plan_tolerance(setup, self.opts), others, None,
                               False, pass_setup, self.opts, self.inp.step, self.tol,
                               budget=init_budget(setup, self.opts), mip_rel_gap=self.opts.init_mip_rel_gap,
-                              soften=soften, goal_sectors=self.opts.init_goal_sectors)
+                              soften=soften, goal_sectors=self.goal_sectors)
         st.extra["init"] = "sequential"
         return tr, st
 
@@ -101,7 +102,9 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
         if trajs is not None:
             return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
     seq = _Sequential(planner, inp, x, goals)
-    done, method = _restarts(seq, active, stats)
+    done, method = _goal_sector_pass(seq, active, stats) if seq.goal_sectors else (None, "")
+    if done is None:
+        done, method = _restarts(seq, active, stats)
     failed: list[str] = []
     if done is None:
         # every order got stuck: the scenario's order once more, with the softened re-solve
@@ -111,6 +114,20 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
     if opts.init == "centralized":
         method = "centralized->" + method
     return {v: traj_to_plan(v, done[v], inp.t_s, T) for v in active}, stats, method
+
+
+def _goal_sector_pass(seq: _Sequential, active: list[str], stats: list[SolveStats]
+                      ) -> tuple[dict[str, Traj] | None, str]:
+    """One pass in the scenario's order with every solve trying the goal sectors first. When it leaves a
+    vehicle with no plan, the goal sectors are put aside for the rest of the initialisation: the passes
+    and restarts that follow are those without them, so a start they would find is still found."""
+    done, sts, failed = seq.run(list(active), seq.setup, probe=True)
+    if not failed:
+        stats += sts
+        return done, "sequential"
+    stats += _not_used(sts, "sequential, goal sectors (probe pass not used)")
+    seq.goal_sectors = False
+    return None, ""
 
 
 def _restarts(seq: _Sequential, active: list[str], stats: list[SolveStats]

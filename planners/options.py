@@ -36,8 +36,10 @@ class MilpOptions(BaseModel):
       sub-problem, so any plan it finds is one of the sub-problem's; only when the restriction has none is
       the whole sub-problem solved. The minimum-speed binaries are most of an initialising MILP's, and
       HiGHS spends its time there finding a first incumbent (cross5's initialisation in its JSBSim
-      world: 0.22 s instead of 1.24 s, the arrival steps summed over the five aircraft the same).
-      No effect without a minimum speed.
+      world: 0.30 s instead of 1.24 s, the arrival steps summed over the five aircraft the same).
+      Those plans can leave a later vehicle with none where the whole sub-problems would not: a pass
+      in the goal sectors that leaves a vehicle stuck is followed by the initialisation without them,
+      init_passes and all (so a start that one finds is still found). No effect without a minimum speed.
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).

@@ -77,3 +77,20 @@ def test_cross5_initialises_within_the_goal_sectors_and_falls_back_for_the_last_
         ("a1", True), ("a2", True), ("a3", True), ("a4", True), ("a5", False)]
     assert not any(s.infeasible or s.timed_out for s in step.stats)
     assert all(s.extra["init"] == "sequential" for s in step.stats)
+
+
+def test_a_goal_sector_pass_that_gets_stuck_gives_the_initialisation_without_them():
+    """cross5 with seed 173: the goal-sector pass leaves a4 with no plan; the initialisation then runs as
+    with init_goal_sectors off, and starts from the very same plans."""
+    def first_step(*overrides):
+        scn = sc.load(ROOT / "scenarios/cross5.yaml", ["seed=173", "simulation.duration_s=1", *overrides])
+        return run_one_world(scn, "linear", load_profiles(scn)).steps[0]
+
+    with_sectors, without = first_step(), first_step("planner.options.init_goal_sectors=false")
+    probes = [s for s in with_sectors.stats if s.extra["init"] == "sequential, goal sectors (probe pass not used)"]
+    assert [s.vehicle for s in probes if s.status == "Infeasible"] == ["a4"]
+    assert not any(s.infeasible for s in with_sectors.stats)
+    assert set(with_sectors.plans) == set(without.plans) == {"a1", "a2", "a3", "a4", "a5"}
+    for v, plan in without.plans.items():
+        assert np.array_equal(with_sectors.plans[v].positions_m, plan.positions_m)
+        assert np.array_equal(with_sectors.plans[v].accels_mps2, plan.accels_mps2)
