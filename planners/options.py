@@ -35,11 +35,14 @@ class MilpOptions(BaseModel):
       step to the one facing the vehicle's goal (where that sector is reachable), a restriction of the
       sub-problem, so any plan it finds is one of the sub-problem's; only when the restriction has none is
       the whole sub-problem solved. The minimum-speed binaries are most of an initialising MILP's, and
-      HiGHS spends its time there finding a first incumbent (cross5's initialisation in its JSBSim
-      world: 0.30 s instead of 1.24 s, the arrival steps summed over the five aircraft the same).
-      Those plans can leave a later vehicle with none where the whole sub-problems would not: a pass
-      in the goal sectors that leaves a vehicle stuck is followed by the initialisation without them,
-      init_passes and all (so a start that one finds is still found). No effect without a minimum speed.
+      HiGHS spends its time there finding a first incumbent. Those plans can leave a later vehicle with
+      none where the whole sub-problems would not: a pass in the goal sectors that leaves a vehicle
+      stuck is followed by the initialisation without them, init_passes and all (so a start that one
+      finds is still found). No effect without a minimum speed. Off by default, a scenario's choice, by
+      measurement: cross5 (five aircraft converging, each nearly straight at its goal) initialises in
+      0.30 s instead of 1.24 s in its JSBSim world, and its 200-run turbulence campaign takes 0.45x the
+      HiGHS work; paper4 runs 1.6x longer with it (two of its four aircraft have no plan in their goal
+      sectors, and the whole sub-problem after the others' goal-sector plans is harder).
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
     init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
       former wall-clock init_time_limit_s as the bound on the initialisation).
@@ -85,7 +88,7 @@ class MilpOptions(BaseModel):
     init: Literal["sequential", "centralized"] = "sequential"
     initial_plans: Any = Field(default=None, exclude=True)
     init_passes: int = Field(default=20, ge=1)
-    init_goal_sectors: bool = True
+    init_goal_sectors: bool = False
     init_mip_rel_gap: float = Field(default=0.2, ge=0.0)
     init_mip_max_nodes: int = Field(default=2000, ge=1)
     init_time_limit_s: float | None = Field(default=None, gt=0.0)

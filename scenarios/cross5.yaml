@@ -51,6 +51,10 @@ planner:
   order: scenario
   time_limit_s: 2.0
   mip_rel_gap: 0.05
+  options:
+    # Five aircraft converge on one point, each nearly straight at its goal: starting each initialising
+    # solve in the goal-facing minimum-speed sectors quarters the initialisation's HiGHS work here.
+    init_goal_sectors: true
 simulation:
   duration_s: 300.0
   fdm_hz: 120.0

@@ -13,7 +13,7 @@ from harness.run import load_profiles, run_one_world
 ROOT = Path(__file__).resolve().parents[1]
 # cross5 with this seed, each vehicle's whole sub-problem solved (init_goal_sectors off): the
 # scenario-order greedy pass leaves a5 with no feasible plan, and the pass with a5 first leaves a4 with
-# none (HiGHS's seed breaks the earlier vehicles' ties). With the goal sectors first (the default) the
+# none (HiGHS's seed breaks the earlier vehicles' ties). With the goal sectors first (cross5's setting) the
 # first pass finds a start for this seed, so the restarts are tested without them.
 STUCK_SEED = 3612575918
 
