@@ -39,7 +39,11 @@ class GroundLink:
         self.up = Channel(index, G2V)
         self._transport = transport
         self._origin = origin
-        self.fix: codec.Fix | None = None
+        # The newest GLOBAL_POSITION_INT and its time (s); decoded to a Fix only when read (the planner
+        # reads one fix per step, the aircraft sends five a second, and the ENU conversion is the cost).
+        self._fix_msg = None
+        self._fix_t_s = -math.inf
+        self._fix: codec.Fix | None = None
         self.heard: Plan | None = None
         self.heard_id: int | None = None
         self.assembler = codec.PlanAssembler(aircraft_id)
@@ -53,6 +57,13 @@ class GroundLink:
         self.coord: tuple[float, float] | None = None  # newest (t_sent, value) heard from this aircraft
         self.coord_heard = 0
         self.coord_forwarded = 0
+
+    @property
+    def fix(self) -> codec.Fix | None:
+        """The newest position fix heard (local ENU), or None before the first."""
+        if self._fix is None and self._fix_msg is not None:
+            self._fix = codec.decode_global_position_int(self._fix_msg, *self._origin)
+        return self._fix
 
     def encode(self, t_s: float, msg) -> bytes:
         return self.ep.encode(t_s, msg)
@@ -103,8 +114,8 @@ class GroundLink:
         t = m._type
         if t == "GLOBAL_POSITION_INT":
             fix_t = m.time_boot_ms * 1e-3
-            if self.fix is None or fix_t > self.fix.t_s:  # late or duplicated fixes never replace newer ones
-                self.fix = codec.decode_global_position_int(m, *self._origin)
+            if fix_t > self._fix_t_s:  # late or duplicated fixes never replace newer ones
+                self._fix_msg, self._fix_t_s, self._fix = m, fix_t, None
         elif t == "HARNESS_PLAN_CHUNK":
             if m.plan_system != self.vehicle_sysid:
                 return None, None
