@@ -59,7 +59,9 @@ def loop(scenario: str, sim_s: float, extra: list[str], bare_s_per_sim_s: float)
     from harness import scenario as sc
     from harness.run import run_scenario
 
-    scn = sc.load(scenario, ["planner.name=tests.user_planners:GoStraight", f"simulation.duration_s={sim_s}", *extra],
+    # the scenario's planner options are its own planner's (cross5 sets DMPC's): none for GoStraight
+    scn = sc.load(scenario, ["planner.name=tests.user_planners:GoStraight", "planner.options={}",
+                             f"simulation.duration_s={sim_s}", *extra],
                   ("tests.user_planners",))
     t0 = time.perf_counter()
     r = run_scenario(scn, worlds=("jsbsim",))
