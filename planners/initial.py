@@ -33,21 +33,22 @@ class _Sequential:
     def __init__(self, planner, inp: PlannerInput, x: dict, goals: dict) -> None:
         self.setup, self.opts, self.models = planner.setup, planner.opts, planner.models
         self.inp, self.x, self.goals, self.tol = inp, x, goals, planner.tol
-        self.goal_sectors = bool(planner.opts.init_goal_sectors)  # each solve tries them first
 
-    def solve(self, p: str, done: dict[str, Traj], pass_setup: PlannerSetup, soften: bool) -> tuple[Traj, SolveStats]:
-        """Vehicle p against the plans in ``done`` (age 0: centralized margins)."""
+    def solve(self, p: str, done: dict[str, Traj], pass_setup: PlannerSetup, soften: bool,
+              goal_sectors: bool = False) -> tuple[Traj, SolveStats]:
+        """Vehicle p against the plans in ``done`` (age 0: centralized margins); ``goal_sectors``: the
+        goal-sector restriction first (planners/solve.py)."""
         setup, models = self.setup, self.models
         n = models[p].N + 1
         others = [Other(q, done[q].xs[:, :2], done[q].arrival, _centralized_lb(setup, models, p, q, n)) for q in done]
         tr, st = solve_single(models[p], self.x[p], self.goals[p], plan_tolerance(setup, self.opts), others, None,
                               False, pass_setup, self.opts, self.inp.step, self.tol,
                               budget=init_budget(setup, self.opts), mip_rel_gap=self.opts.init_mip_rel_gap,
-                              soften=soften, goal_sectors=self.goal_sectors)
+                              soften=soften, goal_sectors=goal_sectors)
         st.extra["init"] = "sequential"
         return tr, st
 
-    def run(self, order: list[str], pass_setup: PlannerSetup, probe: bool
+    def run(self, order: list[str], pass_setup: PlannerSetup, probe: bool, goal_sectors: bool = False
             ) -> tuple[dict[str, Traj], list[SolveStats], list[str]]:
         """Each vehicle in ``order`` against the earlier ones; the trajectories, the stats and the vehicles
         left with no feasible plan. ``probe``: stop at the first such vehicle, without its
@@ -56,7 +57,7 @@ class _Sequential:
         sts: list[SolveStats] = []
         failed: list[str] = []
         for p in order:
-            tr, st = self.solve(p, done, pass_setup, soften=not probe)
+            tr, st = self.solve(p, done, pass_setup, soften=not probe, goal_sectors=goal_sectors)
             sts.append(st)
             if st.infeasible:
                 failed.append(p)
@@ -102,7 +103,7 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
         if trajs is not None:
             return {v: traj_to_plan(v, trajs[v], inp.t_s, T) for v in active}, stats, "centralized"
     seq = _Sequential(planner, inp, x, goals)
-    done, method = _goal_sector_pass(seq, active, stats) if seq.goal_sectors else (None, "")
+    done, method = _goal_sector_pass(seq, active, stats) if opts.init_goal_sectors else (None, "")
     if done is None:
         done, method = _restarts(seq, active, stats)
     failed: list[str] = []
@@ -119,14 +120,13 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
 def _goal_sector_pass(seq: _Sequential, active: list[str], stats: list[SolveStats]
                       ) -> tuple[dict[str, Traj] | None, str]:
     """One pass in the scenario's order with every solve trying the goal sectors first. When it leaves a
-    vehicle with no plan, the goal sectors are put aside for the rest of the initialisation: the passes
-    and restarts that follow are those without them, so a start they would find is still found."""
-    done, sts, failed = seq.run(list(active), seq.setup, probe=True)
+    vehicle with no plan, the passes and restarts that follow are those without goal sectors, so a start
+    they would find is still found."""
+    done, sts, failed = seq.run(list(active), seq.setup, probe=True, goal_sectors=True)
     if not failed:
         stats += sts
         return done, "sequential"
     stats += _not_used(sts, "sequential, goal sectors (probe pass not used)")
-    seq.goal_sectors = False
     return None, ""
 
 
