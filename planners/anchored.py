@@ -23,21 +23,27 @@ from __future__ import annotations
 
 import numpy as np
 
+from planners.arrival_bounds import goal_arrival_bound
 from planners.milp import Budget, LpSession
 from planners.problem import FACES, Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.solution import extract
 
 
 def own_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: float, H: int, tol: float,
-                      budget: Budget, seed: int = 0) -> tuple[int, int, bool]:
+                      budget: Budget, seed: int = 0, j_from: int | None = None) -> tuple[int, int, bool]:
     """(j, work, stopped): the smallest arrival step j < H that the vehicle's own constraints (dynamics,
     speed and force polygons, tightened terminal box; minimum speed relaxed) allow, or H when none does;
     work: the simplex iterations spent; stopped: an LP hit its budget (j is then no proven bound beyond
-    that LP's step)."""
+    that LP's step). j_from: no step below it is possible (the caller's proof); by default the closed-form
+    bound of planners/arrival_bounds.py gives it, so the LPs solved are only those it leaves open."""
     if H <= 1:
         return H, 0, False
+    if j_from is None:
+        j_from = goal_arrival_bound(vm, x0, goal, G_tol, H - 1)
+        if j_from is None:
+            return H, 0, False  # no step before H within the envelope: proven without a model
     bd = Build(tol=tol)
-    vv = add_vehicle(bd, vm, x0, goal, G_tol, H - 1, input_weight=0.0)
+    vv = add_vehicle(bd, vm, x0, goal, G_tol, H - 1, input_weight=0.0, jmin=j_from)
     if vv is None:
         return H, 0, False  # the reach boxes already exclude every earlier step
     lp = LpSession(bd.milp, budget, seed, zero_cost=True)

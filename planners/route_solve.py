@@ -25,6 +25,7 @@ from planners.route import Lane
 from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule, build, check,
                                     cost_scale, extract, lane_of, objective, offset_cost, orderings, start)
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
+from planners.arrival_bounds import arrival_bound, earliest_arrival, progress_bound
 from planners.route_avoidance import localize8
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
 from planners.terminal import forward_speed, snap_to_lane
@@ -34,80 +35,6 @@ from planners.terminal import forward_speed, snap_to_lane
 # deadbeat correction brings back onto the old plan (~13 m of progress for a light aircraft), and the
 # progress an LP optimum gives up at the horizon's end for the input it saves (sum |u| is charged).
 _BOUND_TOL = 0.1
-
-
-def _unit_vertices(n: int) -> np.ndarray:
-    """Vertices (n, 2) of {G v <= 1} for G = planners.linear_model.polygon(n): between consecutive
-    normals, at radius 1 / cos(pi / n) (closed form of planners/linear_model.py:polygon_vertices)."""
-    ang = (2.0 * np.arange(n) + 1.0) * np.pi / n
-    return np.column_stack([np.cos(ang), np.sin(ang)]) / np.cos(np.pi / n)
-
-
-def _speed_sums(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int):
-    """For the lambdas of :func:`progress_bound`: w (k, 2), and per step j = 1..H the bound m_j(w) on
-    w . v_j (k, H) from the speed polygon (less c(j), about the wind) and the force polygon's reach."""
-    T, mg, lim = vm.T_s, vm.margins, vm.limits
-    d, n = lane.d, lane.n
-    steps = np.arange(H + 1)
-    # the least bound has w along a face normal g of the speed polygon: lambda = -(d x g) / (n x g)
-    G = vm.G
-    front = G[G @ d > 1e-9]
-    lam_f = -(d[0] * front[:, 1] - d[1] * front[:, 0]) / (n[0] * front[:, 1] - n[1] * front[:, 0])
-    lam = np.concatenate([np.linspace(-1.0, 1.0, 21), lam_f[np.abs(lam_f) <= 3.0]])
-    w = d[None, :] + lam[:, None] * n[None, :]  # (k, 2)
-    sup1 = np.max(w @ _unit_vertices(G.shape[0]).T, axis=1)  # the speed polygon scales with its bound
-    v0 = np.asarray(x0[2:], float)
-    f_rad = (lim.f_max_mps2 - mg.d[np.minimum(steps[:H], len(mg.d) - 1)]) / np.cos(np.pi / G.shape[0])
-    reach = T * np.cumsum(f_rad)  # |v_j - v_0| <= reach[j - 1]
-    vb = lim.v_max_mps - mg.c[np.minimum(steps[1:], len(mg.c) - 1)]
-    m = np.minimum(sup1[:, None] * vb[None, :] + (w @ vm.wind)[:, None],
-                   (w @ v0)[:, None] + np.linalg.norm(w, axis=1)[:, None] * reach[None, :])
-    return lam, w, m
-
-
-def progress_bound(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int) -> float:
-    """Largest along-track position (m) on ``lane`` any plan ending on it can have at step H.
-
-    Positions follow the ZOH chord, r_H - r_0 = T (v_0/2 + v_1 + .. + v_{H-1} + v_H/2), and the plan must
-    end on the lane: n . (r_H - r_0) = -cross(r_0), v_H = s d. For any lambda, with w = d + lambda n,
-    d . (r_H - r_0) = w . (r_H - r_0) + lambda cross(r_0), and w . v_j is at most the speed polygon's
-    support in w (less c(j), about the wind) and at most w . v_0 + |w| T sum_{i<j} F_rad(i) (the force
-    polygon's vertex radius less d(i)); w . v_H = s <= the largest speed along d. Every lambda gives an
-    upper bound (a Lagrangian one); the least over the lambdas that put w along a face normal (where the
-    least one lies when the force bound does not bind) and a grid is taken. (Without the lambda term the
-    bound would allow flying along a polygon vertex that is faster than the lane's direction.)"""
-    lam, w, m = _speed_sums(vm, x0, lane, H)
-    d = lane.d
-    v0 = np.asarray(x0[2:], float)
-    gd = vm.G @ d
-    ok = gd > 1e-12
-    s_max = float(np.min((vm.limits.v_max_mps - vm.margins.c_at(H) + vm.G[ok] @ vm.wind) / gd[ok]))
-    s_max = min(s_max, float(np.max(m[:, H - 1])))
-    tot = (w @ v0) / 2.0 + np.sum(m[:, :H - 1], axis=1) + s_max / 2.0
-    return float(np.min(lane.along(x0[:2]) + vm.T_s * tot + lam * lane.cross(x0[:2])))
-
-
-def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, lane: Lane, H: int) -> int | None:
-    """The earliest step j <= H at which the goal box (G - a(j), m) can be reached (a lower bound on any
-    plan's arrival; the goal lies on ``lane``), or None. The bound of :func:`progress_bound` with the
-    plan's end anywhere in the box: along-track it must reach the box's near corner d . (g - O) - (G -
-    a(j)) |d|_1, across the lane it may end within (G - a(j)) |n|_1 of it, at any velocity."""
-    lam, w, m = _speed_sums(vm, x0, lane, H)
-    d, n = lane.d, lane.n
-    v0 = np.asarray(x0[2:], float)
-    # w . (r_j - r_0) <= T (w . v_0 / 2 + m_1 + .. + m_{j-1} + m_j / 2)
-    csum = np.cumsum(m, axis=1)
-    tot = (w @ v0)[:, None] / 2.0 + csum - m / 2.0  # (k, H): column j-1 for step j
-    cross0 = lane.cross(x0[:2])
-    a = np.array([vm.margins.a_at(j) for j in range(1, H + 1)])
-    e = np.maximum(G - a, 0.0)
-    lat = e[None, :] * float(np.sum(np.abs(n)))
-    # d . dr = w . dr - lambda n . dr, n . dr in [-lat - cross0, lat - cross0]
-    ub = lane.along(x0[:2]) + vm.T_s * tot + np.abs(lam)[:, None] * lat + lam[:, None] * cross0
-    need = lane.along(goal) - e * float(np.sum(np.abs(d)))
-    ok = (np.min(ub, axis=0) >= need - 1e-9) & (e > 0)
-    idx = np.nonzero(ok)[0]
-    return int(idx[0]) + 1 if idx.size else None
 
 
 def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: float, ref: Lane) -> float:
@@ -153,16 +80,6 @@ def ordering_caps(lanes: tuple[Lane, ...], scheds, a_hi: list, s_lo: float, s_hi
     return caps
 
 
-def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int) -> int | None:
-    """The first arrival step <= H the reach boxes allow (a lower bound on any plan's), or None."""
-    lo, hi = reach_boxes(vm, x0, H)
-    for j in range(1, H + 1):
-        gt = G - vm.margins.a_at(j)
-        if gt > 0 and np.all(lo[j] <= goal + gt) and np.all(hi[j] >= goal - gt):
-            return j
-    return None
-
-
 def _straight_on(vm: VehicleModel, x0: np.ndarray, H: int, lanes: tuple[Lane, ...], tol: float):
     """(trajectory, choice): constant velocity from x0, its terminal state put on the first lane it is
     nearly on (within a degree and 1 % of a step across); None when it is on none."""
@@ -186,7 +103,7 @@ def _own_arrival(vm, x0, goal, G, H, lane, tol, lpb, seed, j_hi=None) -> tuple[i
         j0 = None if jb is None else max(j0, jb)
     if j0 is None or j0 >= j_hi:
         return j0, 0
-    got = own_arrival_bound(vm, x0, goal, G, j_hi, tol, lpb, seed)  # (j, work[, stopped])
+    got = own_arrival_bound(vm, x0, goal, G, j_hi, tol, lpb, seed, j_from=j0)  # (j, work, stopped)
     j, w = int(got[0]), int(got[1])
     return (j if j < j_hi else j_hi), w
 

@@ -16,7 +16,7 @@ from planners.milp import Budget, LpSession
 from planners.problem import Build, Traj, add_vehicle, make_vehicle_model
 from planners.route import Lane, Route, offset_lane, on_lane
 from planners.route_avoidance import FACES8, NORM1
-from planners.route_solve import arrival_bound, progress_bound
+from planners.arrival_bounds import arrival_bound, progress_bound
 from planners.terminal import Ray, conflict_region, exclusion_region, snap_to_lane, speed_range
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
@@ -202,7 +202,8 @@ def test_arrival_bound_is_never_later_than_the_earliest_lp_arrival(brg, dist, cr
     goal = lane.origin + dist * lane.d
     x0 = np.concatenate([lane.origin - cross * lane.n, 51.0 * lane.d])
     jb = arrival_bound(vm, x0, goal, 300.0, lane, vm.N)
-    got = own_arrival_bound(vm, x0, goal, 300.0, vm.N + 1, 1e-6, Budget(lp_iterations=50_000))
+    # j_from=1: the LP scan from the first step, not started at the closed-form bound under test
+    got = own_arrival_bound(vm, x0, goal, 300.0, vm.N + 1, 1e-6, Budget(lp_iterations=50_000), j_from=1)
     j_lp = int(got[0])
     if j_lp <= vm.N:
         assert jb is not None and jb <= j_lp
@@ -227,9 +228,9 @@ def test_route_lanes_offsets_and_cost_to_go():
 @pytest.mark.parametrize("n", [4, 8, 12])
 def test_unit_polygon_vertices_in_closed_form(n):
     from planners.linear_model import polygon, polygon_vertices
-    from planners.route_solve import _unit_vertices
+    from planners.arrival_bounds import unit_vertices
 
-    assert np.allclose(_unit_vertices(n), polygon_vertices(polygon(n), 1.0))
+    assert np.allclose(unit_vertices(n), polygon_vertices(polygon(n), 1.0))
 
 
 def test_an_ordering_with_one_side_left_caps_the_progress():
