@@ -71,3 +71,41 @@ def test_worst_case_disturbance_needs_no_fallback(tmp_path):
     assert (t["fallbacks"], t["infeasible"], t["candidate_infeasible"], t["separation_losses"]) == (0, 0, 0, 0)
     assert all(r["reached_all"] for r in doc["records"])
     assert rc == 0
+
+
+def test_path_length_is_the_arc_length_of_the_zoh_motion():
+    tool = load_tool()
+    from paper_summary import path_length_m
+
+    # constant velocity (3, 4) m/s for 2 steps of 1 s: 10 m
+    cv = np.array([[0.0, 0, 0, 3, 4, 0, 0], [1.0, 3, 4, 3, 4, 0, 0], [2.0, 6, 8, 3, 4, 0, 0]])
+    assert np.isclose(path_length_m(cv), 10.0)
+    # from rest at 2 m/s^2 along x for 3 s, then arrival: a t^2 / 2 = 9 m
+    acc = np.array([[0.0, 0, 0, 0, 0, 2, 0], [3.0, 9, 0, 6, 0, 0, 0]])
+    assert np.isclose(path_length_m(acc), 9.0)
+    # a speed that passes through zero (reversal): the path counts both ways, 2 x (2^2 / 2 / 1) = 4 m
+    rev = np.array([[0.0, 0, 0, 2, 0, -1, 0], [4.0, 0, 0, -2, 0, 0, 0]])
+    assert np.isclose(path_length_m(rev), 4.0)
+    assert path_length_m(cv[:1]) == 0.0
+    # a turn (v across a): against a polyline through 200,001 points of the parabola
+    turn = np.array([[0.0, 0, 0, 1, 0, 0, 1], [2.0, 2, 2, 1, 2, 0, 0]])
+    tt = np.linspace(0.0, 2.0, 200_001)
+    pts = np.column_stack([tt, 0.5 * tt**2])
+    assert np.isclose(path_length_m(turn), np.sum(np.hypot(*np.diff(pts, axis=0).T)), rtol=1e-8)
+    assert tool.path_length_m is path_length_m
+
+
+def test_compare_paths_against_a_reference():
+    load_tool()
+    from paper_summary import compare_paths
+
+    base = dict(team_size=2, instance=0, planner="dmpc", x0={"a": [0]}, goals={"a": [1]})
+    ref = [dict(base, arrival_steps={"a": 5, "b": 6}, path_m={"a": 10.0, "b": 20.0})]
+    rec = [dict(base, arrival_steps={"a": 5, "b": None}, path_m={"a": 10.5, "b": 25.0}),
+           dict(base, planner="centralized", arrival_steps={"a": 5}, path_m={"a": 99.0})]
+    got = compare_paths(rec, ref)["2"]
+    assert got["n_vehicles"] == 1  # b did not arrive here; the centralized record is not compared
+    assert np.isclose(got["mean_extra_pct"], 5.0) and np.isclose(got["max_extra_pct"], 5.0)
+    assert np.isclose(got["mean_extra_m"], 0.5)
+    other = [dict(base, instance=1, arrival_steps={"a": 5}, path_m={"a": 1.0})]
+    assert compare_paths(other, ref) == {}  # no reference for that instance

@@ -207,6 +207,7 @@ def levers(instances: int, repeat: int, seed: int, out: Path, raw_dir: Path) -> 
         if "5/centralized" in t:
             row["centralized_P5"] = {k: t["5/centralized"].get(k) for k in ("mean", "max", "step2_cpu_mean")}
         row["given_up"] = doc.get("arrival_given_up", {})
+        row["path_given_up"] = doc.get("path_given_up", {})
         row["totals"] = doc["totals"]
         rows.append(row)
     cen = {i: r["centralized_P5"] for i, r in enumerate(rows) if "centralized_P5" in r}
@@ -219,13 +220,16 @@ def levers(instances: int, repeat: int, seed: int, out: Path, raw_dir: Path) -> 
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1, default=float))
     print("\nlever | P=7 step-2 CPU mean / max (s) | P=7 wall mean / max (s) | P=5 CPU mean | "
-          "centralized/DMPC P=5 (CPU) | arrival given up per vehicle P=5 / P=7")
+          "centralized/DMPC P=5 (CPU) | arrival given up per vehicle P=5 / P=7 | extra path per vehicle P=5 / P=7")
     for r in rows:
         g = r["given_up"]
         gu = " / ".join(f"{g[P]['mean_per_vehicle']:+.3f}" if P in g else "ref" for P in ("5", "7"))
         ratio = ", ".join(f"{v:.1f}x" for v in r["centralized_over_dmpc_P5_cpu"].values())
+        pg = r["path_given_up"]
+        pth = " / ".join(f"{pg[P]['mean_extra_pct']:+.2f} % (max {pg[P]['max_extra_pct']:+.2f} %)" if P in pg else "ref"
+                         for P in ("5", "7"))
         print(f"{r['lever']} | {r['P7']['step2_cpu_mean']:.3f} / {r['P7']['step2_cpu_max']:.3f} | "
-              f"{r['P7']['mean']:.3f} / {r['P7']['max']:.3f} | {r['P5']['step2_cpu_mean']:.3f} | {ratio} | {gu}")
+              f"{r['P7']['mean']:.3f} / {r['P7']['max']:.3f} | {r['P5']['step2_cpu_mean']:.3f} | {ratio} | {gu} | {pth}")
     print(f"wrote {out}")
     return result
 

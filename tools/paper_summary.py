@@ -113,6 +113,49 @@ def compare_arrivals(records, reference) -> dict:
     return out
 
 
+def path_length_m(rows: np.ndarray) -> float:
+    """Length (m) of the path flown through trajectory rows (t_s, x, y, vx, vy, ax, ay): the exact ZOH
+    parabola of each step, its speed |v + a tau| integrated by 8-point Gauss-Legendre on each side of
+    the instant of least speed (where a reversal puts a kink in it), exact to well below a millimetre on
+    the paper's scale."""
+    if len(rows) < 2:
+        return 0.0
+    x, w = np.polynomial.legendre.leggauss(8)
+    dt = np.diff(rows[:, 0])
+    v, a = rows[:-1, 3:5], rows[:-1, 5:7]
+    aa = np.sum(a * a, axis=1)
+    t_min = np.clip(np.divide(-np.sum(v * a, axis=1), aa, out=np.zeros_like(aa), where=aa > 0), 0.0, dt)
+    total = 0.0
+    for lo, hi in ((np.zeros_like(dt), t_min), (t_min, dt)):
+        h = (hi - lo)[:, None]
+        tau = lo[:, None] + (x[None, :] + 1.0) / 2.0 * h
+        speed = np.hypot(v[:, :1] + a[:, :1] * tau, v[:, 1:] + a[:, 1:] * tau)
+        total += float(np.sum(speed * w[None, :] * h / 2.0))
+    return total
+
+
+def compare_paths(records, reference) -> dict:
+    """Per team size: each DMPC vehicle's flown path here over the same vehicle's in ``reference`` (same
+    instance), for vehicles that arrived in both: mean and max extra path (%), and the mean extra (m)."""
+    ref = {(r["team_size"], r["instance"]): r for r in reference if r["planner"] == "dmpc"}
+    out: dict = {}
+    for r in records:
+        q = ref.get((r["team_size"], r["instance"]))
+        if r["planner"] != "dmpc" or q is None or q["x0"] != r["x0"] or q["goals"] != r["goals"] or "path_m" not in q:
+            continue
+        d = out.setdefault(str(r["team_size"]), {"rel": [], "abs": []})
+        for v, m in r["path_m"].items():
+            if r["arrival_steps"][v] is not None and q["arrival_steps"][v] is not None and q["path_m"][v] > 0:
+                d["rel"].append(m / q["path_m"][v] - 1.0)
+                d["abs"].append(m - q["path_m"][v])
+    for P, d in out.items():
+        rel, ab = np.array(d.pop("rel")), np.array(d.pop("abs"))
+        d.update(n_vehicles=int(rel.size), mean_extra_pct=float(100 * rel.mean()) if rel.size else float("nan"),
+                 max_extra_pct=float(100 * rel.max()) if rel.size else float("nan"),
+                 mean_extra_m=float(ab.mean()) if ab.size else float("nan"))
+    return out
+
+
 def print_summary(s):
     print("\nTable I: computation time of the second planner step (s)")
     print(f"{'P':>3} {'planner':12s} {'n':>3} {'min':>8} {'mean':>8} {'max':>8} {'std':>8} | all steps mean/max"

@@ -30,7 +30,9 @@ costs on a shared machine),
 arrival_steps ({vehicle: step k of arrival or null}), min_separation (exact continuous-time minimum of
 ||r_p - r_q||_inf over all pairs while both are active, m), reached_all, infeasible (count of infeasible
 sub-problems), fallbacks, timeouts, candidate_infeasible, work (HiGHS nodes + simplex iterations over
-the run's on-line steps), step_work (per step), init, trajectory_prefix.
+the run's on-line steps), step_work (per step), path_m ({vehicle: length of the path flown, m}), init,
+trajectory_prefix. With ``--compare-to REF.json`` the summary also has arrival_given_up (arrival steps per
+vehicle against REF's same instances) and path_given_up (path flown per vehicle against REF's, %).
 
 Trajectories: ``<out without .json>_trajectories.npz`` (numpy savez_compressed, no pickles). For every
 record, one array per vehicle under the key ``"<trajectory_prefix>/<vehicle>"``, shape (n, 7), one row
@@ -60,7 +62,7 @@ from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleStat
 from planners.centralized import CentralizedPlanner  # noqa: E402
 from planners.initial import initial_solution  # noqa: E402
 from planners.dmpc import DMPCPlanner  # noqa: E402
-from paper_summary import compare_arrivals, fastest_of, print_summary, summarize  # noqa: E402
+from paper_summary import compare_arrivals, compare_paths, fastest_of, path_length_m, print_summary, summarize  # noqa: E402
 
 PARAMS = dict(T_s=1.0, V_mps=0.8, F_mps2=0.2, Fw_fraction=0.1, L_m=0.6, goal_tolerance_m=0.3, horizon=24,
               v0_mps=0.5, polygon_sides=8, disturbance="random")
@@ -173,6 +175,7 @@ def run_one(planner_name: str, setup: PlannerSetup, x0, goals, plans0, init_used
         work=int(sum(x.work for x in all_stats)),
         step_work=[int(sum(x.work for x in st.stats)) for st in res.steps],
         candidate_infeasible=int(sum(x.candidate_feasible is False for x in all_stats)),
+        path_m={v: path_length_m(rows[v]) for v in names},
         init=init_used, wall_time_s=res.wall_time_s,
     )
     return rec, rows
@@ -278,7 +281,9 @@ def main(argv=None) -> int:
                       f"init={used}", flush=True)
     summary = summarize(records, teams, PARAMS["L_m"])
     if args.compare_to:
-        summary["arrival_given_up"] = compare_arrivals(records, json.loads(Path(args.compare_to).read_text())["records"])
+        ref_records = json.loads(Path(args.compare_to).read_text())["records"]
+        summary["arrival_given_up"] = compare_arrivals(records, ref_records)
+        summary["path_given_up"] = compare_paths(records, ref_records)
     out = Path(args.out)
     params = dict(PARAMS, F_w_mps2=PARAMS["Fw_fraction"] * PARAMS["F_mps2"], seed=args.seed,
                   disturbance=args.disturbance,
