@@ -49,7 +49,8 @@ class C172:
         f.load_model("c172p")
         f.set_dt(1.0 / 120.0)
         lat, lon, _ = pymap3d.enu2geodetic(east_m, north_m, alt_msl_m - ORIGIN.alt_m, ORIGIN.lat_deg, ORIGIN.lon_deg, ORIGIN.alt_m)
-        # Position first, speed last (NOTES.md: the other order changes the airspeed).
+        # Position first, speed last: a latitude set after the speed changes the airspeed JSBSim starts with
+        # (90 kt became 101 kt).
         f["ic/lat-geod-deg"], f["ic/long-gc-deg"], f["ic/h-sl-ft"] = lat, lon, alt_msl_m / FT
         f["ic/terrain-elevation-ft"] = ORIGIN.alt_m / FT
         f["ic/psi-true-deg"] = heading_deg
