@@ -39,7 +39,7 @@ def own_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol:
     if H <= 1:
         return H, 0, False
     if j_from is None:
-        j_from = goal_arrival_bound(vm, x0, goal, G_tol, H - 1)
+        j_from = goal_arrival_bound(vm, x0, goal, G_tol, H - 1, tol)
         if j_from is None:
             return H, 0, False  # no step before H within the envelope: proven without a model
     bd = Build(tol=tol)

@@ -66,11 +66,13 @@ def progress_bound(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int) -> floa
     return float(np.min(lane.along(x0[:2]) + vm.T_s * tot + lam * lane.cross(x0[:2])))
 
 
-def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, lane: Lane, H: int) -> int | None:
+def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, lane: Lane, H: int,
+                  tol: float = 0.0) -> int | None:
     """The earliest step j <= H at which the goal box (G - a(j), m) can be reached (a lower bound on any
     plan's arrival; the goal lies on ``lane``), or None. The bound of :func:`progress_bound` with the
     plan's end anywhere in the box: along-track it must reach the box's near corner d . (g - O) - (G -
-    a(j)) |d|_1, across the lane it may end within (G - a(j)) |n|_1 of it, at any velocity."""
+    a(j)) |d|_1, across the lane it may end within (G - a(j)) |n|_1 of it, at any velocity. A step is
+    excluded only when it misses by more than ``tol`` (m)."""
     lam, w, m = speed_sums(vm, x0, lane, H)
     d, n = lane.d, lane.n
     v0 = np.asarray(x0[2:], float)
@@ -84,26 +86,31 @@ def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, 
     # d . dr = w . dr - lambda n . dr, n . dr in [-lat - cross0, lat - cross0]
     ub = lane.along(x0[:2]) + vm.T_s * tot + np.abs(lam)[:, None] * lat + lam[:, None] * cross0
     need = lane.along(goal) - e * float(np.sum(np.abs(d)))
-    ok = (np.min(ub, axis=0) >= need - 1e-9) & (e > 0)
+    ok = (np.min(ub, axis=0) >= need - tol - 1e-9) & (e > 0)
     idx = np.nonzero(ok)[0]
     return int(idx[0]) + 1 if idx.size else None
 
 
-def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int) -> int | None:
-    """The first arrival step <= H the reach boxes allow (a lower bound on any plan's), or None."""
+def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int,
+                     tol: float = 0.0) -> int | None:
+    """The first arrival step <= H the reach boxes allow (a lower bound on any plan's), or None; a step is
+    excluded only when it misses by more than ``tol`` (m)."""
     lo, hi = reach_boxes(vm, x0, H)
     for j in range(1, H + 1):
         gt = G - vm.margins.a_at(j)
-        if gt > 0 and np.all(lo[j] <= goal + gt) and np.all(hi[j] >= goal - gt):
+        if gt > 0 and np.all(lo[j] <= goal + gt + tol) and np.all(hi[j] >= goal - gt - tol):
             return j
     return None
 
 
-def goal_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int) -> int | None:
+def goal_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int,
+                       tol: float = 0.0) -> int | None:
     """The first arrival step <= H (at the goal box of half-width G - a(j), m) that neither the reach
     boxes nor :func:`arrival_bound` on the line from the vehicle to its goal exclude, or None when they
-    exclude every step up to H."""
-    j0 = earliest_arrival(vm, x0, goal, G, H)
+    exclude every step up to H. ``tol`` (m): the pruning tolerance of the model the LPs solve
+    (planners/problem.py:Build.tol). That model widens its reach boxes by tol and compares with tol more,
+    so both bounds here allow a miss of 2 tol: a step lost to rounding alone is never excluded."""
+    j0 = earliest_arrival(vm, x0, goal, G, H, 2.0 * tol)
     if j0 is None:
         return None
     r0 = np.asarray(x0[:2], float)
@@ -112,5 +119,5 @@ def goal_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: fl
     if dist < 1e-9:
         return j0  # at the goal already: no direction to project on
     lane = Lane(index=0, origin=r0, d=gap / dist, length_m=dist, rest_m=0.0, final=True)
-    jb = arrival_bound(vm, x0, goal, G, lane, H)
+    jb = arrival_bound(vm, x0, goal, G, lane, H, 2.0 * tol)
     return None if jb is None else max(j0, jb)
