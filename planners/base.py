@@ -143,6 +143,18 @@ class Plan:
         h = 0.5 * tj * tj
         return px + vx * tj + ax * h, py + vy * tj + ay * h, vx + ax * tj, vy + ay * tj, ax, ay
 
+    def accel_xy(self, t_s: float) -> tuple[float, float]:
+        """(ax, ay) at time t_s (m/s^2): the last two of :meth:`reference_xy`, without the position and
+        velocity (the autopilot's feed-forward samples the acceleration a lag ahead, every tick)."""
+        tau = t_s - self.t0_s
+        if tau <= 0.0:
+            return 0.0, 0.0
+        j = int(tau // self.dt_s)
+        if j >= self.n_steps:
+            return 0.0, 0.0
+        ax, ay = self.accels_mps2[j].tolist()
+        return ax, ay
+
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Positions (len(times), 2) at the given times (m)."""
         return np.array([self.reference(float(t))[0] for t in np.asarray(times_s)])

@@ -106,7 +106,7 @@ class JSBSimWorld:
             px, py, vx, vy, _, _ = plan.reference_xy(t)
             ap = self._ap[v]
             # the plan's acceleration one airframe lag ahead: the flown acceleration switches with the plan
-            ax, ay = plan.reference_xy(t + ap.preview_s)[4:]
+            ax, ay = plan.accel_xy(t + ap.preview_s)
             self._ac[v].apply(ap.step_floats(self._states[v], px, py, self._z[v], vx, vy, 0.0, ax, ay))
             self._bank_cmd[v] = ap.bank_cmd_rad
 
