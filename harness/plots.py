@@ -16,7 +16,9 @@ def _png(fig) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
-    fig.savefig(buf, dpi=90, format="png")
+    # zlib level 1 instead of the default 6: as lossless, 8 % larger for cross5's three figures, and about
+    # 0.1 s less of the drawing a run waits for at its end (1.0 against 1.1 s for the three)
+    fig.savefig(buf, dpi=90, format="png", pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return buf.getvalue()
 
