@@ -6,8 +6,10 @@ arrive earlier than the candidate. Most steps it cannot, and proving that is wha
 on. This module settles most sub-problems with LPs, cheapest first, each step a proof or an improvement:
 
 1. Own-dynamics bound (:func:`own_arrival_bound`): the earliest arrival step the vehicle's own envelope
-   allows, ignoring the other vehicles (one small LP per candidate step, minimum speed relaxed: a
-   relaxation, so a valid lower bound). Equal to the candidate's arrival: the candidate is optimal.
+   allows, ignoring the other vehicles (minimum speed relaxed: a relaxation, so a valid lower bound).
+   The closed-form bound of planners/arrival_bounds.py excludes the first steps without a model; one
+   small LP per step it leaves open settles the rest. Equal to the candidate's arrival: the candidate
+   is optimal.
 2. Candidate-anchored LPs (:func:`anchored_improvement`): the candidate's avoidance faces and
    minimum-speed sectors kept, the arrival step fixed, earliest first: the best plan of the candidate's
    combinatorial class (its "homotopy class" around the others). Reaching the bound: proven optimal.
