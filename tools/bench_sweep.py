@@ -15,6 +15,9 @@ Each configuration flies the same campaign (the scenario, --runs seeds) through 
 - overhead_per_run_s = slots x (steady time between completions) - mean time a run spends inside
   its worker (steady runs): what the executor adds to each run (pickling, scheduling, the sweep's own bookkeeping),
   also as a percentage of the mean run.
+- with the JSBSim world: jsbsim_vs_bare, the median over the steady runs of the world's wall time per
+  simulated second over bare JSBSim stepping's (the scenario's aircraft alone, tools/bench_harness.py,
+  measured here first): what one run of a campaign costs against the FDM it flies, planner included.
 
 Wall-clock figures: run it on a quiet machine (they mean little while other work shares the cores);
 loadavg at start and end is recorded beside them.
@@ -24,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -69,12 +73,41 @@ def bench_one(camp: Path, out: Path, workers: int, dask: str | None) -> dict:
     steady = recs[slots:] if steady_n > 0 else recs
     run_mean = sum(r["wall_s"] for r in steady) / len(steady)
     overhead = slots * interval - run_mean if interval is not None else None
+    cost = _world_cost(out / "runs", steady, "jsbsim")
     return {"executor": backend.description, "slots": slots, "runs": len(recs), "failed": failed,
+            "jsbsim_wall_per_sim_s": cost,
             "startup_s": startup, "flying_s": total,
             "runs_per_hour_total": 3600.0 * len(recs) / (startup + total),
             "runs_per_hour_steady": 3600.0 / interval if interval else None,
             "run_mean_s": run_mean, "overhead_per_run_s": overhead,
             "overhead_pct_of_run": 100.0 * overhead / run_mean if overhead is not None else None}
+
+
+def _world_cost(runs_dir: Path, recs: list[dict], world: str) -> float | None:
+    """Median over ``recs`` of ``world``'s wall seconds per simulated second (its report's sim_time_s)."""
+    per = []
+    for r in recs:
+        w = (r.get("worlds") or {}).get(world)
+        if r.get("failure") or not w:
+            continue
+        sim = json.loads((runs_dir / r["key"] / "report.json").read_text())["worlds"][world]["sim_time_s"]
+        if sim > 0:
+            per.append(w["wall_s"] / sim)
+    return float(statistics.median(per)) if per else None
+
+
+def _bare_s_per_sim_s(scenario: Path, repeat: int = 3) -> float:
+    """Bare JSBSim stepping of the scenario's aircraft, wall seconds per simulated second (fastest of
+    ``repeat`` runs of 300 simulated seconds)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_harness import bare
+
+    from harness import scenario as sc
+    from harness.run import load_profiles
+
+    scn = sc.load(scenario)
+    profiles = load_profiles(scn)
+    return min(bare(scn, profiles, 300.0) for _ in range(repeat)) / 300.0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -96,6 +129,9 @@ def main(argv: list[str] | None = None) -> int:
     scenario = Path(args.scenario).resolve()
     results = {"scenario": str(args.scenario), "world": args.world, "runs": args.runs, "cpus": os.cpu_count(),
                "loadavg_start": os.getloadavg(), "configs": {}}
+    # bare stepping before and after the sweeps, their mean the reference: this machine's speed drifts by
+    # 20 % within minutes, and a sweep takes some
+    bare_before = _bare_s_per_sim_s(scenario) if args.world in ("jsbsim", "both") else None
     with tempfile.TemporaryDirectory(prefix="bench_sweep-") as tmp:
         camp = Path(tmp) / "bench.yaml"
         data = {"name": "bench_sweep", "base": str(scenario), "seeds": args.runs, "worlds": args.world,
@@ -113,6 +149,16 @@ def main(argv: list[str] | None = None) -> int:
                   f"steady {res['runs_per_hour_steady'] or float('nan'):.0f} runs/h, run {res['run_mean_s']:.2f} s, "
                   f"overhead {res['overhead_per_run_s'] if res['overhead_per_run_s'] is not None else float('nan'):+.3f} s/run "
                   f"({res['overhead_pct_of_run'] if res['overhead_pct_of_run'] is not None else float('nan'):+.1f} %)", flush=True)
+    if bare_before is not None:
+        bare_after = _bare_s_per_sim_s(scenario)
+        bare_s = (bare_before + bare_after) / 2.0
+        results["bare_jsbsim_s_per_sim_s"] = {"before": bare_before, "after": bare_after, "mean": bare_s}
+        for cfg, res in results["configs"].items():
+            if res["jsbsim_wall_per_sim_s"]:
+                res["jsbsim_vs_bare"] = res["jsbsim_wall_per_sim_s"] / bare_s
+                print(f"{cfg:>8}: the JSBSim world {res['jsbsim_wall_per_sim_s'] * 1000:.1f} ms wall per simulated s at "
+                      f"the median, {res['jsbsim_vs_bare']:.1f}x bare stepping ({bare_before * 1000:.1f} ms before the "
+                      f"sweeps, {bare_after * 1000:.1f} ms after)", flush=True)
     c = results["configs"]
     r1, r2 = (c.get("local:1") or {}).get("runs_per_hour_steady"), (c.get("local:2") or {}).get("runs_per_hour_steady")
     rd = (c.get("dask:2") or {}).get("runs_per_hour_steady")
