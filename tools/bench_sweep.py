@@ -17,7 +17,8 @@ Each configuration flies the same campaign (the scenario, --runs seeds) through 
   also as a percentage of the mean run.
 - with the JSBSim world: jsbsim_vs_bare, the median over the steady runs of the world's wall time per
   simulated second over bare JSBSim stepping's (the scenario's aircraft alone, tools/bench_harness.py,
-  measured here first): what one run of a campaign costs against the FDM it flies, planner included.
+  measured before and after the sweeps, their mean): what one run of a campaign costs against the FDM it
+  flies, planner included.
 
 Wall-clock figures: run it on a quiet machine (they mean little while other work shares the cores);
 loadavg at start and end is recorded beside them.
@@ -36,6 +37,7 @@ from pathlib import Path
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # tools/bench_harness.py
 
 from harness import campaign as cmp  # noqa: E402
 from harness.sweep import drive, tasks_for  # noqa: E402
@@ -99,7 +101,6 @@ def _world_cost(runs_dir: Path, recs: list[dict], world: str) -> float | None:
 def _bare_s_per_sim_s(scenario: Path, repeat: int = 3) -> float:
     """Bare JSBSim stepping of the scenario's aircraft, wall seconds per simulated second (fastest of
     ``repeat`` runs of 300 simulated seconds)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
     from bench_harness import bare
 
     from harness import scenario as sc
