@@ -150,6 +150,26 @@ def test_compare_two_runs_shows_their_difference(lossy_run, clean_run):
     assert p3.returncode == 2 and "no report.json" in p3.stderr
 
 
+DISPLAY_STREAMS = ("attitude", "vfr_hud", "local_position_ned", "sys_status")
+
+
+def test_display_streams_off_leave_the_flight_unchanged(clean_run, tmp_path):
+    """The ground's picture of an aircraft is GLOBAL_POSITION_INT alone, so on an unimpaired link the
+    streams only a ground station's displays use can be turned off (a campaign's cheaper link) and the
+    JSBSim world flies the same, bit for bit, with those messages gone from the tlog."""
+    quiet = _run(tmp_path / "run", *(f"link.rates.{s}_hz=0" for s in DISPLAY_STREAMS), world="jsbsim")
+    assert (quiet / "jsbsim" / "truth.csv").read_bytes() == (clean_run / "jsbsim" / "truth.csv").read_bytes()
+    counts = {}
+    for run in (clean_run, quiet):
+        q = subprocess.run([*_mavlogdump(), "--types", "ATTITUDE,GLOBAL_POSITION_INT", str(run / "link.tlog")],
+                           capture_output=True, text=True)
+        assert q.returncode == 0, q.stderr
+        counts[run] = {t: q.stdout.count(f" {t} {{") for t in ("ATTITUDE", "GLOBAL_POSITION_INT")}
+    # headon2's two aircraft at 10 Hz ATTITUDE and 5 Hz GLOBAL_POSITION_INT for 40 s
+    assert counts[clean_run]["ATTITUDE"] > 700 and counts[quiet]["ATTITUDE"] == 0
+    assert counts[quiet]["GLOBAL_POSITION_INT"] == counts[clean_run]["GLOBAL_POSITION_INT"] > 350
+
+
 @pytest.fixture(scope="module")
 def arrival_run(tmp_path_factory):
     """arrival4 in JSBSim with its consensus carried over a delayed link (0.2 s per hop)."""

@@ -4,6 +4,10 @@ Four figures for the same fleet and simulated time:
   bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
   loop     the JSBSim world of the run loop with a closed-form planner (tests.user_planners:GoStraight):
            autopilot, link, truth logging, but no MILP
+  planner link  the same loop with the link carrying only what the planner reads: GLOBAL_POSITION_INT and
+           HEARTBEAT at the scenario's rates, plans and coordination values; the ATTITUDE, VFR_HUD,
+           LOCAL_POSITION_NED and SYS_STATUS streams off (link.rates.*_hz=0). The ground builds its picture
+           from GLOBAL_POSITION_INT only, so without impairments the flight is the same bit for bit
   no link  the same loop with link.enabled=false: what the MAVLink link (pymavlink encoding and decoding
            the telemetry at the scenario's rates, plan chunks, the tlog) adds to it
   full     `harness run SCENARIO` end to end in a subprocess (both worlds, DMPC, link, recording, report)
@@ -11,8 +15,8 @@ Four figures for the same fleet and simulated time:
     python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
 
 Prints the figures and writes them as JSON. Timings are wall-clock of this machine; run on an idle machine.
-Bare stepping and each loop run --repeat times and the fastest run is kept (a one-shot figure moves by
-25 % between identical runs here, and a slow bare run alone would make the loop look cheap).
+Bare stepping and each loop run --repeat times, alternating, and the fastest run of each is kept (a one-shot
+figure moves by 25 % between identical runs here, and a slow bare run alone would make the loop look cheap).
 The end-to-end run is timed as a user's second run is: with Python's bytecode cache written (a first,
 untimed run writes it even where PYTHONDONTWRITEBYTECODE is set, which would make every process compile
 the 17,000-line MAVLink dialect again).
@@ -31,6 +35,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+# The telemetry streams nothing in the harness reads (a ground station's displays do): the "planner link" row.
+DISPLAY_ONLY_STREAMS = tuple(f"link.rates.{name}_hz=0" for name in
+                             ("attitude", "vfr_hud", "local_position_ned", "sys_status"))
 
 
 def bare(scn, profiles, sim_s: float) -> float:
@@ -55,7 +63,7 @@ def bare(scn, profiles, sim_s: float) -> float:
 
 def loop(scenario: str, sim_s: float, extra: list[str], bare_s_per_sim_s: float) -> dict:
     """The JSBSim world of the run loop with the closed-form GoStraight planner (overrides ``extra``):
-    sim_s, wall_s, x_real_time, vs_bare (its wall time per simulated second over bare stepping's)."""
+    sim_s, wall_s, x_real_time, vs_bare (its wall time per simulated second over ``bare_s_per_sim_s``)."""
     from harness import scenario as sc
     from harness.run import run_scenario
 
@@ -89,22 +97,36 @@ def main() -> int:
     res: dict = {"scenario": args.scenario, "aircraft": len(scn.aircraft), "machine": platform.processor() or platform.machine(),
                  "cpus": os.cpu_count(), "python": platform.python_version()}
 
-    t_bare = min(bare(scn, profiles, sim_s) for _ in range(max(args.repeat, 1)))
-    res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
-    print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
-
     # the modules the loop imports lazily (the 17,000-line MAVLink dialect among them), imported untimed:
     # the figures are the loop's, not a first import's
     import harness.link  # noqa: F401
     import harness.worlds.jsbsim  # noqa: F401
 
-    for key, extra, label in (("loop", [], "run loop without solver (autopilot + link + truth)"),
-                              ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link")):
-        res[key] = min((loop(args.scenario, sim_s, extra, t_bare / sim_s) for _ in range(max(args.repeat, 1))),
-                       key=lambda f: f["wall_s"])
-        f = res[key]
+    variants = (("loop", [], "run loop without solver (autopilot + link + truth)"),
+                ("loop_planner_link", list(DISPLAY_ONLY_STREAMS),
+                 "the same loop, the link carrying only what the planner reads"),
+                ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link"))
+    # bare stepping and the variants alternate, so the machine's drift within the benchmark touches each alike
+    bares: list[float] = []
+    runs: dict[str, list[dict]] = {key: [] for key, _, _ in variants}
+    for _ in range(max(args.repeat, 1)):
+        bares.append(bare(scn, profiles, sim_s))
+        for key, extra, _ in variants:
+            runs[key].append(loop(args.scenario, sim_s, extra, 1.0))
+    t_bare = min(bares)
+    res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
+    print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
+    for key, _, label in variants:
+        res[key] = f = min(runs[key], key=lambda r: r["wall_s"])
+        f["vs_bare"] = (f["wall_s"] / f["sim_s"]) / (t_bare / sim_s)
         print(f"{label}: {f['sim_s']:.0f} sim s in {f['wall_s']:.2f} s = {f['x_real_time']:.0f}x real time, "
               f"{f['vs_bare']:.2f}x the cost of bare stepping")
+    # What the link costs on its own, in units of bare stepping: with it the loop cannot go below 1 + this,
+    # however cheap everything else becomes.
+    res["link_vs_bare"] = res["loop"]["vs_bare"] - res["loop_no_link"]["vs_bare"]
+    res["planner_link_vs_bare"] = res["loop_planner_link"]["vs_bare"] - res["loop_no_link"]["vs_bare"]
+    print(f"the link alone: {res['link_vs_bare']:.2f}x bare stepping at the scenario's rates, "
+          f"{res['planner_link_vs_bare']:.2f}x carrying only what the planner reads")
 
     if not args.skip_full:
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}

@@ -2,7 +2,7 @@
 parallel efficiency, and the per-run overhead of each executor against the run itself.
 
     python tools/bench_sweep.py [--runs 24] [--scenario scenarios/headon2.yaml] [--world linear]
-                                [--duration S] [--out tools/results/bench_sweep.json]
+                                [--duration S] [--set KEY.PATH=VALUE ...] [--out tools/results/bench_sweep.json]
 
 Each configuration flies the same campaign (the scenario, --runs seeds) through the sweep's own loop
 (harness.sweep.drive, the code path of ``harness sweep``), into a fresh directory. Figures:
@@ -117,6 +117,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenario", default="scenarios/headon2.yaml")
     ap.add_argument("--world", choices=["linear", "jsbsim", "both"], default="linear")
     ap.add_argument("--duration", type=float, default=None, help="override simulation.duration_s (s)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
+                    help="a fixed override of every run (the campaign's set:), value parsed as YAML; repeatable")
     ap.add_argument("--configs", default="local:1,local:2,dask:2",
                     help="comma list of local:N (process pool) and dask:N (LocalCluster) to measure")
     ap.add_argument("--out", default="tools/results/bench_sweep.json")
@@ -128,8 +130,17 @@ def main(argv: list[str] | None = None) -> int:
             print("bench_sweep: the dask configurations need Dask distributed: pip install -e '.[dask]'", file=sys.stderr)
             return 2
     scenario = Path(args.scenario).resolve()
-    results = {"scenario": str(args.scenario), "world": args.world, "runs": args.runs, "cpus": os.cpu_count(),
-               "loadavg_start": os.getloadavg(), "configs": {}}
+    fixed = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            print(f"bench_sweep: --set {item!r}: expected KEY.PATH=VALUE", file=sys.stderr)
+            return 2
+        fixed[key] = yaml.safe_load(value)
+    if args.duration:
+        fixed["simulation.duration_s"] = args.duration
+    results = {"scenario": str(args.scenario), "world": args.world, "runs": args.runs, "set": fixed,
+               "cpus": os.cpu_count(), "loadavg_start": os.getloadavg(), "configs": {}}
     # bare stepping before and after the sweeps, their mean the reference: this machine's speed drifts by
     # 20 % within minutes, and a sweep takes some
     bare_before = _bare_s_per_sim_s(scenario) if args.world in ("jsbsim", "both") else None
@@ -137,8 +148,8 @@ def main(argv: list[str] | None = None) -> int:
         camp = Path(tmp) / "bench.yaml"
         data = {"name": "bench_sweep", "base": str(scenario), "seeds": args.runs, "worlds": args.world,
                 "keep": "report"}
-        if args.duration:
-            data["set"] = {"simulation.duration_s": args.duration}
+        if fixed:
+            data["set"] = fixed
         camp.write_text(yaml.safe_dump(data))
         for cfg in args.configs.split(","):
             kind, n = cfg.split(":")
