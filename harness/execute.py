@@ -61,11 +61,13 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
 
 def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear", "jsbsim"),
             progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
-            keep: str = "full", parallel: bool = True) -> dict[str, Any]:
+            keep: str = "full", parallel: bool = True, linear=None) -> dict[str, Any]:
     """Fly the scenario into an already prepared run_dir and return report.json's content.
 
     keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only).
-    parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs)."""
+    parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs).
+    linear: the linear twin already flown for a scenario that the twin cannot tell from this one
+    (harness.run.twin_view), as a campaign's runs share it."""
     from harness import report as rpt
     from harness.audit import solve_timing
     from harness.run import load_profiles, run_scenario, vehicle_limits
@@ -81,7 +83,7 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     with _pool(parallel and set(worlds) == {"linear", "jsbsim"} and full and outs.plots) as pool:
         t = time.perf_counter()
         result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
-                              mirror=mirror, realtime=realtime, parallel=parallel, pool=pool)
+                              mirror=mirror, realtime=realtime, parallel=parallel, pool=pool, linear=linear)
         phases["worlds"], t = time.perf_counter() - t, time.perf_counter()
         rep, analyses, rec, plots = _outputs(scn, result, run_dir, limits, full, pool, phases)
     rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,
@@ -121,14 +123,15 @@ def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, pha
 
     t = time.perf_counter()
     outs = scn.outputs
-    if full:
-        for name, w in result.worlds.items():
-            rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
     analyses = analyse_run(result, limits)
     drawing = None
     if pool is not None:
-        # pickled here, before anything below touches the analyses or the result
+        # The drawing is the longest part left, so it starts first; pickled here, before anything below
+        # touches the analyses or the result.
         drawing = pool.submit(_draw, pickle.dumps((RunResult(scenario=result.scenario, worlds=result.worlds), analyses)))
+    if full:
+        for name, w in result.worlds.items():
+            rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
     base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
     rep = rpt.build_report(result, analyses, limits, base)
     phases["analysis"], t = time.perf_counter() - t, time.perf_counter()

@@ -119,6 +119,31 @@ def timeline(scn: Scenario, realtime: bool = False) -> Timeline:
     )
 
 
+# Key paths the linear twin never reads (see run_one_world): the labels, the JSBSim world's air and lead-in,
+# the link, the outputs and the analysis settings. Two scenarios alike but for these fly the same twin.
+TWIN_FREE_PATHS = ("name", "description", "simulation.turbulence", "simulation.wind", "simulation.settle_s",
+                   "link", "outputs", "analysis")
+
+
+def twin_free(path: str) -> bool:
+    """Whether the linear twin never reads the scenario key path ``path`` (nor anything under it)."""
+    return any(path == p or path.startswith(p + ".") for p in TWIN_FREE_PATHS)
+
+
+def twin_view(scn: Scenario) -> str:
+    """The scenario as the linear twin sees it (canonical JSON): equal views fly equal twins."""
+    import json
+
+    exclude: dict = {}
+    for p in TWIN_FREE_PATHS:
+        head, _, tail = p.partition(".")
+        if tail:
+            exclude.setdefault(head, set()).add(tail)
+        else:
+            exclude[head] = True
+    return json.dumps(scn.model_dump(mode="json", exclude=exclude), sort_keys=True)
+
+
 def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | None = None,
                   progress: Callable[[float], None] | None = None, mirror: str | None = None,
                   realtime: bool = False, limits: dict[str, VehicleLimits] | None = None,
@@ -182,15 +207,27 @@ def _linear_in_child(scn: Scenario, warm_plots: bool = False) -> WorldResult:
 
 def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Path | None = None,
                  progress_factory=None, mirror: str | None = None, realtime: bool = False,
-                 parallel: bool = True, pool=None) -> RunResult:
+                 parallel: bool = True, pool=None, linear: WorldResult | None = None) -> RunResult:
     """Run the requested worlds of a scenario with one seed. progress_factory(world, duration_s) -> callable.
 
     parallel: with both worlds, fly the linear twin in a child process beside the JSBSim world (the
     worlds are independent given the scenario and each draws its own seeded streams, so the result is
     the same as the serial run's); the JSBSim world stays in this process, with the link, the mirror
     and the progress bar. pool: a one-process spawn executor of the caller's to fly the linear twin in
-    (it is left warm for the plots), else one of its own for the run."""
+    (it is left warm for the plots), else one of its own for the run. linear: the linear twin already
+    flown for a scenario with the same :func:`twin_view` (a campaign's runs that differ only in what the
+    twin never reads share one); a copy of it is this run's, and only the other worlds fly (unless the
+    planner declares a baseline, whose worlds all fly with the run's)."""
     profiles = load_profiles(scn)
+    if linear is not None and "linear" in worlds and baseline_scenario(scn) is None:
+        import copy
+
+        others = tuple(w for w in worlds if w != "linear")
+        res = run_scenario(scn, worlds=others, run_dir=run_dir, progress_factory=progress_factory, mirror=mirror,
+                           realtime=realtime, parallel=False) if others else RunResult(scenario=scn, worlds={})
+        flown = {**res.worlds, "linear": copy.deepcopy(linear)}
+        return RunResult(scenario=scn, worlds={w: flown[w] for w in worlds}, run_dir=res.run_dir,
+                         baselines=res.baselines)
 
     def fly(s: Scenario, w: str, label: str, rdir: Path | None, mir: str | None, rt: bool) -> WorldResult:
         prog = progress_factory(label, s.simulation.duration_s) if progress_factory else None

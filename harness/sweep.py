@@ -1,8 +1,8 @@
 """``harness sweep CAMPAIGN``: fly every run of a campaign on local worker processes or a Dask cluster,
 record each as it finishes, and write the campaign's summary and report.
 
-The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sweep_worker.py) and
-return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
+The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sweep_worker.py), or
+groups of runs that share one linear twin (harness/sweep_groups.py), and return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
 submitted, take the first finished, record it durably, submit the next. A run's own failure is a
 record; a run whose worker process dies under it is flown again alone and recorded as a failure
 when it kills its process again (see drive); any other executor error (a lost scheduler, an
@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import IO, TYPE_CHECKING, Callable
 
 from harness.campaign import CampaignError, CampaignPlan, Generator
-from harness.sweep_worker import Task, failure_record, one_line, publish_death, run_task
+from harness.sweep_worker import Task, TaskGroup, failure_record, one_line, publish_death, run_unit
 
 if TYPE_CHECKING:
     from harness.sweep_backends import Backend
@@ -48,20 +48,24 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def tasks_for(plan: CampaignPlan, runs_dir: Path) -> list[Task]:
+    """One task per run of the plan, in its order (harness.sweep_groups.group_tasks groups them)."""
     gen = plan.campaign.base if isinstance(plan.campaign.base, Generator) else None
     return [Task(r, plan.base_raw, gen, plan.worlds, plan.campaign.keep, str(runs_dir.resolve()),
                  f"{plan.source}: run {r.key}", plan.task_hash(r), plan.trusted_planners) for r in plan.runs]
 
 
-def drive(backend: Backend, tasks: list[Task], on_record: Callable[[dict], None], fn: Callable = run_task) -> None:
-    """Fly tasks on the backend's executor, calling on_record(record) in the sweep process as each ends.
+def drive(backend: Backend, tasks: list[Task | TaskGroup], on_record: Callable[[dict], None],
+          fn: Callable = run_unit) -> None:
+    """Fly tasks (runs, or groups of runs that share a linear twin) on the backend's executor, calling
+    on_record(record) in the sweep process as each run ends.
 
     A local pool whose worker process dies fails every run it held; those runs are flown again one at a
     time, so that a run dying alone is the one that kills its process: it is recorded as failed after
     dying alone twice. Dask retries a run whose worker died on other workers by itself and reports it
-    only when it keeps killing them: it is recorded as failed at once."""
-    queue = deque(tasks)
-    inflight: dict[cf.Future, Task] = {}
+    only when it keeps killing them: it is recorded as failed at once. A group under a dying worker is
+    split into its runs first, so that only the run that kills its process is recorded so."""
+    queue: deque[Task | TaskGroup] = deque(tasks)
+    inflight: dict[cf.Future, Task | TaskGroup] = {}
     solo: set[str] = set()  # runs held by a pool that broke: flown alone until they finish
     deaths: Counter[str] = Counter()
 
@@ -70,6 +74,9 @@ def drive(backend: Backend, tasks: list[Task], on_record: Callable[[dict], None]
         publish_death(t, rec)
         on_record(rec)
 
+    def runs_of(u: Task | TaskGroup) -> tuple[Task, ...]:
+        return u.tasks if isinstance(u, TaskGroup) else (u,)
+
     while queue or inflight:
         while queue and len(inflight) < backend.window:
             if inflight and (queue[0].run.key in solo or any(t.run.key in solo for t in inflight.values())):
@@ -77,7 +84,7 @@ def drive(backend: Backend, tasks: list[Task], on_record: Callable[[dict], None]
             t = queue.popleft()
             inflight[backend.executor.submit(fn, t)] = t
         finished, _ = cf.wait(inflight, return_when=cf.FIRST_COMPLETED)
-        broken: list[tuple[Task, BaseException]] = []
+        broken: list[tuple[Task | TaskGroup, BaseException]] = []
         for fut in finished:
             t = inflight.pop(fut)
             try:
@@ -89,15 +96,20 @@ def drive(backend: Backend, tasks: list[Task], on_record: Callable[[dict], None]
                     raise SweepStopped(f"the executor failed on run {t.run.key}: {one_line(exc)}") from exc
                 broken.append((t, exc))
                 continue
-            on_record(rec)
+            for r in (rec if isinstance(rec, list) else [rec]):
+                on_record(r)
         if not broken:
             continue
         if backend.restart is None:
             for t, exc in broken:
-                dead(t, exc)
+                if isinstance(t, TaskGroup):  # which of its runs killed the worker: fly them one by one
+                    queue.extendleft(reversed(t.tasks))
+                else:
+                    dead(t, exc)
             continue
         # the pool is gone, and with it every run it held
-        lost = broken + [(t, broken[0][1]) for t in inflight.values()]
+        lost = [(r, exc) for u, exc in broken for r in runs_of(u)]
+        lost += [(r, broken[0][1]) for u in inflight.values() for r in runs_of(u)]
         inflight.clear()
         if len(lost) == 1:  # it was flying alone: its own death
             t, exc = lost[0]
@@ -131,6 +143,7 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     from harness.execute import label_for_path
     from harness.report import atomic_write
     from harness.sweep_backends import check_backend_args, open_backend
+    from harness.sweep_groups import group_tasks
     from harness.sweep_progress import RunProgress
     from harness.sweep_store import open_out_dir
 
@@ -164,7 +177,7 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
                 records.append(rec)
                 progress.update(rec)
 
-            drive(backend, pending, on_record)
+            drive(backend, group_tasks(pending), on_record)
     except KeyboardInterrupt:
         code = 130
     except SweepStopped as exc:

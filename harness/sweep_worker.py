@@ -42,6 +42,19 @@ class Task:
     trusted_planners: tuple[str, ...] = ()
 
 
+@dataclass(frozen=True)
+class TaskGroup:
+    """Runs flown one after another in one worker with one linear twin: they differ only in keys the twin
+    never reads (harness/sweep_groups.py), so it is flown once for all of them."""
+
+    tasks: tuple[Task, ...]
+
+    @property
+    def run(self) -> RunSpec:
+        """The first run's spec: the group's name in the sweep's messages."""
+        return self.tasks[0].run
+
+
 def _num(x: Any) -> float | None:
     if x is None:
         return None
@@ -135,13 +148,15 @@ def publish_death(task: Task, rec: dict[str, Any]) -> None:
     publish(tmp, runs_dir / task.run.key)
 
 
-def run_task(task: Task) -> dict[str, Any]:
-    """Fly one run; return its record (failure set, never raised, when the run fails)."""
+def run_task(task: Task, twin=None, view: str | None = None) -> dict[str, Any]:
+    """Fly one run; return its record (failure set, never raised, when the run fails). twin, view: a linear
+    twin already flown and the twin_view of its scenario; the run uses it when its own view is the same."""
     import json
 
     from harness.campaign import build_scenario
     from harness.execute import execute, prepare_run_dir
     from harness.report import atomic_write
+    from harness.run import twin_view
 
     run = task.run
     runs_dir = Path(task.runs_dir)
@@ -150,11 +165,33 @@ def run_task(task: Task) -> dict[str, Any]:
     prepare_run_dir(tmp)
     try:
         scn = build_scenario(task.base_raw, task.generator, run, task.source, task.trusted_planners)
-        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, parallel=False)
+        linear = twin if twin is not None and "linear" in task.worlds and twin_view(scn) == view else None
+        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, parallel=False, linear=linear)
         rec = record_from_report(task, rep, time.perf_counter() - t0)
+        rec["twin_shared"] = linear is not None  # its linear twin was flown once for its group
     except Exception as exc:  # noqa: BLE001 - a failing run is recorded and the campaign goes on
         atomic_write(tmp / "error.txt", traceback.format_exc())
         rec = failure_record(task, one_line(exc), time.perf_counter() - t0)
     atomic_write(tmp / RECORD, json.dumps(rec, indent=1))
     publish(tmp, runs_dir / run.key)
     return rec
+
+
+def run_group(group: TaskGroup) -> list[dict[str, Any]]:
+    """Fly a group's runs with one linear twin; their records, in the group's order."""
+    from harness.campaign import build_scenario
+    from harness.run import load_profiles, run_one_world, twin_view
+
+    first = group.tasks[0]
+    twin = view = None
+    try:
+        scn = build_scenario(first.base_raw, first.generator, first.run, first.source, first.trusted_planners)
+        twin, view = run_one_world(scn, "linear", load_profiles(scn)), twin_view(scn)
+    except Exception:  # noqa: BLE001 - then every run flies its own twin, and fails with its own record
+        twin = view = None
+    return [run_task(t, twin, view) for t in group.tasks]
+
+
+def run_unit(unit: Task | TaskGroup) -> dict[str, Any] | list[dict[str, Any]]:
+    """What a worker is given: one run (its record) or a group (their records)."""
+    return run_group(unit) if isinstance(unit, TaskGroup) else run_task(unit)

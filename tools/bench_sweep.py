@@ -41,6 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # tools/bench_harness.
 
 from harness import campaign as cmp  # noqa: E402
 from harness.sweep import drive, tasks_for  # noqa: E402
+from harness.sweep_groups import group_tasks  # noqa: E402
 from harness.sweep_backends import open_backend  # noqa: E402
 from harness.sweep_store import open_out_dir  # noqa: E402
 
@@ -48,7 +49,7 @@ from harness.sweep_store import open_out_dir  # noqa: E402
 def bench_one(camp: Path, out: Path, workers: int, dask: str | None) -> dict:
     plan = cmp.load(camp)
     log, _, _ = open_out_dir(out, plan, resume=False)
-    tasks = tasks_for(plan, out / "runs")
+    tasks = group_tasks(tasks_for(plan, out / "runs"))
     t0 = time.perf_counter()
     backend = open_backend(workers, dask)
     startup = time.perf_counter() - t0

@@ -1,0 +1,126 @@
+"""Runs that share a linear twin: which runs a campaign groups, and that a group's runs get the reports
+they get when flown alone (real runs: headon2, both worlds, DMPC on HiGHS, JSBSim)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from harness import campaign as cmp
+from harness.sweep import tasks_for
+from harness.sweep_groups import MAX_GROUP, group_tasks
+from harness.sweep_worker import TaskGroup, run_group, run_task
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def plan_of(tmp_path: Path, **kw) -> cmp.CampaignPlan:
+    data = {"name": "groups", "base": str(ROOT / "scenarios" / "headon2.yaml"), "seeds": 2,
+            "axes": {"simulation.turbulence.severity": [0, 2, 3], "planner.T_s": [4.0, 5.0]},
+            "set": {"simulation.duration_s": 30}, "worlds": "both", "keep": "report", **kw}
+    p = tmp_path / "groups.yaml"
+    p.write_text(yaml.safe_dump(data, sort_keys=False))
+    return cmp.load(p)
+
+
+def keys(unit) -> list[str]:
+    return [t.run.key for t in unit.tasks] if isinstance(unit, TaskGroup) else [unit.run.key]
+
+
+def test_runs_differing_only_in_what_the_twin_never_reads_are_grouped(tmp_path):
+    plan = plan_of(tmp_path)
+    units = group_tasks(tasks_for(plan, tmp_path / "runs"))
+    # the twin reads the planner step and the seed, not the turbulence: one group per (T_s, rep)
+    assert [keys(u) for u in units] == [
+        [f"severity={s},T_s={T},rep={r}" for s in (0, 2, 3)] for T in ("4", "5") for r in (0, 1)]
+    # a wind, a link setting or a lead-in does not split a group either; a truth rate does
+    plan = plan_of(tmp_path, axes={"simulation.wind.east_mps": [0.0, 3.0], "link.enabled": [True, False],
+                                   "simulation.settle_s": [0.0, 5.0], "simulation.truth_hz": [10.0, 20.0]}, seeds=1)
+    units = group_tasks(tasks_for(plan, tmp_path / "runs"))
+    assert len(units) == 2 and all(len(keys(u)) == 8 for u in units)
+    assert {k.rsplit(",truth_hz=", 1)[1] for k in keys(units[0])} == {"10,rep=0"}
+
+
+def test_no_groups_without_a_twin_and_none_larger_than_max_group(tmp_path):
+    plan = plan_of(tmp_path, worlds="jsbsim")
+    units = group_tasks(tasks_for(plan, tmp_path / "runs"))
+    assert len(units) == 12 and not any(isinstance(u, TaskGroup) for u in units)
+    # 10 runs of one twin: a group of MAX_GROUP and one of the rest
+    plan = plan_of(tmp_path, axes={"simulation.turbulence.severity": [0, 1, 2, 3, 4],
+                                   "simulation.turbulence.windspeed_20ft_mps": [1.0, 5.0]}, seeds=1)
+    units = group_tasks(tasks_for(plan, tmp_path / "runs"))
+    assert [len(keys(u)) for u in units] == [MAX_GROUP, 10 - MAX_GROUP]
+
+
+def _report(run_dir: Path) -> dict:
+    rep = json.loads((run_dir / "report.json").read_text())
+    rep.pop("timing")
+    return rep
+
+
+@pytest.mark.slow
+def test_a_group_gives_each_run_the_report_it_gets_alone(tmp_path):
+    plan = plan_of(tmp_path, axes={"simulation.turbulence.severity": [0, 3]}, seeds=1)
+    alone_dir, group_dir = tmp_path / "alone", tmp_path / "group"
+    (unit,) = group_tasks(tasks_for(plan, group_dir))
+    assert isinstance(unit, TaskGroup) and len(unit.tasks) == 2
+    grouped = run_group(unit)
+    alone = [run_task(t) for t in tasks_for(plan, alone_dir)]
+    assert [r["twin_shared"] for r in grouped] == [True, True] and [r["twin_shared"] for r in alone] == [False, False]
+    for g, a in zip(grouped, alone):
+        assert g["failure"] is None and a["failure"] is None
+        for w in ("linear", "jsbsim"):
+            for k in ("wall_s", "step_time_mean_s", "step_time_max_s"):
+                g["worlds"][w].pop(k), a["worlds"][w].pop(k)
+        g.pop("wall_s"), a.pop("wall_s"), g.pop("twin_shared"), a.pop("twin_shared")
+        assert g == a
+        assert _report(group_dir / g["key"]) == _report(alone_dir / a["key"])
+    # the test can tell runs apart: the two severities fly different JSBSim worlds over one twin
+    r0, r3 = (_report(group_dir / r["key"]) for r in grouped)
+    assert r0["worlds"]["linear"] == r3["worlds"]["linear"]
+    assert r0["worlds"]["jsbsim"]["min_separation_m"] != r3["worlds"]["jsbsim"]["min_separation_m"]
+
+
+@pytest.mark.slow
+def test_a_run_the_twin_can_tell_apart_flies_its_own(tmp_path):
+    """A group formed by hand across a planner setting: the worker's check of the whole scenario keeps
+    the second run off the first's twin, and it gets its own report."""
+    plan = plan_of(tmp_path, axes={"planner.T_s": [4.0, 5.0]}, seeds=1, worlds="linear")
+    tasks = tasks_for(plan, tmp_path / "group")
+    grouped = run_group(TaskGroup(tuple(tasks)))
+    assert [r["twin_shared"] for r in grouped] == [True, False]
+    (alone,) = [run_task(t) for t in tasks_for(plan, tmp_path / "alone")][1:]
+    assert _report(tmp_path / "group" / alone["key"]) == _report(tmp_path / "alone" / alone["key"])
+
+
+def _flight(scn) -> tuple:
+    """The linear twin's flight, without its wall-clock figures: tracks, ZOH segments, arrivals and the
+    plans of every planner step."""
+    from harness.run import load_profiles, run_one_world
+
+    w = run_one_world(scn, "linear", load_profiles(scn))
+    tracks = {v: (t.t_s.tobytes(), t.pos_m.tobytes(), t.vel_mps.tobytes()) for v, t in w.tracks.items()}
+    plans = [(s.t_s, {v: (p.t0_s, p.positions_m.tobytes(), p.accels_mps2.tobytes(), p.arrival_step)
+                      for v, p in s.plans.items()}) for s in w.steps]
+    return tracks, {v: s.tobytes() for v, s in w.segments.items()}, w.arrivals_s, plans
+
+
+@pytest.mark.parametrize("override", ["simulation.turbulence.severity=5", "simulation.wind.north_mps=6",
+                                      "simulation.settle_s=10", "link.enabled=false", "outputs.plots=false",
+                                      "analysis.counterfactual=false", "name=renamed"])
+def test_the_twin_never_reads_what_groups_ignore(override):
+    from harness import scenario as sc
+
+    base = ["simulation.duration_s=30"]
+    assert _flight(sc.load(ROOT / "scenarios/headon2.yaml", base + [override])) == \
+        _flight(sc.load(ROOT / "scenarios/headon2.yaml", base))
+
+
+def test_the_twin_reads_its_own_model():
+    from harness import scenario as sc
+
+    base = ["simulation.duration_s=30"]
+    assert _flight(sc.load(ROOT / "scenarios/headon2.yaml", base + ["simulation.linear_disturbance.mode=worst_case"])) != \
+        _flight(sc.load(ROOT / "scenarios/headon2.yaml", base))
