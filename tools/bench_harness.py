@@ -1,7 +1,8 @@
 """Harness speed: simulated seconds per wall second, against bare JSBSim stepping of the same fleet.
 
-Four figures for the same fleet and simulated time:
-  bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs)
+The figures, for the same fleet and simulated time:
+  bare     JSBSim stepping of the scenario's aircraft alone (the limit: nothing else runs); also with the
+           aircraft stepped one autopilot period at a time in turn, as the loop must
   loop     the JSBSim world of the run loop with a closed-form planner (tests.user_planners:GoStraight):
            autopilot, link, truth logging, but no MILP
   planner link  the same loop with the link carrying only what the planner reads: GLOBAL_POSITION_INT and
@@ -41,7 +42,10 @@ DISPLAY_ONLY_STREAMS = tuple(f"link.rates.{name}_hz=0" for name in
                              ("attitude", "vfr_hud", "local_position_ned", "sys_status"))
 
 
-def bare(scn, profiles, sim_s: float) -> float:
+def bare(scn, profiles, sim_s: float, in_turn: int = 0) -> float:
+    """Wall seconds of stepping the scenario's aircraft for sim_s simulated seconds, each for the whole
+    time in turn, or with in_turn > 0 all of them that many ticks at a time in turn (as a loop with a
+    per-aircraft autopilot must: switching between the FDMs costs on its own)."""
     from aircraft.jsbsim_aircraft import JSBSimAircraft
     from harness.run import derive_seeds, initial_speed
 
@@ -56,8 +60,13 @@ def bare(scn, profiles, sim_s: float) -> float:
            for i, a in enumerate(scn.aircraft)]
     n = int(round(sim_s * sim.fdm_hz))
     t0 = time.perf_counter()
-    for ac in acs:
-        ac.advance(n)
+    if in_turn > 0:
+        for _ in range(n // in_turn):
+            for ac in acs:
+                ac.advance(in_turn)
+    else:
+        for ac in acs:
+            ac.advance(n)
     return time.perf_counter() - t0
 
 
@@ -108,14 +117,20 @@ def main() -> int:
                 ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link"))
     # bare stepping and the variants alternate, so the machine's drift within the benchmark touches each alike
     bares: list[float] = []
+    in_turn: list[float] = []
+    ap_ticks = int(round(scn.simulation.fdm_hz / scn.simulation.autopilot_hz))
     runs: dict[str, list[dict]] = {key: [] for key, _, _ in variants}
     for _ in range(max(args.repeat, 1)):
         bares.append(bare(scn, profiles, sim_s))
+        in_turn.append(bare(scn, profiles, sim_s, ap_ticks))
         for key, extra, _ in variants:
             runs[key].append(loop(args.scenario, sim_s, extra, 1.0))
     t_bare = min(bares)
     res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
     print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
+    res["bare_in_turn"] = {"ticks": ap_ticks, "wall_s": min(in_turn), "vs_bare": min(in_turn) / t_bare}
+    print(f"the same stepping, the aircraft {ap_ticks} ticks (one autopilot period) at a time in turn: "
+          f"{min(in_turn):.2f} s, {min(in_turn) / t_bare:.2f}x")
     for key, _, label in variants:
         res[key] = f = min(runs[key], key=lambda r: r["wall_s"])
         f["vs_bare"] = (f["wall_s"] / f["sim_s"]) / (t_bare / sim_s)
