@@ -224,7 +224,8 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
 
         others = tuple(w for w in worlds if w != "linear")
         res = run_scenario(scn, worlds=others, run_dir=run_dir, progress_factory=progress_factory, mirror=mirror,
-                           realtime=realtime, parallel=False) if others else RunResult(scenario=scn, worlds={})
+                           realtime=realtime, parallel=False) if others else \
+            RunResult(scenario=scn, worlds={}, run_dir=str(run_dir) if run_dir else None)
         flown = {**res.worlds, "linear": copy.deepcopy(linear)}
         return RunResult(scenario=scn, worlds={w: flown[w] for w in worlds}, run_dir=res.run_dir,
                          baselines=res.baselines)
