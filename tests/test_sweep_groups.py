@@ -3,6 +3,7 @@ they get when flown alone (real runs: headon2, both worlds, DMPC on HiGHS, JSBSi
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -11,9 +12,22 @@ import yaml
 from harness import campaign as cmp
 from harness.sweep import tasks_for
 from harness.sweep_groups import MAX_GROUP, group_tasks
+from harness.sweep import sweep
+from harness.sweep_store import LOG
 from harness.sweep_worker import TaskGroup, run_group, run_task
+from tests.user_planners import GoStraight
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+class DiesInWind(GoStraight):
+    """GoStraight that ends its process at its first step in a world with wind: the JSBSim world of a
+    windy run dies, its linear twin (in still air) flies."""
+
+    def step(self, inp):
+        if any(self.setup.wind_mps):
+            os._exit(3)
+        return super().step(inp)
 
 
 def plan_of(tmp_path: Path, **kw) -> cmp.CampaignPlan:
@@ -124,3 +138,22 @@ def test_the_twin_reads_its_own_model():
     base = ["simulation.duration_s=30"]
     assert _flight(sc.load(ROOT / "scenarios/headon2.yaml", base + ["simulation.linear_disturbance.mode=worst_case"])) != \
         _flight(sc.load(ROOT / "scenarios/headon2.yaml", base))
+
+
+@pytest.mark.slow
+def test_a_group_under_a_dying_worker_is_flown_again_run_by_run(tmp_path):
+    """The windy run kills its worker after its group's twin and calm run have flown: the group is
+    split, the calm run flies again alone and is recorded, the windy one is recorded as the death."""
+    p = tmp_path / "die.yaml"
+    p.write_text(yaml.safe_dump({
+        "name": "die", "base": str(ROOT / "scenarios" / "headon2.yaml"), "seeds": 1,
+        "axes": {"simulation.wind.east_mps": [0.0, 3.0]}, "worlds": "both", "keep": "report",
+        "set": {"simulation.duration_s": 20, "planner.name": "tests.test_sweep_groups:DiesInWind"}}))
+    out = tmp_path / "out"
+    assert sweep(p, out, workers=2, quiet=True, trusted_planners=("tests.test_sweep_groups",)) == 1
+    recs = {r["key"]: r for r in map(json.loads, (out / LOG).read_text().splitlines())}
+    assert sorted(recs) == ["east_mps=0,rep=0", "east_mps=3,rep=0"]
+    calm, windy = recs["east_mps=0,rep=0"], recs["east_mps=3,rep=0"]
+    assert calm["failure"] is None and set(calm["worlds"]) == {"linear", "jsbsim"} and calm["twin_shared"] is False
+    assert windy["failure"].startswith("the worker process died while flying this run")
+    assert sorted(os.listdir(out / "runs")) == sorted(recs)
