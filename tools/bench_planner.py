@@ -253,6 +253,12 @@ def main(argv=None) -> int:
     ap.add_argument("--levers-out", default=str(Path(__file__).resolve().parent / "results" / "levers.json"))
     ap.add_argument("--raw-dir", default=None, help="--levers: where the per-lever runs go (default: a temp dir)")
     args = ap.parse_args(argv)
+    if args.solver_compare:
+        try:
+            import cvxpy  # noqa: F401
+        except ImportError:
+            print("bench_planner: --solver-compare needs cvxpy: pip install -e '.[bench]'", file=sys.stderr)
+            return 2
     if args.levers:
         import tempfile
 
