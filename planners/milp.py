@@ -22,8 +22,11 @@ carries one (runs paced to the wall clock).
 """
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -258,7 +261,8 @@ class Milp:
             accepted = False
             if status == highspy.HighsStatus.kOk:
                 _listen_for_start_verdict(h, verdicts)
-        h.run()
+        with _ctrl_c_held():
+            h.run()
         if verdicts:
             accepted = verdicts[0] == "feasible"
         ms = h.getModelStatus()
@@ -339,6 +343,28 @@ def _listen_for_start_verdict(h: "highspy.Highs", verdicts: list[str]) -> None:
             verdicts.append("feasible" if msg.rstrip().endswith(": feasible") else "infeasible")
 
     h.cbLogging.subscribe(on_log)
+
+
+@contextlib.contextmanager
+def _ctrl_c_held():
+    """Hold a Ctrl-C (SIGINT) until the solve returns, then deliver it as it would have been.
+
+    HiGHS calls back into Python during a solve with a MIP start (the log callback above), and a
+    KeyboardInterrupt raised inside a callback is dropped on the C++ side: the run would go on as if
+    Ctrl-C had never been pressed (measured: about one Ctrl-C in eight lost in a run of cross5). The
+    solve is bounded by its work budget, so holding it costs at most one solve's time. Main thread
+    only: Python runs signal handlers there alone."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held:
+            signal.raise_signal(signal.SIGINT)  # now under the previous handler (KeyboardInterrupt by default)
 
 
 def _quiet_highs() -> "highspy.Highs":
