@@ -353,8 +353,9 @@ def _ctrl_c_held():
     KeyboardInterrupt raised inside a callback is dropped on the C++ side: the run would go on as if
     Ctrl-C had never been pressed (measured: about one Ctrl-C in eight lost in a run of cross5). The
     solve is bounded by its work budget, so holding it costs at most one solve's time. Main thread
-    only: Python runs signal handlers there alone."""
-    if threading.current_thread() is not threading.main_thread():
+    only: Python runs signal handlers there alone; and never over a handler set outside Python, which
+    could not be put back."""
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is None:
         yield
         return
     held: list[int] = []
