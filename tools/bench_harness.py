@@ -70,9 +70,9 @@ def bare(scn, profiles, sim_s: float, in_turn: int = 0) -> float:
     return time.perf_counter() - t0
 
 
-def loop(scenario: str, sim_s: float, extra: list[str], bare_s_per_sim_s: float) -> dict:
+def loop(scenario: str, sim_s: float, extra: list[str]) -> dict:
     """The JSBSim world of the run loop with the closed-form GoStraight planner (overrides ``extra``):
-    sim_s, wall_s, x_real_time, vs_bare (its wall time per simulated second over ``bare_s_per_sim_s``)."""
+    sim_s (simulated, s), wall_s, x_real_time."""
     from harness import scenario as sc
     from harness.run import run_scenario
 
@@ -84,7 +84,7 @@ def loop(scenario: str, sim_s: float, extra: list[str], bare_s_per_sim_s: float)
     r = run_scenario(scn, worlds=("jsbsim",))
     wall = time.perf_counter() - t0
     sim = r.worlds["jsbsim"].info["sim_time_s"]
-    return {"sim_s": sim, "wall_s": wall, "x_real_time": sim / wall, "vs_bare": (wall / sim) / bare_s_per_sim_s}
+    return {"sim_s": sim, "wall_s": wall, "x_real_time": sim / wall}
 
 
 def main() -> int:
@@ -124,7 +124,7 @@ def main() -> int:
         bares.append(bare(scn, profiles, sim_s))
         in_turn.append(bare(scn, profiles, sim_s, ap_ticks))
         for key, extra, _ in variants:
-            runs[key].append(loop(args.scenario, sim_s, extra, 1.0))
+            runs[key].append(loop(args.scenario, sim_s, extra))
     t_bare = min(bares)
     res["bare"] = {"sim_s": sim_s, "wall_s": t_bare, "x_real_time": sim_s / t_bare}
     print(f"bare JSBSim, {len(scn.aircraft)} aircraft: {sim_s:.0f} sim s in {t_bare:.2f} s = {sim_s / t_bare:.0f}x real time")
