@@ -170,15 +170,19 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
                 if fresh:  # nothing flown yet: leave no directory that a re-run would need --resume for
                     _undo_fresh(out, existed)
                 raise
-            progress.note(f"harness sweep: {plan.campaign.name}: {len(pending)} of {len(plan.runs)} runs to fly on "
-                          f"{backend.description}; output in {out}")
+            units = group_tasks(pending)
+            groups = [u for u in units if isinstance(u, TaskGroup)]
+            shared = f" ({sum(len(g.tasks) for g in groups)} of them in {len(groups)} groups that share a linear " \
+                     f"twin)" if groups else ""
+            progress.note(f"harness sweep: {plan.campaign.name}: {len(pending)} of {len(plan.runs)} runs to fly{shared} "
+                          f"on {backend.description}; output in {out}")
 
             def on_record(rec: dict) -> None:
                 log.append(rec)
                 records.append(rec)
                 progress.update(rec)
 
-            drive(backend, group_tasks(pending), on_record)
+            drive(backend, units, on_record)
     except KeyboardInterrupt:
         code = 130
     except SweepStopped as exc:
