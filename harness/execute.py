@@ -61,13 +61,14 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
 
 def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear", "jsbsim"),
             progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
-            keep: str = "full", parallel: bool = True, linear=None) -> dict[str, Any]:
+            keep: str = "full", parallel: bool = True, linear=None, start_memo=None) -> dict[str, Any]:
     """Fly the scenario into an already prepared run_dir and return report.json's content.
 
     keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only).
     parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs).
     linear: the linear twin already flown for a scenario that the twin cannot tell from this one
-    (harness.run.twin_view), as a campaign's runs share it."""
+    (harness.run.twin_view), as a campaign's runs share it. start_memo: the JSBSim world's first planner
+    step shared with the runs before it that started alike (harness/shared_start.py)."""
     from harness import report as rpt
     from harness.audit import solve_timing
     from harness.run import load_profiles, run_scenario, vehicle_limits
@@ -83,7 +84,8 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     with _pool(parallel and set(worlds) == {"linear", "jsbsim"} and full and outs.plots) as pool:
         t = time.perf_counter()
         result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
-                              mirror=mirror, realtime=realtime, parallel=parallel, pool=pool, linear=linear)
+                              mirror=mirror, realtime=realtime, parallel=parallel, pool=pool, linear=linear,
+                              start_memo=start_memo)
         phases["worlds"], t = time.perf_counter() - t, time.perf_counter()
         rep, analyses, rec, plots = _outputs(scn, result, run_dir, limits, full, pool, phases)
     rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,

@@ -125,9 +125,19 @@ TWIN_FREE_PATHS = ("name", "description", "simulation.turbulence", "simulation.w
                    "link", "outputs", "analysis")
 
 
+# Key paths the JSBSim world's start never reads (its state at t = 0 and its planner's setup, so the first
+# planner input): the labels, the turbulence (switched on after the trim), the outputs and the analysis.
+START_FREE_PATHS = ("name", "description", "simulation.turbulence", "outputs", "analysis")
+
+
 def twin_free(path: str) -> bool:
     """Whether the linear twin never reads the scenario key path ``path`` (nor anything under it)."""
     return any(path == p or path.startswith(p + ".") for p in TWIN_FREE_PATHS)
+
+
+def start_free(path: str) -> bool:
+    """Whether the JSBSim world's start never reads the scenario key path ``path`` (nor anything under it)."""
+    return any(path == p or path.startswith(p + ".") for p in START_FREE_PATHS)
 
 
 def twin_view(scn: Scenario) -> str:
@@ -147,11 +157,12 @@ def twin_view(scn: Scenario) -> str:
 def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | None = None,
                   progress: Callable[[float], None] | None = None, mirror: str | None = None,
                   realtime: bool = False, limits: dict[str, VehicleLimits] | None = None,
-                  planner_wind: bool = False) -> WorldResult:
+                  planner_wind: bool = False, start_memo=None) -> WorldResult:
     """Build one world of the scenario with fresh seeded streams and fly it through the loop.
     limits: the planner's envelope per aircraft instead of the profiles' (a counterfactual bound).
     planner_wind: the linear twin's planner bounds airspeed in the scenario's steady wind, as the JSBSim
-    world's does (the twin itself flies in still air): the planning problem of the JSBSim run."""
+    world's does (the twin itself flies in still air): the planning problem of the JSBSim run.
+    start_memo: a harness.shared_start.StartMemo the JSBSim world's first planner step is shared through."""
     seeds = derive_seeds(scn.seed, len(scn.aircraft))
     limits = vehicle_limits(profiles) if limits is None else limits
     sim = scn.simulation
@@ -175,6 +186,8 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
     else:
         raise ValueError(f"unknown world {world!r}; allowed: {', '.join(WORLDS)}")
     planner = resolve_planner(scn.planner.name)(setup)
+    if start_memo is not None and world == "jsbsim":
+        planner = start_memo.wrap(planner, setup)
     res = run_world(w, planner, timeline(scn, realtime=realtime and world == "jsbsim"), progress)
     res.wall_time_s = time.perf_counter() - t0
     return res
@@ -207,7 +220,8 @@ def _linear_in_child(scn: Scenario, warm_plots: bool = False) -> WorldResult:
 
 def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Path | None = None,
                  progress_factory=None, mirror: str | None = None, realtime: bool = False,
-                 parallel: bool = True, pool=None, linear: WorldResult | None = None) -> RunResult:
+                 parallel: bool = True, pool=None, linear: WorldResult | None = None,
+                 start_memo=None) -> RunResult:
     """Run the requested worlds of a scenario with one seed. progress_factory(world, duration_s) -> callable.
 
     parallel: with both worlds, fly the linear twin in a child process beside the JSBSim world (the
@@ -217,14 +231,15 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
     (it is left warm for the plots), else one of its own for the run. linear: the linear twin already
     flown for a scenario with the same :func:`twin_view` (a campaign's runs that differ only in what the
     twin never reads share one); a copy of it is this run's, and only the other worlds fly (unless the
-    planner declares a baseline, whose worlds all fly with the run's)."""
+    planner declares a baseline, whose worlds all fly with the run's). start_memo: see run_one_world
+    (campaign groups; the worlds then fly in this process)."""
     profiles = load_profiles(scn)
     if linear is not None and "linear" in worlds and baseline_scenario(scn) is None:
         import copy
 
         others = tuple(w for w in worlds if w != "linear")
         res = run_scenario(scn, worlds=others, run_dir=run_dir, progress_factory=progress_factory, mirror=mirror,
-                           realtime=realtime, parallel=False) if others else \
+                           realtime=realtime, parallel=False, start_memo=start_memo) if others else \
             RunResult(scenario=scn, worlds={}, run_dir=str(run_dir) if run_dir else None)
         flown = {**res.worlds, "linear": copy.deepcopy(linear)}
         return RunResult(scenario=scn, worlds={w: flown[w] for w in worlds}, run_dir=res.run_dir,
@@ -233,7 +248,7 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
     def fly(s: Scenario, w: str, label: str, rdir: Path | None, mir: str | None, rt: bool) -> WorldResult:
         prog = progress_factory(label, s.simulation.duration_s) if progress_factory else None
         try:
-            return run_one_world(s, w, profiles, rdir, prog, mir, rt)
+            return run_one_world(s, w, profiles, rdir, prog, mir, rt, start_memo=start_memo if s is scn else None)
         finally:
             if prog is not None and hasattr(prog, "close"):
                 prog.close()

@@ -2,12 +2,12 @@
 record each as it finishes, and write the campaign's summary and report.
 
 The sweep process is the only writer of runs.jsonl; workers fly runs (harness/sweep_worker.py), or
-groups of runs that share one linear twin (harness/sweep_groups.py), and return records. The same loop
-drives either executor (harness/sweep_backends.py): keep a window of runs submitted, take the first
-finished, record it durably, submit the next. A run's own failure is a record; a run whose worker
-process dies under it is flown again alone and recorded as a failure when it kills its process again
-(see drive); any other executor error (a lost scheduler, an unwritable disk) stops the sweep with the
-finished runs kept for ``--resume``.
+groups of runs that share their linear twin or first planner step (harness/sweep_groups.py), and
+return records. The same loop drives either executor (harness/sweep_backends.py): keep a window of runs
+submitted, take the first finished, record it durably, submit the next. A run's own failure is a
+record; a run whose worker process dies under it is flown again alone and recorded as a failure when
+it kills its process again (see drive); any other executor error (a lost scheduler, an unwritable disk)
+stops the sweep with the finished runs kept for ``--resume``.
 
 Exit codes: 0 every run finished without failure, 1 some runs failed or the sweep stopped early,
 2 bad input (campaign, --out, --dask), 130 interrupted.
@@ -172,8 +172,8 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
                 raise
             units = group_tasks(pending)
             groups = [u for u in units if isinstance(u, TaskGroup)]
-            shared = f" ({sum(len(g.tasks) for g in groups)} of them in {len(groups)} groups that share a linear " \
-                     f"twin)" if groups else ""
+            shared = f" ({sum(len(g.tasks) for g in groups)} of them in {len(groups)} groups that share their " \
+                     f"linear twin or first planner step)" if groups else ""
             progress.note(f"harness sweep: {plan.campaign.name}: {len(pending)} of {len(plan.runs)} runs to fly{shared} "
                           f"on {backend.description}; output in {out}")
 

@@ -44,8 +44,9 @@ class Task:
 
 @dataclass(frozen=True)
 class TaskGroup:
-    """Runs flown one after another in one worker with one linear twin: they differ only in keys the twin
-    never reads (harness/sweep_groups.py), so it is flown once for all of them."""
+    """Runs flown one after another in one worker: they differ only in keys their linear twin never reads,
+    or (JSBSim world alone) in keys their start never reads (harness/sweep_groups.py), so the twin is flown
+    once for all of them and the JSBSim worlds' first planner step is shared where they start alike."""
 
     tasks: tuple[Task, ...]
 
@@ -148,9 +149,10 @@ def publish_death(task: Task, rec: dict[str, Any]) -> None:
     publish(tmp, runs_dir / task.run.key)
 
 
-def run_task(task: Task, twin=None, view: str | None = None) -> dict[str, Any]:
+def run_task(task: Task, twin=None, view: str | None = None, start_memo=None) -> dict[str, Any]:
     """Fly one run; return its record (failure set, never raised, when the run fails). twin, view: a linear
-    twin already flown and the twin_view of its scenario; the run uses it when its own view is the same."""
+    twin already flown and the twin_view of its scenario; the run uses it when its own view is the same.
+    start_memo: its group's first JSBSim planner steps (harness/shared_start.py)."""
     import json
 
     from harness.campaign import build_scenario
@@ -166,9 +168,13 @@ def run_task(task: Task, twin=None, view: str | None = None) -> dict[str, Any]:
     try:
         scn = build_scenario(task.base_raw, task.generator, run, task.source, task.trusted_planners)
         linear = twin if twin is not None and "linear" in task.worlds and twin_view(scn) == view else None
-        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, parallel=False, linear=linear)
+        hits = start_memo.hits if start_memo is not None else 0
+        rep = execute(scn, tmp, worlds=task.worlds, keep=task.keep, parallel=False, linear=linear,
+                      start_memo=start_memo)
         rec = record_from_report(task, rep, time.perf_counter() - t0)
         rec["twin_shared"] = linear is not None  # its linear twin was flown once for its group
+        # its JSBSim world's first planner step came from an earlier run of its group
+        rec["start_shared"] = start_memo is not None and start_memo.hits > hits
     except Exception as exc:  # noqa: BLE001 - a failing run is recorded and the campaign goes on
         atomic_write(tmp / "error.txt", traceback.format_exc())
         rec = failure_record(task, one_line(exc), time.perf_counter() - t0)
@@ -178,18 +184,22 @@ def run_task(task: Task, twin=None, view: str | None = None) -> dict[str, Any]:
 
 
 def run_group(group: TaskGroup) -> list[dict[str, Any]]:
-    """Fly a group's runs with one linear twin; their records, in the group's order."""
+    """Fly a group's runs with one linear twin (when they fly one) and their JSBSim worlds' first planner
+    step shared where they start alike; their records, in the group's order."""
     from harness.campaign import build_scenario
     from harness.run import load_profiles, run_one_world, twin_view
+    from harness.shared_start import StartMemo
 
     first = group.tasks[0]
     twin = view = None
-    try:
-        scn = build_scenario(first.base_raw, first.generator, first.run, first.source, first.trusted_planners)
-        twin, view = run_one_world(scn, "linear", load_profiles(scn)), twin_view(scn)
-    except Exception:  # noqa: BLE001 - then every run flies its own twin, and fails with its own record
-        twin = view = None
-    return [run_task(t, twin, view) for t in group.tasks]
+    if "linear" in first.worlds:
+        try:
+            scn = build_scenario(first.base_raw, first.generator, first.run, first.source, first.trusted_planners)
+            twin, view = run_one_world(scn, "linear", load_profiles(scn)), twin_view(scn)
+        except Exception:  # noqa: BLE001 - then every run flies its own twin, and fails with its own record
+            twin = view = None
+    memo = StartMemo() if "jsbsim" in first.worlds else None
+    return [run_task(t, twin, view, memo) for t in group.tasks]
 
 
 def run_unit(unit: Task | TaskGroup) -> dict[str, Any] | list[dict[str, Any]]:

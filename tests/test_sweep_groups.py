@@ -57,10 +57,20 @@ def test_runs_differing_only_in_what_the_twin_never_reads_are_grouped(tmp_path):
     assert {k.rsplit(",truth_hz=", 1)[1] for k in keys(units[0])} == {"10,rep=0"}
 
 
-def test_no_groups_without_a_twin_and_none_larger_than_max_group(tmp_path):
+def test_the_jsbsim_world_alone_is_grouped_by_what_its_start_reads(tmp_path):
+    # its start does not read the turbulence: one group per (T_s, rep), as with a twin
     plan = plan_of(tmp_path, worlds="jsbsim")
     units = group_tasks(tasks_for(plan, tmp_path / "runs"))
-    assert len(units) == 12 and not any(isinstance(u, TaskGroup) for u in units)
+    assert [keys(u) for u in units] == [
+        [f"severity={s},T_s={T},rep={r}" for s in (0, 2, 3)] for T in ("4", "5") for r in (0, 1)]
+    # but a wind, a link setting or a lead-in changes its start: no groups
+    plan = plan_of(tmp_path, worlds="jsbsim", seeds=1, axes={"simulation.wind.east_mps": [0.0, 3.0],
+                                                             "link.enabled": [True, False], "simulation.settle_s": [0.0, 5.0]})
+    units = group_tasks(tasks_for(plan, tmp_path / "runs"))
+    assert len(units) == 8 and not any(isinstance(u, TaskGroup) for u in units)
+
+
+def test_no_group_is_larger_than_max_group(tmp_path):
     # 10 runs of one twin: a group of MAX_GROUP and one of the rest
     plan = plan_of(tmp_path, axes={"simulation.turbulence.severity": [0, 1, 2, 3, 4],
                                    "simulation.turbulence.windspeed_20ft_mps": [1.0, 5.0]}, seeds=1)
@@ -75,26 +85,33 @@ def _report(run_dir: Path) -> dict:
 
 
 @pytest.mark.slow
-def test_a_group_gives_each_run_the_report_it_gets_alone(tmp_path):
-    plan = plan_of(tmp_path, axes={"simulation.turbulence.severity": [0, 3]}, seeds=1)
+@pytest.mark.parametrize("worlds", ["both", "jsbsim"])
+def test_a_group_gives_each_run_the_report_it_gets_alone(tmp_path, worlds):
+    plan = plan_of(tmp_path, axes={"simulation.turbulence.severity": [0, 3]}, seeds=1, worlds=worlds)
     alone_dir, group_dir = tmp_path / "alone", tmp_path / "group"
     (unit,) = group_tasks(tasks_for(plan, group_dir))
     assert isinstance(unit, TaskGroup) and len(unit.tasks) == 2
     grouped = run_group(unit)
     alone = [run_task(t) for t in tasks_for(plan, alone_dir)]
-    assert [r["twin_shared"] for r in grouped] == [True, True] and [r["twin_shared"] for r in alone] == [False, False]
+    twin = worlds == "both"
+    assert [r["twin_shared"] for r in grouped] == [twin, twin] and [r["twin_shared"] for r in alone] == [False, False]
+    # the JSBSim world starts alike at both severities: the second run's first planner step is the first's
+    assert [r["start_shared"] for r in grouped] == [False, True] and [r["start_shared"] for r in alone] == [False, False]
+    names = ("linear", "jsbsim") if twin else ("jsbsim",)
     for g, a in zip(grouped, alone):
         assert g["failure"] is None and a["failure"] is None
-        for w in ("linear", "jsbsim"):
+        for w in names:
             for k in ("wall_s", "step_time_mean_s", "step_time_max_s"):
                 g["worlds"][w].pop(k), a["worlds"][w].pop(k)
-        g.pop("wall_s"), a.pop("wall_s"), g.pop("twin_shared"), a.pop("twin_shared")
+        for r in (g, a):
+            r.pop("wall_s"), r.pop("twin_shared"), r.pop("start_shared")
         assert g == a
         assert _report(group_dir / g["key"]) == _report(alone_dir / a["key"])
-    # the test can tell runs apart: the two severities fly different JSBSim worlds over one twin
+    # the test can tell runs apart: the two severities fly different JSBSim worlds from one start
     r0, r3 = (_report(group_dir / r["key"]) for r in grouped)
-    assert r0["worlds"]["linear"] == r3["worlds"]["linear"]
     assert r0["worlds"]["jsbsim"]["min_separation_m"] != r3["worlds"]["jsbsim"]["min_separation_m"]
+    if twin:
+        assert r0["worlds"]["linear"] == r3["worlds"]["linear"]
 
 
 @pytest.mark.slow
@@ -107,6 +124,19 @@ def test_a_run_the_twin_can_tell_apart_flies_its_own(tmp_path):
     assert [r["twin_shared"] for r in grouped] == [True, False]
     (alone,) = [run_task(t) for t in tasks_for(plan, tmp_path / "alone")][1:]
     assert _report(tmp_path / "group" / alone["key"]) == _report(tmp_path / "alone" / alone["key"])
+
+
+@pytest.mark.slow
+def test_a_run_that_starts_otherwise_solves_its_own_first_step(tmp_path):
+    """A JSBSim-alone group formed by hand across a wind (which changes the start): the planner's setup and
+    first input differ, so the second run solves its own first step, and gets its own report."""
+    plan = plan_of(tmp_path, axes={"simulation.wind.east_mps": [0.0, 3.0]}, seeds=1, worlds="jsbsim",
+                   set={"simulation.duration_s": 20})
+    grouped = run_group(TaskGroup(tuple(tasks_for(plan, tmp_path / "group"))))
+    assert [(r["twin_shared"], r["start_shared"]) for r in grouped] == [(False, False), (False, False)]
+    alone = [run_task(t) for t in tasks_for(plan, tmp_path / "alone")]
+    for r in alone:
+        assert _report(tmp_path / "group" / r["key"]) == _report(tmp_path / "alone" / r["key"])
 
 
 def _flight(scn) -> tuple:
