@@ -46,8 +46,8 @@ class StartMemo:
 
 
 class SharedStartPlanner:
-    """``planner`` whose first step comes from the memo when an earlier run had the same setup and first
-    input, and goes into it otherwise; every later step is the planner's own."""
+    """``planner`` whose first step comes from the memo when an earlier run had the same planner class, setup
+    and first input, and goes into it otherwise; every later step is the planner's own."""
 
     def __init__(self, planner, setup, memo: StartMemo) -> None:
         self._planner = planner
@@ -60,7 +60,8 @@ class SharedStartPlanner:
             return self._planner.step(inp)
         self._first = False
         try:
-            key = pickle.dumps((self._setup, inp), protocol=pickle.HIGHEST_PROTOCOL)
+            cls = type(self._planner)
+            key = pickle.dumps((cls.__module__, cls.__qualname__, self._setup, inp), protocol=pickle.HIGHEST_PROTOCOL)
         except Exception:  # noqa: BLE001 - an input that cannot be compared is solved, never shared
             return self._planner.step(inp)
         got = self._memo.take(key)
