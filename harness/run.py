@@ -130,14 +130,18 @@ TWIN_FREE_PATHS = ("name", "description", "simulation.turbulence", "simulation.w
 START_FREE_PATHS = ("name", "description", "simulation.turbulence", "outputs", "analysis")
 
 
+def _within(path: str, paths: tuple[str, ...]) -> bool:
+    return any(path == p or path.startswith(p + ".") for p in paths)
+
+
 def twin_free(path: str) -> bool:
     """Whether the linear twin never reads the scenario key path ``path`` (nor anything under it)."""
-    return any(path == p or path.startswith(p + ".") for p in TWIN_FREE_PATHS)
+    return _within(path, TWIN_FREE_PATHS)
 
 
 def start_free(path: str) -> bool:
     """Whether the JSBSim world's start never reads the scenario key path ``path`` (nor anything under it)."""
-    return any(path == p or path.startswith(p + ".") for p in START_FREE_PATHS)
+    return _within(path, START_FREE_PATHS)
 
 
 def twin_view(scn: Scenario) -> str:
