@@ -47,6 +47,7 @@ would dominate.
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 from typing import Sequence
 
 from aircraft.profile import G0_MPS2, GAIN_NAMES, Profile
@@ -87,6 +88,12 @@ DEFAULT_GAINS: dict[str, float] = {
 }
 assert set(DEFAULT_GAINS) == set(GAIN_NAMES), "gain names out of sync with aircraft.profile.GAIN_NAMES"
 
+# The gains step_floats reads every tick, in the order it unpacks them.
+_TICK_GAINS = ("acc_cmd_max_mps2", "along_cmd_max_mps2", "lat_acc_k", "lat_acc_ki", "roll_ki", "roll_kp", "roll_kd",
+               "yaw_kr", "climb_max_mps", "alt_kp", "alt_guard_m", "speed_weight", "balance_ki", "balance_kp",
+               "pitch_turn_ff", "pitch_kp", "pitch_kd", "throttle_min", "throttle_max", "thr_kp", "thr_turn_ff",
+               "thr_ki")
+
 # Bound on the lateral integral (m/s^2): it corrects biases, never flies the turn itself.
 _LAT_INT_MAX_MPS2 = 0.5
 
@@ -117,7 +124,7 @@ class Autopilot:
         self.dt_s = float(dt_s)
         g = dict(DEFAULT_GAINS)
         g.update(profile.gains)
-        self.gains = g
+        self.gains = MappingProxyType(g)  # read once, here: changing a gain means a new autopilot
         self.wind_ned_mps = tuple(wind)
         self._wind_e, self._wind_n = wind[1], wind[0]
         self._max_bank = profile.max_bank_rad
@@ -128,6 +135,8 @@ class Autopilot:
         self._kpl, self._kdl = wl * wl, 2.0 * g["pos_zeta"] * wl
         self._kpa, self._kda = wa * wa, 2.0 * g["along_zeta"] * wa
         self._slew = math.radians(g["bank_rate_max_dps"]) * self.dt_s
+        # the gains step_floats reads every tick, in its order (a tuple unpacks faster than dict lookups)
+        self._k = tuple(float(g[name]) for name in _TICK_GAINS)
         self._dbg: tuple = ()
         self.reset()
 
@@ -183,7 +192,8 @@ class Autopilot:
         ``Reference.pos_m``), velocity (m/s) and the horizontal acceleration to feed forward (m/s^2, the
         plan's ``preview_s`` ahead). The run loop calls this every tick of every aircraft, so the gains are
         read into locals once and the limits are inline comparisons (each as :func:`_clip`)."""
-        g = self.gains
+        (amax, c, lat_acc_k, lat_acc_ki, roll_ki, roll_kp, roll_kd, yaw_kr, cmax, alt_kp, alt_guard, speed_weight,
+         balance_ki, balance_kp, pitch_turn_ff, pitch_kp, pitch_kd, tlo, thi, thr_kp, thr_turn_ff, thr_ki) = self._k
         dt = self.dt_s
         px, py, _ = state.pos_enu_m.tolist()
         vx, vy, vz = state.vel_enu_mps.tolist()
@@ -229,23 +239,21 @@ class Autopilot:
         a_along = rax * tx + ray * ty + kpa * (ex * tx + ey * ty) + kda * (evx * tx + evy * ty)
         a_lat = rax * nx + ray * ny + kpl * (ex * nx + ey * ny) + kdl * (evx * nx + evy * ny)
         amag = math.hypot(a_along, a_lat)
-        amax = g["acc_cmd_max_mps2"]
         if amag > amax:
             a_along, a_lat = a_along * amax / amag, a_lat * amax / amag
         # The along-track command stays near what thrust can sustain: beyond it the elevator would only
         # trade height for a speed error the plan will not ask of the aircraft (large offsets, recoveries).
-        c = g["along_cmd_max_mps2"]
         a_along = -c if a_along < -c else c if a_along > c else a_along
         am_along = amx * tx + amy * ty
         am_lat = amx * nx + amy * ny
 
         # -- lateral: acceleration -> bank -> aileron ------------------------------------------------------
         e_lat = a_lat - am_lat
-        bank_raw = math.atan((a_lat + g["lat_acc_k"] * e_lat + self._i_lat) / G0_MPS2)
+        bank_raw = math.atan((a_lat + lat_acc_k * e_lat + self._i_lat) / G0_MPS2)
         bank_target = -max_bank if bank_raw < -max_bank else max_bank if bank_raw > max_bank else bank_raw
         # Anti-windup: the lateral integral stops while the bank limit holds it back.
         if not ((bank_raw >= max_bank and e_lat > 0) or (bank_raw <= -max_bank and e_lat < 0)):
-            i_lat = self._i_lat + g["lat_acc_ki"] * e_lat * dt
+            i_lat = self._i_lat + lat_acc_ki * e_lat * dt
             self._i_lat = -_LAT_INT_MAX_MPS2 if i_lat < -_LAT_INT_MAX_MPS2 else (
                 _LAT_INT_MAX_MPS2 if i_lat > _LAT_INT_MAX_MPS2 else i_lat)
         slew = self._slew
@@ -253,19 +261,18 @@ class Autopilot:
         self._bank_cmd += -slew if d_bank < -slew else slew if d_bank > slew else d_bank
         bank_cmd = self._bank_cmd
         e_phi = bank_cmd - phi
-        i_roll = self._i_roll + g["roll_ki"] * e_phi * dt
+        i_roll = self._i_roll + roll_ki * e_phi * dt
         self._i_roll = i_roll = -0.3 if i_roll < -0.3 else 0.3 if i_roll > 0.3 else i_roll  # aileron units
-        aileron = g["roll_kp"] * e_phi - g["roll_kd"] * state.p_radps + i_roll
+        aileron = roll_kp * e_phi - roll_kd * state.p_radps + i_roll
 
         # -- turn coordination: yaw rate to the coordinated value -------------------------------------------
         sphi = math.sin(phi)
         r_coord = G0_MPS2 / va * sphi
-        rudder = self._rudder0 + g["yaw_kr"] * (state.r_radps - r_coord)
+        rudder = self._rudder0 + yaw_kr * (state.r_radps - r_coord)
 
         # -- energy: flight-path angle and along-track acceleration ---------------------------------------
         e_h = rpz - state.agl_m
-        cmax = g["climb_max_mps"]
-        hdot_cmd = rvz + g["alt_kp"] * e_h
+        hdot_cmd = rvz + alt_kp * e_h
         hdot_cmd = -cmax if hdot_cmd < -cmax else cmax if hdot_cmd > cmax else hdot_cmd
         s_gam = hdot_cmd / va
         gamma_cmd = math.asin(-0.5 if s_gam < -0.5 else 0.5 if s_gam > 0.5 else s_gam)
@@ -275,33 +282,33 @@ class Autopilot:
         e_acc = (a_along - am_along) / G0_MPS2  # rad-equivalent: the flight-path change that gives it
         # Height guard: beyond alt_guard_m of height error the elevator's speed share fades out, reaching 0
         # (plain altitude hold) at twice the guard, so trading height for speed stays bounded.
-        share = 2.0 - abs(e_h) / g["alt_guard_m"]
-        s = g["speed_weight"] * (0.0 if share < 0.0 else 1.0 if share > 1.0 else share)
+        share = 2.0 - abs(e_h) / alt_guard
+        s = speed_weight * (0.0 if share < 0.0 else 1.0 if share > 1.0 else share)
 
         # elevator: the balance between height and speed
         e_bal = (1.0 - s) * e_gamma - s * e_acc
-        i_bal = self._i_bal + g["balance_ki"] * e_bal * dt
+        i_bal = self._i_bal + balance_ki * e_bal * dt
         self._i_bal = i_bal = -max_pitch if i_bal < -max_pitch else max_pitch if i_bal > max_pitch else i_bal
-        pitch_cmd = (1.0 - s) * gamma_cmd + i_bal + g["balance_kp"] * e_bal + g["pitch_turn_ff"] * load
+        pitch_cmd = (1.0 - s) * gamma_cmd + i_bal + balance_kp * e_bal + pitch_turn_ff * load
         pitch_cmd = -max_pitch if pitch_cmd < -max_pitch else max_pitch if pitch_cmd > max_pitch else pitch_cmd
         q_turn = G0_MPS2 / va * sphi * math.tan(phi) if cphi > 0.3 else 0.0
         # Nose-down positive: more pitch wanted -> negative elevator.
-        elevator = -(g["pitch_kp"] * (pitch_cmd - theta) - g["pitch_kd"] * (state.q_radps - q_turn))
+        elevator = -(pitch_kp * (pitch_cmd - theta) - pitch_kd * (state.q_radps - q_turn))
 
         # throttle: the total energy rate
-        tlo, thi = g["throttle_min"], g["throttle_max"]
         e_energy = G0_MPS2 * (e_gamma + e_acc)  # m/s^2 of specific energy rate over airspeed
-        throttle_raw = self._i_thr + g["thr_kp"] * e_energy + g["thr_turn_ff"] * load
+        throttle_raw = self._i_thr + thr_kp * e_energy + thr_turn_ff * load
         throttle = tlo if throttle_raw < tlo else thi if throttle_raw > thi else throttle_raw
         # Anti-windup: integrate only while not pushing further into a saturated limit.
         if not ((throttle_raw >= thi and e_energy > 0) or (throttle_raw <= tlo and e_energy < 0)):
-            i_thr = self._i_thr + g["thr_ki"] * e_energy * dt
+            i_thr = self._i_thr + thr_ki * e_energy * dt
             self._i_thr = tlo if i_thr < tlo else thi if i_thr > thi else i_thr
 
         self._dbg = (a_along, a_lat, tx, ty, nx, ny, am_along, am_lat, bank_cmd, pitch_cmd, hdot_cmd, e_h)
+        # positional: a frozen dataclass's keyword construction costs a third more, every tick
         return ControlCommands(
-            aileron=-1.0 if aileron < -1.0 else 1.0 if aileron > 1.0 else aileron,
-            elevator=-1.0 if elevator < -1.0 else 1.0 if elevator > 1.0 else elevator,
-            rudder=-1.0 if rudder < -1.0 else 1.0 if rudder > 1.0 else rudder,
-            throttle=throttle,
+            -1.0 if aileron < -1.0 else 1.0 if aileron > 1.0 else aileron,  # aileron
+            -1.0 if elevator < -1.0 else 1.0 if elevator > 1.0 else elevator,  # elevator
+            -1.0 if rudder < -1.0 else 1.0 if rudder > 1.0 else rudder,  # rudder
+            throttle,
         )

@@ -205,6 +205,8 @@ class JSBSimAircraft:
             pm.get_node("fcs/rudder-cmd-norm"),
         )
         self._thr_nodes = tuple(pm.get_node(p) for p in thr)
+        self._cmd_setters = tuple(n.set_double_value for n in self._cmd_nodes)
+        self._thr_setters = tuple(n.set_double_value for n in self._thr_nodes)
         self._vc_node = pm.get_node("velocities/vc-kts")
         self._wow_node = pm.get_node("gear/wow")
         self._run = fdm.run
@@ -281,15 +283,17 @@ class JSBSimAircraft:
     def apply(self, cmd: ControlCommands) -> None:
         """Set the FCS commands (held until the next call); values are clipped to their ranges."""
         a, e, r, t = cmd.aileron, cmd.elevator, cmd.rudder, cmd.throttle
-        if not (math.isfinite(a) and math.isfinite(e) and math.isfinite(r) and math.isfinite(t)):
+        isfinite = math.isfinite
+        if not (isfinite(a) and isfinite(e) and isfinite(r) and isfinite(t)):
             raise ValueError(f"non-finite control command {cmd!r}")
-        na, ne, nr = self._cmd_nodes
-        na.set_double_value(min(1.0, max(-1.0, a)))
-        ne.set_double_value(min(1.0, max(-1.0, e)))
-        nr.set_double_value(min(1.0, max(-1.0, r)))
-        t = min(1.0, max(0.0, t))
-        for n in self._thr_nodes:
-            n.set_double_value(t)
+        # called every autopilot tick of every aircraft: the clips as inline comparisons, not min/max calls
+        set_a, set_e, set_r = self._cmd_setters
+        set_a(-1.0 if a < -1.0 else 1.0 if a > 1.0 else a)
+        set_e(-1.0 if e < -1.0 else 1.0 if e > 1.0 else e)
+        set_r(-1.0 if r < -1.0 else 1.0 if r > 1.0 else r)
+        t = 0.0 if t < 0.0 else 1.0 if t > 1.0 else t
+        for set_t in self._thr_setters:
+            set_t(t)
 
     def reset_clock(self) -> None:
         """Set the simulated time to 0 (s) without touching the state: a lead-in flown before the

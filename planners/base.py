@@ -121,44 +121,71 @@ class Plan:
 
     def reference_xy(self, t_s: float) -> tuple[float, float, float, float, float, float]:
         """(px, py, vx, vy, ax, ay) at time t_s as Python floats (m, m/s, m/s^2): what :meth:`reference`
-        gives, for callers on a per-tick path (every autopilot tick of every aircraft), where building
-        numpy 2-vectors costs more than the arithmetic itself."""
-        tau = t_s - self.t0_s
-        n = self.n_steps
-        if tau <= 0.0:
-            # Before the time base: the plan's first sample is the best reference there is.
-            px, py = self.positions_m[0].tolist()
-            vx, vy = self.velocities_mps[0].tolist()
-            return px, py, vx, vy, 0.0, 0.0
-        j = int(tau // self.dt_s)
-        if j >= n:
-            vx, vy = self.velocities_mps[n].tolist()
-            px, py = self.positions_m[n].tolist()
-            d = tau - n * self.dt_s
-            return px + vx * d, py + vy * d, vx, vy, 0.0, 0.0
-        tj = tau - j * self.dt_s
-        ax, ay = self.accels_mps2[j].tolist()
-        px, py = self.positions_m[j].tolist()
-        vx, vy = self.velocities_mps[j].tolist()
-        h = 0.5 * tj * tj
-        return px + vx * tj + ax * h, py + vy * tj + ay * h, vx + ax * tj, vy + ay * tj, ax, ay
+        gives. A caller that samples one plan many times (every autopilot tick) keeps a :meth:`sampler`."""
+        return PlanSampler(self).reference_xy(t_s)
 
     def accel_xy(self, t_s: float) -> tuple[float, float]:
-        """(ax, ay) at time t_s (m/s^2): the last two of :meth:`reference_xy`, without the position and
-        velocity (the autopilot's feed-forward samples the acceleration a lag ahead, every tick)."""
-        tau = t_s - self.t0_s
-        if tau <= 0.0:
-            return 0.0, 0.0
-        j = int(tau // self.dt_s)
-        if j >= self.n_steps:
-            return 0.0, 0.0
-        ax, ay = self.accels_mps2[j].tolist()
-        return ax, ay
+        """(ax, ay) at time t_s (m/s^2): the last two of :meth:`reference_xy`."""
+        return PlanSampler(self).accel_xy(t_s)
+
+    def sampler(self) -> "PlanSampler":
+        """The plan's samples as Python floats, for sampling it on a per-tick path."""
+        return PlanSampler(self)
 
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Positions (len(times), 2) at the given times (m)."""
         return np.array([self.reference(float(t))[0] for t in np.asarray(times_s)])
 
+
+
+class PlanSampler:
+    """One :class:`Plan` sampled at times t (s): its samples converted once to Python floats, because the
+    autopilot samples its plan every tick of every aircraft and numpy's per-element access costs more there
+    than the arithmetic. ``plan`` is the plan it was built from (the plan must not change afterwards)."""
+
+    __slots__ = ("plan", "_t0", "_dt", "_n", "_pos", "_vel", "_acc")
+
+    def __init__(self, plan: Plan) -> None:
+        self.plan = plan
+        self._t0, self._dt = plan.t0_s, plan.dt_s
+        self._n = plan.n_steps
+        self._pos = plan.positions_m.tolist()
+        self._vel = plan.velocities_mps.tolist()
+        self._acc = plan.accels_mps2.tolist()
+
+    def reference_xy(self, t_s: float) -> tuple[float, float, float, float, float, float]:
+        """(px, py, vx, vy, ax, ay) at t_s (m, m/s, m/s^2), exact between samples: before the time base the
+        first sample (no acceleration), past the last one constant velocity."""
+        tau = t_s - self._t0
+        n = self._n
+        if tau <= 0.0:
+            # Before the time base: the plan's first sample is the best reference there is.
+            px, py = self._pos[0]
+            vx, vy = self._vel[0]
+            return px, py, vx, vy, 0.0, 0.0
+        j = int(tau // self._dt)
+        if j >= n:
+            vx, vy = self._vel[n]
+            px, py = self._pos[n]
+            d = tau - n * self._dt
+            return px + vx * d, py + vy * d, vx, vy, 0.0, 0.0
+        tj = tau - j * self._dt
+        ax, ay = self._acc[j]
+        px, py = self._pos[j]
+        vx, vy = self._vel[j]
+        h = 0.5 * tj * tj
+        return px + vx * tj + ax * h, py + vy * tj + ay * h, vx + ax * tj, vy + ay * tj, ax, ay
+
+    def accel_xy(self, t_s: float) -> tuple[float, float]:
+        """(ax, ay) at t_s (m/s^2): the last two of :meth:`reference_xy`."""
+        tau = t_s - self._t0
+        if tau <= 0.0:
+            return 0.0, 0.0
+        j = int(tau // self._dt)
+        if j >= self._n:
+            return 0.0, 0.0
+        ax, ay = self._acc[j]
+        return ax, ay
 
 @dataclass(frozen=True)
 class PlannerSetup:

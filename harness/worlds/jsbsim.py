@@ -16,7 +16,7 @@ import numpy as np
 from aircraft.state import AircraftState
 from harness.result import Track
 from harness.worlds.base import Measurement, WorldOutput
-from planners.base import Plan, PlannerOutput, VehicleState
+from planners.base import Plan, PlannerOutput, PlanSampler, VehicleState
 
 # A decoded state older than this at a planner step counts as stale (GLOBAL_POSITION_INT comes at 5 Hz).
 STALE_STATE_S = 1.0
@@ -72,6 +72,7 @@ class JSBSimWorld:
         self._bank_cmd = {v: 0.0 for v in self.ids}
         self._states: dict[str, AircraftState] = {}
         self._own: dict[str, Plan] = {}
+        self._samplers: dict[str, PlanSampler] = {}  # the plan each autopilot flies, sampled
         for v in self.ids:
             s0 = self._ac[v].state()
             self._own[v] = straight_plan(v, 0.0, s0.pos_enu_m[:2], s0.vel_enu_mps[:2], T_s)
@@ -84,9 +85,11 @@ class JSBSimWorld:
     def _pre_tick(self, m: int, active: frozenset) -> None:
         """Everything at the start of tick m: read states, detect divergence, sample truth, run the link."""
         t = m / self.tick_hz
-        for v in list(self._alive):
-            self._states[v] = self._ac[v].state()
-            why = self._ac[v].divergence()
+        states, acs = self._states, self._ac
+        for v in list(self._alive):  # a copy: a diverged aircraft leaves it
+            ac = acs[v]
+            states[v] = ac.state()
+            why = ac.divergence()
             if why:
                 self._new_div[v] = f"{why} at t={t:.1f}s"
                 self._alive.remove(v)
@@ -101,12 +104,16 @@ class JSBSimWorld:
     def _autopilot(self, m: int) -> None:
         t = m / self.tick_hz
         link = self._link
+        samplers = self._samplers
         for v in self._alive:
             plan = (link.vehicle_plan(v) if link is not None else None) or self._own[v]
-            px, py, vx, vy, _, _ = plan.reference_xy(t)
+            sp = samplers.get(v)
+            if sp is None or sp.plan is not plan:
+                sp = samplers[v] = plan.sampler()
+            px, py, vx, vy, _, _ = sp.reference_xy(t)
             ap = self._ap[v]
             # the plan's acceleration one airframe lag ahead: the flown acceleration switches with the plan
-            ax, ay = plan.accel_xy(t + ap.preview_s)
+            ax, ay = sp.accel_xy(t + ap.preview_s)
             self._ac[v].apply(ap.step_floats(self._states[v], px, py, self._z[v], vx, vy, 0.0, ax, ay))
             self._bank_cmd[v] = ap.bank_cmd_rad
 
