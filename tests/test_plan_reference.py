@@ -28,6 +28,12 @@ def test_reference_forms_agree_and_follow_the_zoh_motion(acc, t0, dt, u):
     p, v, a = plan.reference(t)
     assert (px, py, vx, vy, ax, ay) == (*p.tolist(), *v.tolist(), *a.tolist())
     assert plan.accel_xy(t) == (ax, ay)
+    # one sampler kept across many ticks (as the run loop keeps one per plan) gives every sample exactly
+    sp = plan.sampler()
+    for tt in (t0 - 1.0, t, t0 + 0.5 * dt, t, t0 + (plan.n_steps + 2) * dt, t):
+        p, v, a = plan.reference(tt)
+        assert sp.reference_xy(tt) == (*p.tolist(), *v.tolist(), *a.tolist())
+        assert sp.accel_xy(tt + 0.3) == tuple(plan.reference(tt + 0.3)[2].tolist())
     tau = t - t0
     if tau <= 0:
         assert (px, py, vx, vy, ax, ay) == (*plan.positions_m[0], *plan.velocities_mps[0], 0.0, 0.0)
