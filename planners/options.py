@@ -64,6 +64,10 @@ class MilpOptions(BaseModel):
       The defaults (local_radius 0.5, mip_min_gain 2) are measured against full solves by python
       tools/bench_planner.py --levers (tools/results/levers.json); local_radius None with mip_min_gain 1
       is exact.
+    milp_backoff: anchored route sub-problems only: after a MILP that found nothing better than the
+      anchored plan, the vehicle's next MILPs wait 1, 2, 4, ... planner steps, at most this many, while
+      its sub-problem keeps its shape (lanes, terminal, orderings, avoidance binaries); the anchored plan
+      is flown meanwhile (planners/milp_backoff.py). 0 = the MILP every step the bounds call for it.
     polygon_sides: sides of the speed/force polygons (multiple of 4 keeps per-axis bounds tight).
     min_speed_sides: sides of the inner polygon of the minimum speed.
     input_weight: weight of the secondary sum|u| cost relative to one arrival step (< 1).
@@ -98,6 +102,7 @@ class MilpOptions(BaseModel):
     strategy: Literal["anchored", "full"] = "anchored"
     local_radius: float | None = Field(default=0.5, ge=0.0)
     mip_min_gain: int = Field(default=2, ge=1)
+    milp_backoff: int = Field(default=8, ge=0)
     polygon_sides: int = Field(default=8, ge=4)
     min_speed_sides: int = Field(default=8, ge=3)
     input_weight: float = Field(default=0.0, ge=0.0, lt=1.0)

@@ -29,6 +29,7 @@ from planners.checks import candidate_from
 from planners.common import (Other, check_reachable, init_budget, intake, online_budget, pair_bounds, pair_separation,
                              plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance, traj_to_plan)
 from planners.linear_model import simulate
+from planners.milp_backoff import MilpBackoff
 from planners.problem import Traj, VehicleModel
 from planners.route import Route
 from planners.route_problem import Choice, RouteOther, lane_of
@@ -52,12 +53,13 @@ class RouteState:
     """Per vehicle: its route, the leg it is on, the goal the route was made for, whether it is flown as a
     route (from a plan made when its goal was beyond reach until it arrives)."""
 
-    def __init__(self) -> None:
+    def __init__(self, max_steps: int = 0) -> None:
         self.routes: dict[str, Route] = {}
         self.leg: dict[str, int] = {}
         self.goal: dict[str, np.ndarray] = {}
         self.on_route: set[str] = set()  # solved as route sub-problems until they arrive
         self.offset: dict[str, float] = {}  # distance between its offset lanes (m), see offset_step
+        self.backoff = MilpBackoff(max_steps)  # when each vehicle's MILP runs again (planners/milp_backoff.py)
 
 
 def beyond_reach(vm: VehicleModel, x: np.ndarray, goal: np.ndarray, G_tol: float) -> bool:
@@ -193,6 +195,8 @@ def _round(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, go
         ro = _others(planner, p, inp.t_s, new, heard, active, goals)
         prev = planner._plans.get(p)
         scratch = p in planner._replan or prev is None
+        if scratch:
+            rs.backoff.forget(p)
         route = rs.routes[p]
         if p not in rs.offset:
             rs.offset[p] = offset_step(setup, vm)
@@ -217,7 +221,7 @@ def _round(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, go
         # with routes uses the same eight-face avoidance (planners/route_avoidance.py)
         tr, choice, st = solve_route(vm, x[p], goals[p], G_plan, G_tol, lanes if on_route else (), ro, cand, choice,
                                      setup, opts, inp.step, planner.tol, inp.t_s, budget, gap, w_in,
-                                     route.lanes[rs.leg[p]])
+                                     route.lanes[rs.leg[p]], rs.backoff)
         lane = None if choice.arrives else lanes[choice.lane].index
         continuing = lane is not None
         if scratch:
@@ -249,7 +253,7 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
         raise ValueError("routes beyond the horizon's reach need planner.horizon >= 3 (the candidate's "
                          "deadbeat correction takes two steps)")
     if planner._route is None:
-        planner._route = RouteState()
+        planner._route = RouteState(planner.opts.milp_backoff)
     rs: RouteState = planner._route
     G_tol = setup.goal_tolerance_m
     got = intake("dmpc", inp, planner.order, planner._arrived, planner._goals, planner.models, G_tol, planner.tol)

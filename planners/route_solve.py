@@ -27,7 +27,8 @@ from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
 from planners.arrival_bounds import arrival_bound, earliest_arrival, progress_bound
 from planners.route_avoidance import localize8
-from planners.solve import NEIGHBOURHOOD, OPTIMAL, SMALL_GAIN
+from planners.milp_backoff import MilpBackoff
+from planners.solve import NEIGHBOURHOOD, OPTIMAL, RESTING, SMALL_GAIN
 from planners.terminal import forward_speed, snap_to_lane
 
 # Cost (steps) within which a candidate at the progress bound is kept without a model: what one step of
@@ -111,7 +112,8 @@ def _own_arrival(vm, x0, goal, G, H, lane, tol, lpb, seed, j_hi=None) -> tuple[i
 def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_arrive: float,
                 lanes: tuple[Lane, ...], others: list[RouteOther], cand: Traj | None, cand_choice: Choice | None,
                 setup: PlannerSetup, opts: MilpOptions, step: int, tol: float, t_s: float,
-                budget: Budget, gap: float, input_weight: float, ref: Lane) -> tuple[Traj, Choice, SolveStats]:
+                budget: Budget, gap: float, input_weight: float, ref: Lane,
+                backoff: MilpBackoff | None = None) -> tuple[Traj, Choice, SolveStats]:
     """One route sub-problem at time t_s (s).
 
     Its horizon is the full one while the plan ends on a lane (options ``lanes``; arrival too where the
@@ -119,8 +121,10 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
     empty, as in planners/solve.py). Lateral travel is charged across the leg ``ref``. The MILP's gap is
     absolute (``gap`` steps): the objective carries the rest of the route. With ``opts.local_radius``
     the MILP is a neighbourhood search around the best plan so far (planners/anchored.py:localize, and
-    its minimum-speed sectors kept). Never raises on a bad state: with no plan at all it flies the
-    candidate (or constant velocity) and says so (infeasible)."""
+    its minimum-speed sectors kept). ``backoff``: the vehicles' MILP waits after MILPs that found nothing
+    better (planners/milp_backoff.py); while the MILP waits, the anchored plan is kept (status RESTING).
+    Never raises on a bad state: with no plan at all it flies the candidate (or constant velocity) and says
+    so (infeasible)."""
     t0 = time.perf_counter()
     arriving = cand is not None and cand_choice is not None and cand_choice.arrives
     if arriving:
@@ -231,6 +235,19 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         if xa is not None:
             offer(*extract(bd, vv, term, xa))
 
+    def shape() -> tuple:
+        """What makes a MILP that found nothing likely to find nothing again (planners/milp_backoff.py)."""
+        return (tuple((l.index, l.offset) for l in lanes), None if best[1] is None else best[1].lane,
+                len(term.schedules), bd.n_bin_avoid)
+
+    def may_wait() -> bool:
+        """The back-off applies: an anchored sub-problem with a checked candidate and a plan in hand,
+        arrival out of reach (the MILP that finds the first arriving plan never waits)."""
+        return backoff is not None and cand_ok and anchored and not allow_arrival and best[0] is not None
+
+    def resting() -> bool:
+        return may_wait() and backoff.resting(vm.name, step, shape())
+
     if cand is not None and cand_ok:
         best[:] = [cand, cand_choice, np.inf, start(bd, vv, term, cand, cand_choice)]
         if best[3] is None:
@@ -255,7 +272,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                 bound = -np.inf  # arriving within the horizon may be possible: let the MILP look
             else:
                 bound = lower_bound(vm, x0, lanes, H)  # closed form first; the LP relaxation if it is not enough
-                if best[2] - bound >= opts.mip_min_gain:
+                if best[2] - bound >= opts.mip_min_gain and not resting():  # (resting: the plan is kept anyway)
                     xr, infeas = session().solve({}, {})
                     bound = max(bound, objective(bd, xr) if xr is not None else (np.inf if infeas else -np.inf))
             extra["relaxation_bound"] = bound
@@ -264,6 +281,13 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
                 extra["solved_by"] = "anchored LP"
                 return best[0], best[1], stats(OPTIMAL if best[2] - bound <= 1e-6 else SMALL_GAIN, best[1],
                                                gap_=max(best[2] - bound, 0.0) / max(abs(best[2]), 1e-9))
+    may_rest = may_wait()
+    if may_rest and resting():
+        if lp is not None:
+            work += lp.work
+        extra["solved_by"] = "anchored LP (MILP resting)"
+        rb = extra.get("relaxation_bound", -np.inf)
+        return best[0], best[1], stats(RESTING, best[1], gap_=max(best[2] - rb, 0.0) / max(abs(best[2]), 1e-9))
     extra["solved_by"] = "MILP"
     n_fixed = 0
     # the minimum-speed sectors of the incumbent (or, with none, of flying straight on) are kept, except
@@ -303,6 +327,8 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         if x_seed is not None:
             polish(x_seed, res.x)  # its terminal with the candidate's faces and sectors: often straighter
         extra["milp_improved"] = best[0] is not before
+        if may_rest:
+            backoff.ran(vm.name, step, shape(), best[0] is not before)
     if lp is not None:
         work += lp.work
     if best[0] is not None:

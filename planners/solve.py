@@ -21,10 +21,12 @@ from planners.solution import extract, start_vector
 
 
 # Statuses of a sub-problem solved without fallback: proven optimal ("Optimal"), optimal within the
-# neighbourhood the MILP was restricted to (options.local_radius), or the best plan so far kept because
-# the bounds leave less than options.mip_min_gain steps to gain.
+# neighbourhood the MILP was restricted to (options.local_radius), the best plan so far kept because
+# the bounds leave less than options.mip_min_gain steps to gain, or kept while a route sub-problem's MILP
+# waits after finding nothing better (options.milp_backoff).
 OPTIMAL, NEIGHBOURHOOD, SMALL_GAIN = "Optimal", "Optimal (neighbourhood)", "Kept: gain below mip_min_gain"
-SOLVED_STATUSES = (OPTIMAL, NEIGHBOURHOOD, SMALL_GAIN)
+RESTING = "Kept: MILP resting"
+SOLVED_STATUSES = (OPTIMAL, NEIGHBOURHOOD, SMALL_GAIN, RESTING)
 
 
 @dataclass
