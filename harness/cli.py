@@ -5,10 +5,8 @@ Exit codes: 0 success, 2 bad input (scenario, profile, arguments), 1 a run that 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
-import time
 from pathlib import Path
 
 
@@ -100,20 +98,35 @@ def cmd_view(args) -> int:
     return view(args.run)
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from harness.sweep import cmd_sweep  # imported for its command only: the others need none of it
+
+    return cmd_sweep(args)
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from harness.calibrate import cmd_calibrate
+
+    return cmd_calibrate(args)
+
+
 def main(argv: list[str] | None = None) -> int:
     from harness.scenario import ScenarioError
 
     args = _build_parser().parse_args(argv)
-    from harness.calibrate import cmd_calibrate
-    from harness.sweep import cmd_sweep
-
-    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": cmd_sweep,
-               "calibrate": cmd_calibrate}[args.cmd]
+    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep,
+               "calibrate": _cmd_calibrate}[args.cmd]
     try:
         return handler(args)
     except ScenarioError as exc:
         print(f"harness {args.cmd}: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # Whoever read the output went away (`harness run ... | head`): nobody is left to tell. Point stdout
+        # at /dev/null so that the interpreter's last flush does not fail again, and exit as a process that
+        # SIGPIPE ended would (128 + 13). A run cut short this way leaves its directory marked partial.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except Exception as exc:  # noqa: BLE001 - bad input from profiles/planners becomes one line, not a traceback
         if type(exc).__name__ in ("ProfileError", "UnknownPlannerError", "ValueError", "AircraftInitError"):
             print(f"harness {args.cmd}: {' '.join(str(exc).split())}", file=sys.stderr)

@@ -64,3 +64,16 @@ def test_ctrl_c_keeps_the_partial_run_and_exits_130(tmp_path):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert (out / "PARTIAL").exists() and not (out / "report.json").exists()
+
+
+def test_a_reader_that_goes_away_is_no_internal_error(tmp_path):
+    """`harness run ... | head`: when stdout's reader has gone, the run says nothing more and exits as
+    SIGPIPE would (141), without an 'internal error' line; the run itself is complete."""
+    r, w = os.pipe()
+    os.close(r)  # the reader is gone before the first line
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"),
+                        "--out", str(out), *FAST], stdout=w, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    os.close(w)
+    assert p.returncode == 141 and p.stderr == "", p.stderr
+    assert (out / "report.json").exists()
