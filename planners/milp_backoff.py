@@ -3,8 +3,8 @@
 A vehicle held behind others on its route (a crossing it must let pass first) keeps the same best plan for
 minutes: its candidate is the last plan one step on, the bounds leave a few steps of possible gain that the
 ordering will not grant, and the MILP, called every step the bounds allow a gain, proves every step that
-the anchored plan stands. In disturbed flight that is most of a long route's solver work (long5 in the
-JSBSim world: 49 MILPs in a row for one aircraft, from 0 to 240 s, 44 of them finding nothing).
+the anchored plan stands. In disturbed flight that is nearly half of a long route's solver time (long5 in
+the JSBSim world: 49 MILPs in a row for one aircraft, from 0 to 240 s, 44 of them finding nothing).
 
 So after a MILP that improves nothing, the vehicle's next MILPs wait 1, 2, 4, ... planner steps (at most
 ``max_steps``) while its sub-problem keeps its *shape*: the lanes offered, the terminal of its best plan,
