@@ -94,17 +94,25 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
 
 
 def truth_csv(world: WorldResult) -> str:
-    """t_s,aircraft,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps in the planner's local ENU frame, active samples only."""
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["t_s", "aircraft", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"])
+    """t_s,aircraft,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps in the planner's local ENU frame, active samples only,
+    in time order (aircraft by id within a time)."""
     rows = []
     for vid, tr in world.tracks.items():
-        for i in np.flatnonzero(tr.active):
-            rows.append((tr.t_s[i], vid, *tr.pos_m[i], *tr.vel_mps[i]))
+        act = np.flatnonzero(tr.active)
+        field = _csv_field(vid)
+        # Python floats from tolist(): formatting numpy scalars one by one costs twice as much (a long
+        # route's truth is 100,000 rows and more)
+        pv = np.hstack([tr.pos_m[act], tr.vel_mps[act]]).tolist()
+        rows.extend((t, vid, field, *r) for t, r in zip(tr.t_s[act].tolist(), pv))
     rows.sort(key=lambda r: (round(r[0], 6), r[1]))
-    for r in rows:
-        w.writerow([f"{r[0]:.3f}", r[1], *(f"{x:.3f}" for x in r[2:])])
+    fmt = "%.3f,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n"
+    return "t_s,aircraft,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n" + "".join(fmt % (r[0], *r[2:]) for r in rows)
+
+
+def _csv_field(text: str) -> str:
+    """``text`` as one CSV field, quoted as the csv module quotes it where it must be."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="").writerow([text])
     return buf.getvalue()
 
 
