@@ -23,6 +23,15 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
+def _tight(fig) -> None:
+    """fig.tight_layout()'s subplot parameters, set without leaving a layout engine on the figure: with one
+    set (tight_layout leaves a placeholder), savefig runs the whole figure's draw once more, not rendering,
+    before it renders it: 0.80-0.81 against 0.86-0.97 s for cross5's three figures. The same PNG bytes."""
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    TightLayoutEngine().execute(fig)
+
+
 def figures(result: RunResult, analyses: Mapping[str, WorldAnalysis]) -> list[tuple[str, bytes]]:
     import matplotlib
 
@@ -63,7 +72,7 @@ def figures(result: RunResult, analyses: Mapping[str, WorldAnalysis]) -> list[tu
         ax.set_ylabel("north (km)")
         ax.set_aspect("equal")
         ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
+    _tight(fig)
     out.append(("trajectories.png", _png(fig)))
 
     fig, axes = plt.subplots(len(names), 1, figsize=(10, 3.8 * len(names)), squeeze=False, sharex=True)
@@ -82,7 +91,7 @@ def figures(result: RunResult, analyses: Mapping[str, WorldAnalysis]) -> list[tu
         ax.set_ylabel("separation (m)")
         ax.legend(fontsize=7, ncol=2 if len(an.series) > 6 else 1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[-1, 0].set_xlabel("t (s)")
-    fig.tight_layout()
+    _tight(fig)
     out.append(("separation.png", _png(fig)))
 
     fig, axes = plt.subplots(len(names), 1, figsize=(10, 3.4 * len(names)), squeeze=False, sharex=True)
@@ -94,6 +103,6 @@ def figures(result: RunResult, analyses: Mapping[str, WorldAnalysis]) -> list[tu
         ax.set_ylabel("||w||_inf / F_w")
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     axes[-1, 0].set_xlabel("t (s)")
-    fig.tight_layout()
+    _tight(fig)
     out.append(("disturbance.png", _png(fig)))
     return out
