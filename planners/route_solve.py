@@ -50,13 +50,14 @@ def lane_cost(vm: VehicleModel, tr: Traj, lane: Lane, H: int, input_weight: floa
 
 
 def lower_bound(vm: VehicleModel, x0: np.ndarray, lanes: tuple[Lane, ...], H: int,
-                caps: list[float] | None = None) -> float:
+                caps: list[float] | None = None, progress: list[float] | None = None) -> float:
     """No plan ending on any of ``lanes`` costs less (steps). caps: per lane, an along-track position (m)
-    no plan ending on it can pass (:func:`ordering_caps`), or none."""
+    no plan ending on it can pass (:func:`ordering_caps`), or none. progress: the lanes' progress bounds
+    (:func:`progress_bound`, m) when the caller has them already."""
     k = cost_scale(vm)
     out = []
     for i, l in enumerate(lanes):
-        ub = progress_bound(vm, x0, l, H)
+        ub = progress_bound(vm, x0, l, H) if progress is None else progress[i]
         if caps is not None:
             ub = min(ub, caps[i])
         out.append(H + 1 + k * l.rest_m + offset_cost(l) + k * max(0.0, l.length_m - ub))
@@ -136,8 +137,24 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
         lo, hi = reach_boxes(vm, x0, H)
         a_start = [float(np.sum(np.minimum(l.d * lo[H], l.d * hi[H])) - l.d @ l.origin) - 1.0 for l in lanes]
 
+    # Per lane, computed once: the candidate's check needs its own lane's, the model every lane's.
+    lane_scheds: dict[int, list[Schedule]] = {}
+
+    def lane_orderings(i: int) -> list[Schedule]:
+        if i not in lane_scheds:
+            lane_scheds[i] = [Schedule(i, sc.name, sc.conflict, sc.cols) for sc in
+                              orderings(vm, lanes[i:i + 1], others, setup, G_arrive, t_s + H * vm.T_s, a_start[i:i + 1])]
+        return lane_scheds[i]
+
     def all_orderings():
-        return orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s, a_start) if lanes else []
+        return [sc for i in range(len(lanes)) for sc in lane_orderings(i)]
+
+    progress: list[float] = []
+
+    def lanes_bound(caps=None) -> float:
+        if not progress:
+            progress.extend(progress_bound(vm, x0, l, H) for l in lanes)
+        return lower_bound(vm, x0, lanes, H, caps, progress)
 
     cand_ok = False
     scheds = None
@@ -146,9 +163,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
             own = []
         else:
             # the candidate is checked against its own lane's orderings only (the others' are not its)
-            i = cand_choice.lane
-            own = [Schedule(i, sc.name, sc.conflict, sc.cols) for sc in
-                   orderings(vm, lanes[i:i + 1], others, setup, G_arrive, t_s + H * vm.T_s, a_start[i:i + 1])]
+            own = lane_orderings(cand_choice.lane)
         viol = check(vm, cand, cand_choice, lanes, own, goal, G_plan, others, tol)
         cand_ok = not viol
         if viol:
@@ -180,14 +195,14 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
             return cand, cand_choice, stats(OPTIMAL, cand_choice, gap_=0.0)
         if not arriving and lanes and j_own is None:
             c_cand = lane_cost(vm, cand, lanes[cand_choice.lane], H, input_weight, ref)
-            lb = lower_bound(vm, x0, lanes, H)
+            lb = lanes_bound()
             extra["progress_gap"] = c_cand - lb
             if c_cand > lb + _BOUND_TOL:
                 # held back by an ordering? the orderings that leave one side only cap the progress
                 scheds = all_orderings()
                 a_hi = [float(np.sum(np.maximum(l.d * lo[H], l.d * hi[H])) - l.d @ l.origin) + 1.0 for l in lanes]
                 caps = ordering_caps(lanes, scheds, a_hi, forward_speed(vm), vm.v_radius_mps, tol)
-                lb = lower_bound(vm, x0, lanes, H, caps)
+                lb = lanes_bound(caps)
                 extra["progress_gap"] = c_cand - lb
             if c_cand <= lb + _BOUND_TOL:
                 extra["solved_by"] = "progress bound"
@@ -271,7 +286,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
             elif allow_arrival:
                 bound = -np.inf  # arriving within the horizon may be possible: let the MILP look
             else:
-                bound = lower_bound(vm, x0, lanes, H)  # closed form first; the LP relaxation if it is not enough
+                bound = lanes_bound()  # closed form first; the LP relaxation if it is not enough
                 if best[2] - bound >= opts.mip_min_gain and not resting():  # (resting: the plan is kept anyway)
                     xr, infeas = session().solve({}, {})
                     bound = max(bound, objective(bd, xr) if xr is not None else (np.inf if infeas else -np.inf))
