@@ -128,14 +128,13 @@ class Plan:
         """(ax, ay) at time t_s (m/s^2): the last two of :meth:`reference_xy`."""
         return PlanSampler(self).accel_xy(t_s)
 
-    def sampler(self) -> "PlanSampler":
+    def sampler(self) -> PlanSampler:
         """The plan's samples as Python floats, for sampling it on a per-tick path."""
         return PlanSampler(self)
 
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Positions (len(times), 2) at the given times (m)."""
         return np.array([self.reference(float(t))[0] for t in np.asarray(times_s)])
-
 
 
 class PlanSampler:
@@ -186,6 +185,7 @@ class PlanSampler:
             return 0.0, 0.0
         ax, ay = self._acc[j]
         return ax, ay
+
 
 @dataclass(frozen=True)
 class PlannerSetup:
