@@ -30,7 +30,9 @@ def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float] | None:
     den = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # The interval holds p; at k = 0 or k = n its end meets p only up to rounding (0 of 3: a lower end of
+    # 1e-17), and an end on the wrong side of p is a negative error bar, which matplotlib refuses.
+    return min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half))
 
 
 def quantiles(values: Iterable[float | None]) -> dict[str, float] | None:

@@ -140,6 +140,27 @@ def test_wilson_interval_known_values():
     assert wilson(0, 0) is None
 
 
+def test_wilson_interval_holds_its_rate_and_the_rates_figure_draws_every_group():
+    """The interval contains k/n for every k <= n (at k = 0 or n only rounding could put an end past it: 0 of 3
+    gave a lower end of 1e-17, a negative error bar, and the sweep ended in an error after all its runs)."""
+    from harness.campaign_report import rates_figure
+
+    for n in range(1, 301):
+        for k in range(n + 1):
+            lo, hi = wilson(k, n)
+            assert 0.0 <= lo <= k / n <= hi <= 1.0, (k, n)
+
+    def group(value, held, n):
+        return {"value": value, "failed": 0, "worlds": {"jsbsim": {
+            "n": n, "verdicts": {"held": held, "held_although_assumption_broke": n - held},
+            "held_rate": held / n, "held_wilson95": list(wilson(held, n))}}}
+
+    summary = {"worlds": ["jsbsim"], "axes": ["simulation.turbulence.severity"],
+               "marginals": {"simulation.turbulence.severity": [group(0, 3, 3), group(3, 0, 3), group(4, 10, 10)]}}
+    png = rates_figure(summary)
+    assert png is not None and png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_quantiles_skip_missing_values():
     q = quantiles([None, 3.0, 1.0, float("nan"), 2.0])
     assert q == {"min": 1.0, "p05": 1.1, "p50": 2.0, "p95": 2.9, "max": 3.0}
