@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import json
+import os
 import sys
 from collections import Counter, deque
 from pathlib import Path
@@ -194,7 +195,15 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
             backend.close(cancel=code != 0)
     summary = summarize(plan, records, str(out))
     atomic_write(out / "summary.json", json.dumps(summary, indent=1))
-    write_report(out, summary, [r for r in records if r["key"] in {x.key for x in plan.runs}])
+    try:
+        write_report(out, summary, [r for r in records if r["key"] in {x.key for x in plan.runs}])
+    except Exception as exc:  # noqa: BLE001 - the runs are stored; a failing report must not read as bad input
+        if os.environ.get("HARNESS_DEBUG"):
+            raise
+        print(f"harness sweep: internal error writing the report ({type(exc).__name__}: {' '.join(str(exc).split())[:200]}); "
+              f"the {summary['runs_done']} finished runs are recorded in {out}: --resume writes the report again",
+              file=stream)
+        return 1
     if not quiet:
         print_summary(summary, out, stream=sys.stdout)
     if code == 130:

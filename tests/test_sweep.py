@@ -221,3 +221,26 @@ def test_both_worlds_fly_on_dask_workers(tmp_path):
     got, ref = records(tmp_path / "dask"), records(tmp_path / "local")
     assert all(set(r["worlds"]) == {"linear", "jsbsim"} for r in got)
     assert comparable(got) == comparable(ref)
+
+
+def test_a_report_that_fails_keeps_the_runs_and_resume_writes_it(tmp_path, monkeypatch):
+    """An error while writing the campaign's report (after all its runs) is an internal error with the way
+    back, not a bad-input line: the runs are stored, and --resume writes the report from them."""
+    import harness.campaign_report as report
+
+    camp = campaign(tmp_path, seeds=1, axes={"simulation.linear_disturbance.mode": ["random"]},
+                    set={"simulation.duration_s": 20})
+    out, err = tmp_path / "out", io.StringIO()
+    real = report.write_report
+
+    def broken(*args, **kwargs):
+        raise ValueError("a figure could not be drawn")
+
+    monkeypatch.setattr(report, "write_report", broken)
+    assert sweep(camp, out, workers=1, stream=err, quiet=True) == 1
+    line = err.getvalue().strip().splitlines()[-1]
+    assert "internal error writing the report (ValueError: a figure could not be drawn)" in line and "--resume" in line
+    assert len(records(out)) == 1 and not (out / "report.md").exists()
+    monkeypatch.setattr(report, "write_report", real)
+    assert sweep(camp, out, workers=1, resume=True, quiet=True) == 0
+    assert (out / "report.md").exists()
