@@ -17,8 +17,55 @@ VERDICT_COLOURS = {"held": "#2e7d32", "held_although_assumption_broke": "#f9a825
                    "lost_assumptions_held": "#b71c1c", "lost_no_guarantee": "#7b1fa2", "diverged": "#424242"}
 
 
+# An axis with more numeric values than this (a sampled, continuous axis: every run its own value) is drawn
+# binned or per run: one bar or box per value is unreadable at a campaign's 60 samples.
+MAX_VALUES = 12
+BINS = 6
+
+
 def _label(v: Any) -> str:
+    if isinstance(v, float):
+        return format(v, ".4g")  # a sampled value to 4 digits: 7.752, not 7.752040805590973
     return v if isinstance(v, str) else json.dumps(v)
+
+
+def _numeric(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _continuous(values: Sequence[Any]) -> bool:
+    """Many numeric values: drawn binned (rates) or per run (separation, colours), not one by one."""
+    return len(values) > MAX_VALUES and all(_numeric(v) for v in values)
+
+
+def _binned(rows: list[dict], worlds: Sequence[str]) -> list[dict]:
+    """A continuous axis's per-value rows (summary marginals) summed into BINS equal-width bins of its range:
+    rows of the same form, the value a "[lo, hi)" label, the held rate's Wilson interval of the bin."""
+    from harness.campaign_summary import wilson
+
+    vals = np.array([float(r["value"]) for r in rows])
+    edges = np.linspace(vals.min(), vals.max(), BINS + 1)
+    idx = np.clip(np.searchsorted(edges, vals, side="right") - 1, 0, BINS - 1)
+    out = []
+    for b in range(BINS):
+        members = [r for r, i in zip(rows, idx) if i == b]
+        if not members:
+            continue
+        ws = {}
+        for w in worlds:
+            verdicts: dict[str, int] = {}
+            for r in members:
+                for k, c in r["worlds"][w]["verdicts"].items():
+                    verdicts[k] = verdicts.get(k, 0) + c
+            n = sum(r["worlds"][w]["n"] for r in members)
+            held = sum(r["worlds"][w]["held"] for r in members)
+            ci = wilson(held, n)
+            ws[w] = {"n": n, "verdicts": verdicts, "held": held, "held_rate": held / n if n else None,
+                     "held_wilson95": list(ci) if ci else None}
+        close = "]" if b == BINS - 1 else ")"
+        out.append({"value": f"[{edges[b]:.3g}, {edges[b + 1]:.3g}{close}", "binned": True,
+                    "failed": sum(r.get("failed", 0) for r in members), "worlds": ws})
+    return out
 
 
 def _png(fig) -> bytes:
@@ -39,6 +86,10 @@ def rates_figure(summary: dict) -> bytes | None:
         for j, a in enumerate(axes):
             ax = grid[i][j]
             rows = summary["marginals"][a] if a else [{"value": "all", **summary["all"]}]
+            if a and all(_numeric(r["value"]) for r in rows):
+                rows = sorted(rows, key=lambda r: r["value"])  # a numeric axis reads left to right
+                if _continuous([r["value"] for r in rows]):
+                    rows = _binned(rows, worlds)
             x = np.arange(len(rows))
             bottom = np.zeros(len(rows))
             for verdict, colour in VERDICT_COLOURS.items():
@@ -54,7 +105,9 @@ def rates_figure(summary: dict) -> bytes | None:
                     ax.errorbar(k, st["held_rate"], yerr=[[st["held_rate"] - lo], [hi - st["held_rate"]]],
                                 color="black", capsize=3, lw=1)
                 ax.text(k, 1.02, f"n={st['n']}" + (f", {r['failed']} failed" if r.get("failed") else ""), ha="center", fontsize=7)
-            ax.set_xticks(x, [_label(r["value"]) for r in rows], fontsize=8)
+            binned = any(r.get("binned") for r in rows)
+            ax.set_xticks(x, [_label(r["value"]) for r in rows], fontsize=7 if binned else 8,
+                          rotation=25 if binned else 0, ha="right" if binned else "center")
             ax.set_ylim(0, 1.1)
             ax.set_xlabel(a.rsplit(".", 1)[-1] if a else "")
             ax.set_ylabel(f"{w}: fraction of runs")
@@ -74,6 +127,9 @@ def separation_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
 
     worlds = summary["worlds"]
     groups = summary["groups"]
+    sampled = [a for a in summary["axes"] if _continuous([r["value"] for r in summary["marginals"][a]])]
+    if sampled:
+        return _separation_per_run(summary, records, sampled[0])
     fig = Figure(figsize=(max(5.0, 0.7 * len(groups) + 2), 2.8 * len(worlds)), constrained_layout=True)
     grid = fig.subplots(len(worlds), 1, squeeze=False)
     labels = [_group_label(g["axes"]) for g in groups]
@@ -100,6 +156,33 @@ def separation_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
     return _png(fig)
 
 
+def _separation_per_run(summary: dict, records: Sequence[dict], axis: str) -> bytes:
+    """Minimum separation minus L of every run against a sampled axis's value, coloured by verdict (with a
+    continuous axis every run is its own axis-value combination)."""
+    from matplotlib.figure import Figure
+
+    worlds = summary["worlds"]
+    fig = Figure(figsize=(7.0, 2.8 * len(worlds)), constrained_layout=True)
+    grid = fig.subplots(len(worlds), 1, squeeze=False)
+    for i, w in enumerate(worlds):
+        ax = grid[i][0]
+        seen = set()
+        for r in records:
+            ws = r.get("worlds", {}).get(w)
+            if r.get("failure") or ws is None or ws["min_separation_m"] is None:
+                continue
+            v = ws["verdict"]
+            ax.plot(r["axes"][axis], ws["min_separation_m"] - r["separation_L_m"], "o", ms=4,
+                    color=VERDICT_COLOURS.get(v, "#000000"), label=None if v in seen else v)
+            seen.add(v)
+        ax.axhline(0.0, color="#b71c1c", lw=1, ls="--", label="L (separation required)")
+        ax.set_xlabel(axis.rsplit(".", 1)[-1])
+        ax.set_ylabel(f"{w}: min sep - L (m)")
+        ax.legend(fontsize=7)
+    fig.suptitle("Minimum separation against L, per run", fontsize=10)
+    return _png(fig)
+
+
 def scatter_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
     """JSBSim vs linear minimum separation per run (only when both worlds flew)."""
     from matplotlib.figure import Figure
@@ -114,8 +197,15 @@ def scatter_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
     fig = Figure(figsize=(5.2, 4.6), constrained_layout=True)
     ax = fig.subplots()
     first = summary["axes"][0] if summary["axes"] else None
-    values = sorted({json.dumps(p[2]["axes"][first]) for p in pts}) if first else ["all"]
     cmap = __import__("matplotlib").colormaps["viridis"]
+    if first and _continuous(sorted({p[2]["axes"][first] for p in pts})):
+        # a sampled axis: its value as a colour scale, not one legend entry per run
+        sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, c=[p[2]["axes"][first] for p in pts],
+                        cmap=cmap)
+        fig.colorbar(sc, ax=ax, label=first.rsplit(".", 1)[-1])
+        values = []
+    else:
+        values = sorted({json.dumps(p[2]["axes"][first]) for p in pts}) if first else ["all"]
     for n, v in enumerate(values):
         sel = [p for p in pts if not first or json.dumps(p[2]["axes"][first]) == v]
         ax.scatter([p[0] for p in sel], [p[1] for p in sel], s=14, color=cmap(n / max(1, len(values) - 1)),
