@@ -198,7 +198,8 @@ def scatter_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
     ax = fig.subplots()
     first = summary["axes"][0] if summary["axes"] else None
     cmap = __import__("matplotlib").colormaps["viridis"]
-    if first and _continuous(sorted({p[2]["axes"][first] for p in pts})):
+    distinct = {json.dumps(p[2]["axes"][first]): p[2]["axes"][first] for p in pts} if first else {}
+    if _continuous(list(distinct.values())):
         # a sampled axis: its value as a colour scale, not one legend entry per run
         sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, c=[p[2]["axes"][first] for p in pts],
                         cmap=cmap)

@@ -52,3 +52,18 @@ def test_the_figures_of_a_sampled_campaign_draw_without_a_warning():
 def test_values_are_labelled_to_four_digits():
     assert _label(7.752040805590973) == "7.752" and _label(-0.8487) == "-0.8487"
     assert _label(3) == "3" and _label("worst_case") == "worst_case" and _label(True) == "true"
+
+
+def test_an_axis_of_list_values_still_draws():
+    """Grid values can be lists (planner.options.wind_mps: [[3, 0], [0, 3]]): neither sorted nor hashed."""
+    axis = "planner.options.wind_mps"
+    records, rows = [], []
+    for k, v in enumerate([[3.0, 0.0], [0.0, 3.0]]):
+        w = {"verdict": "held", "min_separation_m": 510.0 + k}
+        records.append({"key": f"k{k}", "axes": {axis: v}, "failure": None, "separation_L_m": 500.0,
+                        "worlds": {"linear": dict(w), "jsbsim": dict(w)}})
+        st = {"n": 1, "verdicts": {"held": 1}, "held": 1, "held_rate": 1.0, "held_wilson95": list(wilson(1, 1))}
+        rows.append({"value": v, "axes": {axis: v}, "n": 1, "failed": 0, "worlds": {"linear": st, "jsbsim": st}})
+    summary = {"worlds": ["linear", "jsbsim"], "axes": [axis], "marginals": {axis: rows}, "groups": [dict(r) for r in rows]}
+    for png in (rates_figure(summary), separation_figure(summary, records), scatter_figure(summary, records)):
+        assert png is not None and png[:4] == b"\x89PNG"
