@@ -10,7 +10,8 @@ from harness import campaign
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPECTED_RUNS = {"cross5_turbulence": 200, "cross5_guarantee": 80, "cross5_wind": 60, "headon2_link": 80,
-                 "paper_crossing": 120, "paper4_light": 40, "cross5_light": 80, "paper4_guarantee": 60}
+                 "paper_crossing": 120, "paper4_light": 40, "cross5_light": 80, "paper4_guarantee": 60,
+                 "long5_backoff": 12}
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "campaigns").glob("*.yaml")), ids=lambda p: p.stem)
