@@ -195,12 +195,13 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
             backend.close(cancel=code != 0)
     summary = summarize(plan, records, str(out))
     atomic_write(out / "summary.json", json.dumps(summary, indent=1))
+    keys = {x.key for x in plan.runs}
     try:
-        write_report(out, summary, [r for r in records if r["key"] in {x.key for x in plan.runs}])
+        write_report(out, summary, [r for r in records if r["key"] in keys])
     except Exception as exc:  # noqa: BLE001 - the runs are stored; a failing report must not read as bad input
         if os.environ.get("HARNESS_DEBUG"):
             raise
-        print(f"harness sweep: internal error writing the report ({type(exc).__name__}: {' '.join(str(exc).split())[:200]}); "
+        print(f"harness sweep: internal error writing the report ({one_line(exc)[:240]}); "
               f"the {summary['runs_done']} finished runs are recorded in {out}: --resume writes the report again",
               file=stream)
         return 1
