@@ -55,15 +55,29 @@ def progress_bound(vm: VehicleModel, x0: np.ndarray, lane: Lane, H: int) -> floa
     upper bound (a Lagrangian one); the least over the lambdas that put w along a face normal (where the
     least one lies when the force bound does not bind) and a grid is taken. (Without the lambda term the
     bound would allow flying along a polygon vertex that is faster than the lane's direction.)"""
-    lam, w, m = speed_sums(vm, x0, lane, H)
-    d = lane.d
+    return progress_bounds(vm, x0, (lane,), H)[0]
+
+
+def progress_bounds(vm: VehicleModel, x0: np.ndarray, lanes, H: int) -> list[float]:
+    """:func:`progress_bound` of each of ``lanes`` (m). Everything but the lane's along- and cross-track
+    coordinates of x0 depends on its direction only, so parallel lanes (a leg and its offsets) share it:
+    the same floats as one call per lane, at a third of the cost for a leg with four offsets."""
     v0 = np.asarray(x0[2:], float)
-    gd = vm.G @ d
-    ok = gd > 1e-12
-    s_max = float(np.min((vm.limits.v_max_mps - vm.margins.c_at(H) + vm.G[ok] @ vm.wind) / gd[ok]))
-    s_max = min(s_max, float(np.max(m[:, H - 1])))
-    tot = (w @ v0) / 2.0 + np.sum(m[:, :H - 1], axis=1) + s_max / 2.0
-    return float(np.min(lane.along(x0[:2]) + vm.T_s * tot + lam * lane.cross(x0[:2])))
+    shared: dict[bytes, tuple] = {}
+    out = []
+    for lane in lanes:
+        d = lane.d
+        key = d.tobytes()
+        if key not in shared:
+            lam, w, m = speed_sums(vm, x0, lane, H)
+            gd = vm.G @ d
+            ok = gd > 1e-12
+            s_max = float(np.min((vm.limits.v_max_mps - vm.margins.c_at(H) + vm.G[ok] @ vm.wind) / gd[ok]))
+            s_max = min(s_max, float(np.max(m[:, H - 1])))
+            shared[key] = (lam, (w @ v0) / 2.0 + np.sum(m[:, :H - 1], axis=1) + s_max / 2.0)
+        lam, tot = shared[key]
+        out.append(float(np.min(lane.along(x0[:2]) + vm.T_s * tot + lam * lane.cross(x0[:2]))))
+    return out
 
 
 def arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, lane: Lane, H: int,

@@ -70,7 +70,10 @@ def pair_bounds(setup: PlannerSetup, vp: VehicleModel, vq: VehicleModel, age: in
     """Lb[j] = L' + a_p(j) + a_q(j + age), j = 0..n (m): what p keeps from a plan of q made ``age`` steps
     ago (0: both made now, the centralized margins; see planners/margins.py:pair_margin_decentralized)."""
     Lp = pair_separation(setup, vp, vq)
-    return np.array([Lp + vp.margins.a_at(j) + vq.margins.a_at(j + age) for j in range(n + 1)])
+    # (Lp + a_p) + a_q elementwise: the same floats as the sums one by one (every sub-problem, every pair)
+    j = np.arange(n + 1)
+    a_p, a_q = vp.margins.a, vq.margins.a
+    return (Lp + a_p[np.minimum(j, len(a_p) - 1)]) + a_q[np.minimum(j + age, len(a_q) - 1)]
 
 
 def online_budget(setup: PlannerSetup, opts: MilpOptions) -> Budget:

@@ -331,6 +331,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
         if goal_sectors and not soft:
             d = goal - x0[:2]
             toward = int(np.argmax(vm.G_in @ d)) if np.any(d) else None
+        d_all = np.array([mg.d_at(i) for i in range(H)])
+        block = RowBlock(bd)
         for j in range(1, H + 1):
             thr = vmin + mg.c_at(j)
             half = vm.f_axis_mps2 * j * T * (3.0 if soft else 1.0)
@@ -341,7 +343,7 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             gmin = vm.G_in @ ctr - np.abs(vm.G_in) @ hw
             gmax = vm.G_in @ ctr + np.abs(vm.G_in) @ hw
             # tighter: |v_j - v_0|_2 <= T sum_i F_rad(i), F_rad the vertex radius of the force polygon
-            f_rad = (lim.f_max_mps2 - np.array([mg.d_at(i) for i in range(j)])) / np.cos(np.pi / n)
+            f_rad = (lim.f_max_mps2 - d_all[:j]) / np.cos(np.pi / n)
             rj = T * float(np.sum(f_rad)) * (3.0 if soft else 1.0)
             gmin = np.maximum(gmin, vm.G_in @ v0 - rj)
             gmax = np.minimum(gmax, vm.G_in @ v0 + rj)
@@ -362,10 +364,11 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
                 M = thr - gmin[i] + (2.0 * vmin if s is not None else 0.0)
                 cols = [xcols[j, 2], xcols[j, 3], yc] + ([s] if s is not None else [])
                 vals = [vm.G_in[i, 0], vm.G_in[i, 1], -M] + ([vmin] if s is not None else [])
-                bd.add_bigm_rows([cols], [vals], [thr - M + gw[i]], [int(yc)])
-            m.add_row(ycols, np.ones(len(faces)), lo=1.0)
+                block.row(cols, vals, thr - M + gw[i], INF, int(yc))
+            block.row(ycols, np.ones(len(faces)), 1.0, INF)
             bd.groups.append([int(c) for c in ycols])
             bd.fixed_bins.extend(int(c) for c in ycols)
+        block.flush()  # (the rows of every step in one call: the same rows, in the same order)
 
     # arrival binaries and the tightened terminal box
     s = bd.slack("terminal")

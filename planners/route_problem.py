@@ -146,16 +146,16 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
         m.add_row([g, rx[0], rx[1], c], [1.0, k * lane.d[0], k * lane.d[1], -Mg], lo=k * (lane.length_m + dO) - Mg)
         m.add_row([g, rx[0], rx[1], c], [1.0, -k * lane.d[0], -k * lane.d[1], -Mg], lo=-k * (lane.length_m + dO) - Mg)
     for o in others:
-        Lb = np.array([o.other.Lb[min(j, len(o.other.Lb) - 1)] for j in range(H + 1)])
+        Lb = o.other.Lb[np.minimum(np.arange(H + 1), len(o.other.Lb) - 1)]
         if o.other.rq.shape[0] >= min(H, o.other.T_q) + 1:
             add_avoidance8(bd, vv, Lb, o.other.rq, o.other.T_q, term.avoid_groups)
     if scheds is None:
         scheds = orderings(vm, lanes, others, setup, G_arrive, t_s + H * vm.T_s)
+    a_rng = [tuple(_range(lane.d, lo, hi) - lane.d @ lane.origin) for lane in lanes]  # (a_lo, a_hi) per lane
     for sc0 in scheds:
         sc = Schedule(lane=sc0.lane, name=sc0.name, conflict=sc0.conflict, cols=(None, None))
         lane, c = lanes[sc.lane], lam[sc.lane]
-        a_lo, a_hi = _range(lane.d, lo, hi) - lane.d @ lane.origin
-        cols_ = _add_schedule(bd, vv, lane, c, sc.conflict, (a_lo, a_hi), (s_fwd, v_rad), tol)
+        cols_ = _add_schedule(bd, vv, lane, c, sc.conflict, a_rng[sc.lane], (s_fwd, v_rad), tol)
         if cols_ is None:
             m.ub[c] = 0.0  # neither order is possible on this lane
             continue
@@ -165,20 +165,29 @@ def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_a
 
 
 def orderings(vm: VehicleModel, lanes: tuple[Lane, ...], others: list[RouteOther], setup, G_arrive: float,
-              t_H: float, a_start: list[float] | None = None) -> list[Schedule]:
+              t_H: float, a_start: list[float] | None = None, memo: dict | None = None) -> list[Schedule]:
     """The conflict region of every lane option against every other vehicle's continuation that can come
     within its box E after the horizon's end t_H (s); see planners/terminal.py. a_start: per lane, the
-    least along-track position the plan can end at (m; default none)."""
+    least along-track position the plan can end at (m; default none). memo: a dict the calls of one
+    sub-problem share (the same ``others``): each other's continuation at t_H and its region E depend on
+    the lane's direction only, the same for a leg and its offset lanes."""
+    memo = {} if memo is None else memo
     out = []
     for i, lane in enumerate(lanes):
         a_end = lane_end(vm, lane, G_arrive)
         a0 = a_start[i] if a_start is not None else -np.inf
+        d_key = lane.d.tobytes()
         for o in others:
             if o.ray is None:
                 continue
-            ray = o.ray.moved_to(t_H)
-            beta = pair_separation(setup, vm, o.vm) + vm.margins.a[-1] + o.vm.margins.a[-1]
-            nrm, thr = exclusion_region(beta, vm.T_s, lane.d, speed_range(vm), ray.d, speed_range(o.vm))
+            key = (d_key, id(o), t_H)
+            got = memo.get(key)
+            if got is None:
+                ray = o.ray.moved_to(t_H)
+                beta = pair_separation(setup, vm, o.vm) + vm.margins.a[-1] + o.vm.margins.a[-1]
+                got = memo[key] = (ray, *exclusion_region(beta, vm.T_s, lane.d, speed_range(vm), ray.d,
+                                                          speed_range(o.vm)))
+            ray, nrm, thr = got
             q = conflict_region(lane, ray, nrm, thr, a_end, a0)
             if not q.empty:
                 out.append(Schedule(lane=i, name=o.other.name, conflict=q, cols=(None, None)))

@@ -25,7 +25,7 @@ from planners.route import Lane
 from planners.route_problem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule, build, check,
                                     cost_scale, extract, lane_of, objective, offset_cost, orderings, start)
 from planners.anchored import own_arrival_bound, relaxed_arrival_bound
-from planners.arrival_bounds import arrival_bound, earliest_arrival, progress_bound
+from planners.arrival_bounds import arrival_bound, earliest_arrival, progress_bound, progress_bounds
 from planners.route_avoidance import localize8
 from planners.milp_backoff import MilpBackoff
 from planners.solve import NEIGHBOURHOOD, OPTIMAL, RESTING, SMALL_GAIN
@@ -139,11 +139,13 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
 
     # Per lane, computed once: the candidate's check needs its own lane's, the model every lane's.
     lane_scheds: dict[int, list[Schedule]] = {}
+    ordering_memo: dict = {}
 
     def lane_orderings(i: int) -> list[Schedule]:
         if i not in lane_scheds:
             lane_scheds[i] = [Schedule(i, sc.name, sc.conflict, sc.cols) for sc in
-                              orderings(vm, lanes[i:i + 1], others, setup, G_arrive, t_s + H * vm.T_s, a_start[i:i + 1])]
+                              orderings(vm, lanes[i:i + 1], others, setup, G_arrive, t_s + H * vm.T_s,
+                                        a_start[i:i + 1], ordering_memo)]
         return lane_scheds[i]
 
     def all_orderings():
@@ -153,7 +155,7 @@ def solve_route(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: floa
 
     def lanes_bound(caps=None) -> float:
         if not progress:
-            progress.extend(progress_bound(vm, x0, l, H) for l in lanes)
+            progress.extend(progress_bounds(vm, x0, lanes, H))
         return lower_bound(vm, x0, lanes, H, caps, progress)
 
     cand_ok = False

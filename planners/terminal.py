@@ -250,7 +250,8 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     A, b = list(rows[~flat]), list((thr - n_c)[~flat])
     A.append(np.array([0.0, -1.0]))
     b.append(0.0)
-    if math.isfinite(ray.leave_m):
+    bounded_nu = math.isfinite(ray.leave_m)
+    if bounded_nu:
         if ray.leave_m < 0:
             return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
         A.append(np.array([0.0, 1.0]))
@@ -264,7 +265,7 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     A, b = np.array(A), np.array(b)
     scale = 1.0 + float(np.max(np.abs(b)))
     # every pair of boundary lines, intersected in closed form (Cramer's rule); keep the feasible points
-    i, j = np.triu_indices(len(b), 1)
+    i, j = _line_pairs(len(b))
     det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
     ok = np.abs(det) >= _GEOM_EPS
     i, j, det = i[ok], j[ok], det[ok]
@@ -273,15 +274,42 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     if z.shape[0] == 0:
         return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
     # (a vertex where more than two lines meet comes more than once: once is enough)
-    verts = np.unique(np.round(z / (_GEOM_EPS * scale)), axis=0, return_index=True)[1]
-    verts = z[np.sort(verts)]
+    verts = z[_first_of_each(np.round(z / (_GEOM_EPS * scale)))]
+    if bounded_nu and math.isfinite(a_end) and math.isfinite(a_start):
+        # no direction (x, y) of unit length has -x, x, -y and y all <= _GEOM_EPS: no recession
+        return Conflict(verts, np.zeros((0, 2)), ray.speed)
     r = np.column_stack([-A[:, 1], A[:, 0]])  # the boundary lines' directions, both ways
     r = np.vstack([r, -r])
     r = r / np.linalg.norm(r, axis=1)[:, None]
     r = r[np.all(r @ A.T <= _GEOM_EPS, axis=1)]
     if r.shape[0] > 1:
-        r = r[np.sort(np.unique(np.round(r * 1e9), axis=0, return_index=True)[1])]
+        r = r[_first_of_each(np.round(r * 1e9))]
     return Conflict(verts, r.reshape(-1, 2), ray.speed)
+
+
+# The index pairs (i < j) of n lines, for the n a conflict region has (8 faces less the flat ones, plus at
+# most 4 bounds): np.triu_indices builds an n x n mask each call, a fifth of the region's time.
+_LINE_PAIRS = tuple(tuple(np.triu_indices(n, 1)) for n in range(17))
+for _ij in _LINE_PAIRS:
+    for _a in _ij:
+        _a.setflags(write=False)
+del _ij, _a
+
+
+def _line_pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return _LINE_PAIRS[n] if n < len(_LINE_PAIRS) else np.triu_indices(n, 1)
+
+
+def _first_of_each(keys: np.ndarray) -> list[int]:
+    """The indices of the rows of ``keys`` (k, 2) that no earlier row equals, in order: what
+    np.unique(keys, axis=0, return_index=True) gives once sorted, at a tenth of its cost for a few rows."""
+    seen: set[tuple[float, float]] = set()
+    out = []
+    for k, row in enumerate(map(tuple, keys.tolist())):
+        if row not in seen:
+            seen.add(row)
+            out.append(k)
+    return out
 
 
 def snap_to_lane(vm: VehicleModel, tr: Traj, lane: Lane) -> Traj:
