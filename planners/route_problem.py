@@ -23,8 +23,8 @@ from planners.milp import INF
 from planners.problem import Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.route import Lane, on_lane
 from planners.solution import start_vector
-from planners.route_avoidance import add_avoidance8, check_pair8, pair_ok8
-from planners.terminal import (Conflict, Ray, conflict_region, exclusion_region, forward_speed, lane_end,
+from planners.route_avoidance import FACES8, add_avoidance8, check_pair8, pair_ok8
+from planners.terminal import (Conflict, Ray, conflict_regions, exclusion_region, forward_speed, lane_end,
                                snap_to_lane, speed_range)
 
 
@@ -177,6 +177,7 @@ def orderings(vm: VehicleModel, lanes: tuple[Lane, ...], others: list[RouteOther
         a_end = lane_end(vm, lane, G_arrive)
         a0 = a_start[i] if a_start is not None else -np.inf
         d_key = lane.d.tobytes()
+        seen, rays, thrs = [], [], []
         for o in others:
             if o.ray is None:
                 continue
@@ -187,8 +188,13 @@ def orderings(vm: VehicleModel, lanes: tuple[Lane, ...], others: list[RouteOther
                 beta = pair_separation(setup, vm, o.vm) + vm.margins.a[-1] + o.vm.margins.a[-1]
                 got = memo[key] = (ray, *exclusion_region(beta, vm.T_s, lane.d, speed_range(vm), ray.d,
                                                           speed_range(o.vm)))
-            ray, nrm, thr = got
-            q = conflict_region(lane, ray, nrm, thr, a_end, a0)
+            seen.append(o)
+            rays.append(got[0])
+            thrs.append(got[2])
+        if not seen:
+            continue
+        # (every region E has the eight faces of planners/route_avoidance.py: one call for all others)
+        for o, q in zip(seen, conflict_regions(lane, rays, FACES8, thrs, a_end, a0)):
             if not q.empty:
                 out.append(Schedule(lane=i, name=o.other.name, conflict=q, cols=(None, None)))
     return out

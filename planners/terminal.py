@@ -83,7 +83,7 @@ do not drift off their lanes over hundreds of kilometres.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -116,10 +116,10 @@ class Ray:
     r: np.ndarray
     v: np.ndarray
     leave_m: float
+    speed: float = field(init=False)  # |v| (m/s), read for every lane and other vehicle of a sub-problem
 
-    @property
-    def speed(self) -> float:
-        return float(np.linalg.norm(self.v))
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed", float(np.linalg.norm(self.v)))
 
     @property
     def d(self) -> np.ndarray:
@@ -239,56 +239,108 @@ def conflict_region(lane: Lane, ray: Ray, normals: np.ndarray, thr: np.ndarray, 
     :func:`exclusion_region` (normals, thresholds), p leaving beyond a_end and q beyond ray.leave_m (m,
     inf: never). a_start: p's continuation starts at a* >= a_start and only moves on, so Q is cut there
     too (the condition is unchanged)."""
-    d_p, d_q = lane.d, ray.d
-    c = lane.origin - ray.r
-    # one row per face of E in (a*, s_q): the faces parallel to both motions are constants
-    rows = np.column_stack([normals @ d_p, -(normals @ d_q)])
-    n_c = normals @ c
-    flat = np.max(np.abs(rows), axis=1) < _GEOM_EPS
-    if np.any(flat & (n_c >= thr)):
-        return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)  # such a face holds for ever
-    A, b = list(rows[~flat]), list((thr - n_c)[~flat])
-    A.append(np.array([0.0, -1.0]))
-    b.append(0.0)
-    bounded_nu = math.isfinite(ray.leave_m)
-    if bounded_nu:
-        if ray.leave_m < 0:
-            return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
-        A.append(np.array([0.0, 1.0]))
-        b.append(ray.leave_m)
+    return conflict_regions(lane, [ray], normals, [thr], a_end, a_start)[0]
+
+
+_NO_RAYS = np.zeros((0, 2))
+_NO_RAYS.setflags(write=False)
+# The lines of Q besides E's faces, in this order: nu >= 0, nu <= leave, a <= a_end, a >= a_start.
+_BOUND_ROWS = np.array([[0.0, -1.0], [0.0, 1.0], [1.0, 0.0], [-1.0, 0.0]])
+_BOUND_ROWS.setflags(write=False)
+
+
+def conflict_regions(lane: Lane, rays, normals: np.ndarray, thrs, a_end: float,
+                     a_start: float = -math.inf) -> list[Conflict]:
+    """:func:`conflict_region` of ``lane`` against each of ``rays`` (regions E with the same ``normals``,
+    E's faces as :func:`exclusion_region` gives them, and thresholds ``thrs``), for all rays at once: one
+    orderings call per lane, not per lane and other vehicle. Every product is written out elementwise
+    (none goes through a BLAS), so the vertices are the same floats on every machine."""
+    n_f = normals.shape[0]
+    n = n_f + len(_BOUND_ROWS)
+    K = len(rays)
+    A = np.zeros((K, n, 2))
+    A[:, n_f:] = _BOUND_ROWS
+    b = np.zeros((K, n))
+    live = np.zeros((K, n), bool)
+    live[:, n_f] = True
     if math.isfinite(a_end):
-        A.append(np.array([1.0, 0.0]))
-        b.append(a_end)
+        live[:, n_f + 2] = True
+        b[:, n_f + 2] = a_end
     if math.isfinite(a_start):
-        A.append(np.array([-1.0, 0.0]))
-        b.append(-a_start)
-    A, b = np.array(A), np.array(b)
-    scale = 1.0 + float(np.max(np.abs(b)))
+        live[:, n_f + 3] = True
+        b[:, n_f + 3] = -a_start
+    # one row per face of E in (a*, s_q): the faces parallel to both motions are constants. Products with
+    # E's faces (entries 0 and +-1: exact products, one rounding in the sum) are written out, which gives
+    # the floats of a matrix product whatever the BLAS, for every ray at once.
+    N0, N1 = normals[:, 0], normals[:, 1]
+    d_p = lane.d
+    rows_p = N0 * d_p[0] + N1 * d_p[1]
+    speed = np.array([ray.speed for ray in rays])
+    D = np.array([ray.v for ray in rays]) / speed[:, None]  # (Ray.d, for every ray at once)
+    C = lane.origin - np.array([ray.r for ray in rays])
+    leave = np.array([ray.leave_m for ray in rays])
+    thr = np.asarray(thrs, float)
+    rows_q = -(D[:, :1] * N0 + D[:, 1:] * N1)
+    n_c = C[:, :1] * N0 + C[:, 1:] * N1
+    flat = np.maximum(np.abs(rows_p), np.abs(rows_q)) < _GEOM_EPS
+    A[:, :n_f, 0] = rows_p
+    A[:, :n_f, 1] = rows_q
+    b[:, :n_f] = thr - n_c
+    live[:, :n_f] = ~flat
+    fin = np.isfinite(leave)
+    live[:, n_f + 1] = fin
+    b[:, n_f + 1] = np.where(fin, leave, 0.0)
+    scale = 1.0 + np.max(np.abs(b), axis=1)  # (the lines left out have b = 0)
     # every pair of boundary lines, intersected in closed form (Cramer's rule); keep the feasible points
-    i, j = _line_pairs(len(b))
-    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
-    ok = np.abs(det) >= _GEOM_EPS
-    i, j, det = i[ok], j[ok], det[ok]
-    z = np.column_stack([(b[i] * A[j, 1] - b[j] * A[i, 1]) / det, (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
-    z = z[np.all(z @ A.T <= b + _GEOM_EPS * scale, axis=1)]
-    if z.shape[0] == 0:
-        return Conflict(np.zeros((0, 2)), np.zeros((0, 2)), ray.speed)
-    # (a vertex where more than two lines meet comes more than once: once is enough)
-    verts = z[_first_of_each(np.round(z / (_GEOM_EPS * scale)))]
-    if bounded_nu and math.isfinite(a_end) and math.isfinite(a_start):
-        # no direction (x, y) of unit length has -x, x, -y and y all <= _GEOM_EPS: no recession
-        return Conflict(verts, np.zeros((0, 2)), ray.speed)
-    r = np.column_stack([-A[:, 1], A[:, 0]])  # the boundary lines' directions, both ways
-    r = np.vstack([r, -r])
-    r = r / np.linalg.norm(r, axis=1)[:, None]
-    r = r[np.all(r @ A.T <= _GEOM_EPS, axis=1)]
-    if r.shape[0] > 1:
-        r = r[_first_of_each(np.round(r * 1e9))]
-    return Conflict(verts, r.reshape(-1, 2), ray.speed)
+    i, j = _line_pairs(n)
+    det = A[:, i, 0] * A[:, j, 1] - A[:, i, 1] * A[:, j, 0]
+    ok = live[:, i] & live[:, j] & (np.abs(det) >= _GEOM_EPS)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = np.stack([(b[:, i] * A[:, j, 1] - b[:, j] * A[:, i, 1]) / det,
+                      (A[:, i, 0] * b[:, j] - A[:, j, 0] * b[:, i]) / det], axis=2)  # (K, pairs, 2)
+        za = z[:, :, None, 0] * A[:, None, :, 0] + z[:, :, None, 1] * A[:, None, :, 1]  # each against each line
+        keys = np.round(z / (_GEOM_EPS * scale)[:, None, None])
+    inside = ok & np.all((za <= b[:, None, :] + (_GEOM_EPS * scale)[:, None, None]) | ~live[:, None, :], axis=2)
+    # a flat face that holds for ever, or q gone already: no conflict
+    inside &= ~(np.any(flat & (n_c >= thr), axis=1) | (leave < 0))[:, None]
+    may_recede = ~live[:, n_f + 1:].all(axis=1) & inside.any(axis=1)  # unbounded, not empty
+    if math.isfinite(a_end) and math.isfinite(a_start):
+        # a recession direction then has |x| <= _GEOM_EPS (the two bounds on a), so a line with a
+        # nu-coefficient above 1e-6 (and an a-coefficient of at most 2) has r . A_l > _GEOM_EPS: there is none
+        may_recede &= ~np.any(live[:, :n_f] & (rows_q > 1e-6), axis=1)
+    rec_k = np.nonzero(may_recede)[0]
+    rec = dict(zip(rec_k.tolist(), _recessions(A[rec_k], live[rec_k]))) if rec_k.size else {}
+    out = []
+    for k, sel in enumerate(inside):
+        if not sel.any():
+            out.append(Conflict(np.zeros((0, 2)), np.zeros((0, 2)), float(speed[k])))
+            continue
+        zk = z[k][sel]
+        # (a vertex where more than two lines meet comes more than once: once is enough)
+        out.append(Conflict(zk[_first_of_each(keys[k][sel])], rec.get(k, _NO_RAYS), float(speed[k])))
+    return out
 
 
-# The index pairs (i < j) of n lines, for the n a conflict region has (8 faces less the flat ones, plus at
-# most 4 bounds): np.triu_indices builds an n x n mask each call, a fifth of the region's time.
+def _recessions(A: np.ndarray, live: np.ndarray) -> list[np.ndarray]:
+    """Per polygon k of {A[k] z <= b[k]} (its lines where ``live``), its recession directions (m, 2),
+    unit: the lines' directions, both ways, that no line bounds (A r <= _GEOM_EPS). With both bounds on
+    a and nu there are none: no unit (x, y) has -x, x, -y and y all <= _GEOM_EPS."""
+    r = np.concatenate([np.stack([-A[:, :, 1], A[:, :, 0]], axis=2), np.stack([A[:, :, 1], -A[:, :, 0]], axis=2)],
+                       axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = r / np.linalg.norm(r, axis=2)[:, :, None]
+    rA = r[:, :, None, 0] * A[:, None, :, 0] + r[:, :, None, 1] * A[:, None, :, 1]
+    ok = np.concatenate([live, live], axis=1) & np.all((rA <= _GEOM_EPS) | ~live[:, None, :], axis=2)
+    out = []
+    for k in range(A.shape[0]):
+        rk = r[k][ok[k]]
+        if rk.shape[0] > 1:
+            rk = rk[_first_of_each(np.round(rk * 1e9))]
+        out.append(rk.reshape(-1, 2))
+    return out
+
+
+# The index pairs (i < j) of n lines (8 faces and 4 bounds): np.triu_indices builds an n x n mask each call.
 _LINE_PAIRS = tuple(tuple(np.triu_indices(n, 1)) for n in range(17))
 for _ij in _LINE_PAIRS:
     for _a in _ij:

@@ -1,5 +1,6 @@
-"""What a route sub-problem computes once and shares (planners/route_problem.py:orderings' memo,
-planners/arrival_bounds.py:progress_bounds, planners/terminal.py's vertex bookkeeping,
+"""What a route sub-problem computes once and shares (planners/route_problem.py:orderings' memo and its
+one conflict_regions call per lane, planners/arrival_bounds.py:progress_bounds, planners/terminal.py's
+vertex bookkeeping,
 planners/common.py:pair_bounds): each shared result must be exactly what the computation for one lane,
 one other vehicle or one step on its own gives, so the plans do not change with the sharing."""
 from __future__ import annotations
