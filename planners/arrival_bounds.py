@@ -110,11 +110,13 @@ def earliest_arrival(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: floa
     """The first arrival step <= H the reach boxes allow (a lower bound on any plan's), or None; a step is
     excluded only when it misses by more than ``tol`` (m)."""
     lo, hi = reach_boxes(vm, x0, H)
-    for j in range(1, H + 1):
-        gt = G - vm.margins.a_at(j)
-        if gt > 0 and np.all(lo[j] <= goal + gt + tol) and np.all(hi[j] >= goal - gt - tol):
-            return j
-    return None
+    a = vm.margins.a
+    gt = (G - a[np.minimum(np.arange(1, H + 1), len(a) - 1)])[:, None]  # (H, 1): steps 1..H
+    g = np.asarray(goal, float)[None, :]
+    # (the comparisons of one step at a time, for every step at once: the same floats)
+    ok = (gt[:, 0] > 0) & np.all(lo[1:H + 1] <= g + gt + tol, axis=1) & np.all(hi[1:H + 1] >= g - gt - tol, axis=1)
+    idx = np.nonzero(ok)[0]
+    return int(idx[0]) + 1 if idx.size else None
 
 
 def goal_arrival_bound(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G: float, H: int,
