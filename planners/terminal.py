@@ -255,9 +255,11 @@ def conflict_regions(lane: Lane, rays, normals: np.ndarray, thrs, a_end: float,
     E's faces as :func:`exclusion_region` gives them, and thresholds ``thrs``), for all rays at once: one
     orderings call per lane, not per lane and other vehicle. Every product is written out elementwise
     (none goes through a BLAS), so the vertices are the same floats on every machine."""
+    K = len(rays)
+    if K == 0:
+        return []
     n_f = normals.shape[0]
     n = n_f + len(_BOUND_ROWS)
-    K = len(rays)
     A = np.zeros((K, n, 2))
     A[:, n_f:] = _BOUND_ROWS
     b = np.zeros((K, n))

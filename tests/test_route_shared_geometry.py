@@ -1,8 +1,8 @@
-"""What a route sub-problem computes once and shares (planners/route_problem.py:orderings' memo and its
-one conflict_regions call per lane, planners/arrival_bounds.py:progress_bounds, planners/terminal.py's
-vertex bookkeeping,
-planners/common.py:pair_bounds): each shared result must be exactly what the computation for one lane,
-one other vehicle or one step on its own gives, so the plans do not change with the sharing."""
+"""What a route sub-problem computes once and shares: orderings' memo and its one conflict_regions call
+per lane (planners/route_problem.py), the progress bounds of parallel lanes (planners/arrival_bounds.py),
+the vertex bookkeeping of planners/terminal.py and the pair margins of planners/common.py. Each shared
+result must be exactly what the computation for one lane, one other vehicle or one step on its own gives,
+so the plans do not change with the sharing."""
 from __future__ import annotations
 
 import math
@@ -16,9 +16,10 @@ from planners.base import PlannerSetup, VehicleLimits
 from planners.common import Other, pair_bounds, pair_separation
 from planners.problem import make_vehicle_model
 from planners.route import Lane, offset_lane
+from planners.route_avoidance import FACES8
 from planners.route_problem import RouteOther, Schedule, orderings
-from planners.terminal import (Ray, _first_of_each, _line_pairs, conflict_region, exclusion_region, lane_end,
-                               speed_range)
+from planners.terminal import (Ray, _first_of_each, _line_pairs, conflict_region, conflict_regions, exclusion_region,
+                               lane_end, speed_range)
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 T = 5.0
@@ -103,6 +104,11 @@ def test_first_of_each_is_numpys_unique_in_first_occurrence_order(rows):
     keys = np.array(rows, float)
     ref = np.sort(np.unique(keys, axis=0, return_index=True)[1]).tolist()
     assert _first_of_each(keys) == ref
+
+
+def test_conflict_regions_of_no_rays_is_empty():
+    lane = _lanes(0.0, 90.0, 1000.0)[0]
+    assert conflict_regions(lane, [], FACES8, [], 10_000.0, 0.0) == []
 
 
 def test_line_pairs_are_triu_indices():
