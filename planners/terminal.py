@@ -84,6 +84,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -219,10 +220,17 @@ class Conflict:
 
     def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each condition as coef_a * a* + coef_s * s_p - rhs, to be >= 0 for 'p first' and <= 0 for
-        'p second': (coef_a, coef_s, rhs) arrays."""
+        'p second': (coef_a, coef_s, rhs) arrays (read-only: the candidate's check, the ordering caps and
+        the model all read them, so they are built once)."""
+        return self._rows
+
+    @cached_property
+    def _rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         ca = np.concatenate([np.ones(len(self.vertices)), np.zeros(len(self.rays))])
         cs = np.concatenate([self.vertices[:, 1] / self.s_q, self.rays[:, 1]])
         rhs = np.concatenate([self.vertices[:, 0], self.s_q * self.rays[:, 0]])
+        for a in (ca, cs, rhs):
+            a.setflags(write=False)
         return ca, cs, rhs
 
     def margins(self, a_star: float, s_p: float) -> tuple[float, float]:
