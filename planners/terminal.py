@@ -302,7 +302,7 @@ def conflict_regions(lane: Lane, rays, normals: np.ndarray, thrs, a_end: float,
     b[:, n_f + 1] = np.where(fin, leave, 0.0)
     scale = 1.0 + np.max(np.abs(b), axis=1)  # (the lines left out have b = 0)
     # every pair of boundary lines, intersected in closed form (Cramer's rule); keep the feasible points
-    i, j = _line_pairs(n)
+    i, j = np.triu_indices(n, 1)  # (once per lane now, not per lane and other vehicle)
     det = A[:, i, 0] * A[:, j, 1] - A[:, i, 1] * A[:, j, 0]
     ok = live[:, i] & live[:, j] & (np.abs(det) >= _GEOM_EPS)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -348,18 +348,6 @@ def _recessions(A: np.ndarray, live: np.ndarray) -> list[np.ndarray]:
             rk = rk[_first_of_each(np.round(rk * 1e9))]
         out.append(rk.reshape(-1, 2))
     return out
-
-
-# The index pairs (i < j) of n lines (8 faces and 4 bounds): np.triu_indices builds an n x n mask each call.
-_LINE_PAIRS = tuple(tuple(np.triu_indices(n, 1)) for n in range(17))
-for _ij in _LINE_PAIRS:
-    for _a in _ij:
-        _a.setflags(write=False)
-del _ij, _a
-
-
-def _line_pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
-    return _LINE_PAIRS[n] if n < len(_LINE_PAIRS) else np.triu_indices(n, 1)
 
 
 def _first_of_each(keys: np.ndarray) -> list[int]:

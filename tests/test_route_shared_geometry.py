@@ -18,8 +18,8 @@ from planners.problem import make_vehicle_model
 from planners.route import Lane, offset_lane
 from planners.route_avoidance import FACES8
 from planners.route_problem import RouteOther, Schedule, orderings
-from planners.terminal import (Ray, _first_of_each, _line_pairs, conflict_region, conflict_regions, exclusion_region,
-                               lane_end, speed_range)
+from planners.terminal import (Ray, _first_of_each, conflict_region, conflict_regions, exclusion_region, lane_end,
+                               speed_range)
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 T = 5.0
@@ -109,13 +109,6 @@ def test_first_of_each_is_numpys_unique_in_first_occurrence_order(rows):
 def test_conflict_regions_of_no_rays_is_empty():
     lane = _lanes(0.0, 90.0, 1000.0)[0]
     assert conflict_regions(lane, [], FACES8, [], 10_000.0, 0.0) == []
-
-
-def test_line_pairs_are_triu_indices():
-    for n in range(0, 22):
-        i, j = _line_pairs(n)
-        ri, rj = np.triu_indices(n, 1)
-        assert i.tolist() == ri.tolist() and j.tolist() == rj.tolist()
 
 
 @settings(max_examples=60, deadline=None)
