@@ -332,6 +332,8 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             d = goal - x0[:2]
             toward = int(np.argmax(vm.G_in @ d)) if np.any(d) else None
         d_all = np.array([mg.d_at(i) for i in range(H)])
+        # (what does not depend on the step, once: the same products as per step)
+        G_abs, g_v0, cos_n = np.abs(vm.G_in), vm.G_in @ v0, np.cos(np.pi / n)
         block = RowBlock(bd)
         for j in range(1, H + 1):
             thr = vmin + mg.c_at(j)
@@ -340,13 +342,14 @@ def add_vehicle(bd: Build, vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G
             vhi = np.minimum(v0 + half, vm.v_axis_mps * (2.0 if soft else 1.0))
             vlo = np.minimum(vlo, vhi)
             ctr, hw = (vlo + vhi) / 2, (vhi - vlo) / 2
-            gmin = vm.G_in @ ctr - np.abs(vm.G_in) @ hw
-            gmax = vm.G_in @ ctr + np.abs(vm.G_in) @ hw
+            g_c, g_hw = vm.G_in @ ctr, G_abs @ hw
+            gmin = g_c - g_hw
+            gmax = g_c + g_hw
             # tighter: |v_j - v_0|_2 <= T sum_i F_rad(i), F_rad the vertex radius of the force polygon
-            f_rad = (lim.f_max_mps2 - d_all[:j]) / np.cos(np.pi / n)
+            f_rad = (lim.f_max_mps2 - d_all[:j]) / cos_n
             rj = T * float(np.sum(f_rad)) * (3.0 if soft else 1.0)
-            gmin = np.maximum(gmin, vm.G_in @ v0 - rj)
-            gmax = np.minimum(gmax, vm.G_in @ v0 + rj)
+            gmin = np.maximum(gmin, g_v0 - rj)
+            gmax = np.minimum(gmax, g_v0 + rj)
             if np.any(gmin >= thr):
                 continue  # some face holds for every reachable velocity: no binary needed
             faces = [i for i in range(vm.G_in.shape[0]) if gmax[i] >= thr - tol]

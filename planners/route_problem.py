@@ -211,10 +211,12 @@ def _add_schedule(bd: Build, vv: VehVars, lane: Lane, lam: int, q: Conflict, a_r
     m = bd.milp
     ca, cs, rhs = q.rows()
     (a_lo, a_hi), (s_lo, s_hi) = a_rng, s_rng
-    first_possible = bool(np.all(ca * a_hi + cs * s_hi - rhs >= -tol))
-    second_possible = bool(np.all(ca * a_lo + cs * s_lo - rhs <= tol))
-    if bool(np.all(ca * a_lo + cs * s_lo - rhs >= 0.0)) or bool(np.all(ca * a_hi + cs * s_hi - rhs <= 0.0)):
+    at_hi = ca * a_hi + cs * s_hi - rhs
+    at_lo = ca * a_lo + cs * s_lo - rhs
+    if bool(np.all(at_lo >= 0.0)) or bool(np.all(at_hi <= 0.0)):
         return (None, None)  # settled for every reachable terminal state on this lane
+    first_possible = bool(np.all(at_hi >= -tol))
+    second_possible = bool(np.all(at_lo <= tol))
     if not (first_possible or second_possible):
         return None
     H = vv.H
