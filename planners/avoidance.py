@@ -42,11 +42,11 @@ def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | No
     block = RowBlock(bd)
     row = block.row
 
-    for j in range(n_int):
-        bd.n_intervals += 1
-        if certain_int[j].any():
-            bd.n_pairs_pruned += 1
-            continue
+    # intervals where some face holds for every reachable pair of positions need nothing (most of them)
+    certain_any = certain_int.any(axis=1)
+    bd.n_intervals += n_int
+    bd.n_pairs_pruned += int(np.count_nonzero(certain_any))
+    for j in np.flatnonzero(~certain_any).tolist():
         act_p = vp.act(j)
         act_q = vq.act(j) if vq is not None else []
         if vq is not None and not act_q:
