@@ -192,12 +192,6 @@ class Build:
             self.slacks[family] = int(self.milp.add_vars(1, 0.0, INF, cost=self.SLACK_COST[family])[0])
         return self.slacks[family]
 
-    def add_bigm_rows(self, cols_list, vals_list, lo_list, bin_cols) -> None:
-        m = self.milp
-        for cols, vals, lo, bc in zip(cols_list, vals_list, lo_list, bin_cols):
-            self.row_bin[m.n_rows] = bc
-            m.add_row(cols, vals, lo=lo)
-
 
 class RowBlock:
     """Rows of ``bd``'s MILP gathered one by one and added in one call (Milp.add_rows): the avoidance
