@@ -11,7 +11,11 @@ The figures, for the same fleet and simulated time:
            from GLOBAL_POSITION_INT only, so without impairments the flight is the same bit for bit
   no link  the same loop with link.enabled=false: what the MAVLink link (pymavlink encoding and decoding
            the telemetry at the scenario's rates, plan chunks, the tlog) adds to it
-  full     `harness run SCENARIO` end to end in a subprocess (both worlds, DMPC, link, recording, report)
+  quarter autopilot  the loop (with and without the link) with the autopilot at a quarter of its rate: the
+           Python wake-ups that would be left if the autopilot ran inside JSBSim, every telemetry message
+           still encoded and decoded. The flight differs: the figure is a floor, not a result
+  full     `harness run SCENARIO` end to end in a subprocess (both worlds, DMPC, link, recording, report);
+           also with the closed-form planner (no solver), the floor of the end-to-end ratio
 
     python tools/bench_harness.py scenarios/cross5.yaml --out bench_harness.json [--sim-s 200]
 
@@ -83,8 +87,29 @@ def loop(scenario: str, sim_s: float, extra: list[str]) -> dict:
     t0 = time.perf_counter()
     r = run_scenario(scn, worlds=("jsbsim",))
     wall = time.perf_counter() - t0
-    sim = r.worlds["jsbsim"].info["sim_time_s"]
-    return {"sim_s": sim, "wall_s": wall, "x_real_time": sim / wall}
+    w = r.worlds["jsbsim"]
+    sim = w.info["sim_time_s"]
+    # a diverged aircraft leaves the loop early and would make it look cheap: the figure says so
+    return {"sim_s": sim, "wall_s": wall, "x_real_time": sim / wall, "diverged": sorted(w.diverged)}
+
+
+def _full(scenario: str, extra: list[str]) -> dict | None:
+    """``harness run SCENARIO`` (plus ``extra``) in a subprocess, timed on its second run (the first writes
+    the bytecode cache): sim_s_jsbsim, wall_s, x_real_time and report.json's timing; None if it failed."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    cmd = [sys.executable, "-m", "harness.cli", "run", str(Path(scenario).resolve()), "--quiet", "--overwrite",
+           *extra, "--out"]
+    with tempfile.TemporaryDirectory() as d:
+        for _ in range(2):
+            t0 = time.perf_counter()
+            p = subprocess.run(cmd + [d], capture_output=True, text=True, cwd=ROOT, env=env)
+            wall = time.perf_counter() - t0
+            if p.returncode != 0:
+                print(p.stderr[-2000:], file=sys.stderr)
+                return None
+        rep = json.loads((Path(d) / "report.json").read_text())
+    sim = rep["worlds"]["jsbsim"]["sim_time_s"]
+    return {"sim_s_jsbsim": sim, "wall_s": wall, "x_real_time": sim / wall, "timing": rep.get("timing")}
 
 
 def main() -> int:
@@ -111,14 +136,23 @@ def main() -> int:
     import harness.link  # noqa: F401
     import harness.worlds.jsbsim  # noqa: F401
 
+    ap_ticks = int(round(scn.simulation.fdm_hz / scn.simulation.autopilot_hz))
+    # The autopilot at a quarter of its rate: the Python wake-ups (autopilot, state reads, the link's ticks)
+    # that would be left if the autopilot ran inside JSBSim, every telemetry message still encoded and decoded.
+    # The flight differs; the figure is the floor such a compiled autopilot could reach, not a result.
+    quarter = [f"simulation.autopilot_hz={scn.simulation.fdm_hz / (4 * ap_ticks):g}"]
     variants = (("loop", [], "run loop without solver (autopilot + link + truth)"),
                 ("loop_planner_link", list(DISPLAY_ONLY_STREAMS),
                  "the same loop, the link carrying only what the planner reads"),
-                ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link"))
+                ("loop_no_link", ["link.enabled=false"], "the same loop without the MAVLink link"),
+                ("loop_quarter_autopilot", quarter,
+                 "the same loop (with the link), the autopilot at a quarter of its rate (the wake-ups a compiled "
+                 "autopilot would leave)"),
+                ("loop_quarter_autopilot_no_link", [*quarter, "link.enabled=false"],
+                 "the same, without the link"))
     # bare stepping and the variants alternate, so the machine's drift within the benchmark touches each alike
     bares: list[float] = []
     in_turn: list[float] = []
-    ap_ticks = int(round(scn.simulation.fdm_hz / scn.simulation.autopilot_hz))
     runs: dict[str, list[dict]] = {key: [] for key, _, _ in variants}
     for _ in range(max(args.repeat, 1)):
         bares.append(bare(scn, profiles, sim_s))
@@ -135,7 +169,8 @@ def main() -> int:
         res[key] = f = min(runs[key], key=lambda r: r["wall_s"])
         f["vs_bare"] = (f["wall_s"] / f["sim_s"]) / (t_bare / sim_s)
         print(f"{label}: {f['sim_s']:.0f} sim s in {f['wall_s']:.2f} s = {f['x_real_time']:.0f}x real time, "
-              f"{f['vs_bare']:.2f}x the cost of bare stepping")
+              f"{f['vs_bare']:.2f}x the cost of bare stepping" + (f" (diverged: {', '.join(f['diverged'])})"
+                                                                   if f["diverged"] else ""))
     # What the link costs on its own, in units of bare stepping: with it the loop cannot go below 1 + this,
     # however cheap everything else becomes.
     res["link_vs_bare"] = res["loop"]["vs_bare"] - res["loop_no_link"]["vs_bare"]
@@ -144,27 +179,23 @@ def main() -> int:
           f"{res['planner_link_vs_bare']:.2f}x carrying only what the planner reads")
 
     if not args.skip_full:
-        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-        cmd = [sys.executable, "-m", "harness.cli", "run", str(Path(args.scenario).resolve()), "--quiet", "--overwrite",
-               "--out"]
-        with tempfile.TemporaryDirectory() as d:
-            for timed in (False, True):  # the first run writes the bytecode cache
-                t0 = time.perf_counter()
-                p = subprocess.run(cmd + [d], capture_output=True, text=True, cwd=ROOT, env=env)
-                t_full = time.perf_counter() - t0
-                if p.returncode != 0:
-                    print(p.stderr[-2000:], file=sys.stderr)
-                    return 1
-            rep = json.loads((Path(d) / "report.json").read_text())
-        full_sim = rep["worlds"]["jsbsim"]["sim_time_s"]
-        res["full"] = {"sim_s_jsbsim": full_sim, "wall_s": t_full, "x_real_time": full_sim / t_full,
-                       "timing": rep.get("timing")}
-        res["full"]["vs_bare"] = (t_full / full_sim) / (t_bare / sim_s)
-        ph = (rep.get("timing") or {}).get("phases_s", {})
-        print(f"harness run end to end (both worlds, DMPC, link, recording, report): {full_sim:.0f} sim s "
-              f"in {t_full:.1f} s wall = {full_sim / t_full:.1f}x real time, {res['full']['vs_bare']:.1f}x bare stepping; "
-              f"phases (s): " + ", ".join(f"{k} {v:.2f}" for k, v in ph.items()) +
-              f", start-up and exit {t_full - rep['timing']['wall_time_s']:.2f}")
+        # The end to end run as shipped, and the same run with the closed-form planner: what start-up, the
+        # loop and the outputs cost with no solver at all (the floor of the end-to-end ratio).
+        no_solver = ["--trust-planner", "tests.user_planners", "--set", "planner.name=tests.user_planners:GoStraight",
+                     "--set", "planner.options={}"]
+        for key, extra, label in (("full", [], "harness run end to end (both worlds, DMPC, link, recording, report)"),
+                                  ("full_no_solver", no_solver,
+                                   "the same with the closed-form planner (no solver: start-up, loop and outputs)")):
+            out = _full(args.scenario, extra)
+            if out is None:
+                return 1
+            res[key] = out
+            out["vs_bare"] = (out["wall_s"] / out["sim_s_jsbsim"]) / (t_bare / sim_s)
+            ph = (out.get("timing") or {}).get("phases_s", {})
+            print(f"{label}: {out['sim_s_jsbsim']:.0f} sim s in {out['wall_s']:.1f} s wall = "
+                  f"{out['x_real_time']:.1f}x real time, {out['vs_bare']:.1f}x bare stepping; phases (s): "
+                  + ", ".join(f"{k} {v:.2f}" for k, v in ph.items())
+                  + f", start-up and exit {out['wall_s'] - out['timing']['wall_time_s']:.2f}")
     Path(args.out).write_text(json.dumps(res, indent=1))
     print(f"wrote {args.out}")
     return 0
