@@ -1,4 +1,4 @@
-"""The `harness` command: parses, loads and calls; the work is in harness.run, harness.report and friends.
+"""The `harness` command: parses, loads and calls; the work is in harness.sim.run_worlds, harness.outputs.report and friends.
 
 Exit codes: 0 success, 2 bad input (scenario, profile, arguments), 1 a run that could not complete.
 """
@@ -32,7 +32,8 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="with two runs: the world to compare (default jsbsim when present)")
     v = sub.add_parser("view", help="open a run's rerun recording")
     v.add_argument("run")
-    from harness import calibrate, sweep
+    from harness import airframe_calibration as calibrate
+    from harness.campaigns import sweep
 
     sweep.add_parser(sub)
     calibrate.add_parser(sub)
@@ -40,10 +41,10 @@ def _build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_run(args) -> int:
-    from harness.execute import default_run_dir, execute, prepare_run_dir
-    from harness.preflight import preflight
-    from harness.progress import Progress
-    from harness.scenario import load
+    from harness.outputs.run_directory import default_run_dir, execute, prepare_run_dir
+    from harness.scenario.preflight import preflight
+    from harness.sim.progress import Progress
+    from harness.scenario.model import load
 
     scn = load(args.scenario, args.set, tuple(args.trust_planner))
     preflight(scn, args.scenario, args.mavlink)  # nothing runs or is written before the input is known good
@@ -86,32 +87,32 @@ def _summary(rep: dict, run_dir: Path) -> None:
 
 
 def cmd_compare(args) -> int:
-    from harness.compare import compare
+    from harness.outputs.compare import compare
 
     print(compare(args.runs, args.world))
     return 0
 
 
 def cmd_view(args) -> int:
-    from harness.view import view
+    from harness.outputs.view import view
 
     return view(args.run)
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from harness.sweep import cmd_sweep  # imported for its command only: the others need none of it
+    from harness.campaigns.sweep import cmd_sweep  # imported for its command only: the others need none of it
 
     return cmd_sweep(args)
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
-    from harness.calibrate import cmd_calibrate
+    from harness.airframe_calibration import cmd_calibrate
 
     return cmd_calibrate(args)
 
 
 def main(argv: list[str] | None = None) -> int:
-    from harness.scenario import ScenarioError
+    from harness.scenario.model import ScenarioError
 
     args = _build_parser().parse_args(argv)
     handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep,

@@ -8,7 +8,7 @@ planner is stepped every T_s with the measured states (truth, or truth plus nois
 follow the scenario's join_s / drop_out_s. Arrival: the first time a vehicle comes within the goal
 tolerance (interpolated between control ticks); it then leaves the problem and flies on straight.
 
-Returns a harness.result.WorldResult (world 'linear') so harness.arrival_report.arrival_metrics reads it.
+Returns a harness.sim.results.WorldResult (world 'linear') so harness.analysis.arrival_metrics.arrival_metrics reads it.
 Imports the harness's scenario and result types only (no JSBSim, no link).
 """
 from __future__ import annotations
@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from harness.result import PlannerStep, Track, WorldResult
-from harness.scenario import Scenario
+from harness.sim.results import PlannerStep, Track, WorldResult
+from harness.scenario.model import Scenario
 from planners.arrival import ArrivalPlanner
-from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
+from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
 
 
 def setup_from_scenario(scn: Scenario, options: dict[str, Any] | None = None) -> PlannerSetup:

@@ -110,9 +110,9 @@ def test_bad_settle_arguments():
 def test_scenario_settle_option_flies_the_lead_in_in_the_jsbsim_world():
     # simulation.settle_s reaches the JSBSim world: every aircraft is at its start at t = 0 in both cases,
     # but only with the lead-in has its autopilot already flown it (last_debug is filled by a step).
-    from harness import scenario as S
-    from harness.run import derive_seeds, load_profiles
-    from harness.worlds.jsbsim import build_jsbsim_world
+    from harness.scenario import model as S
+    from harness.sim.run_worlds import derive_seeds, load_profiles
+    from harness.worlds.jsbsim_world import build_jsbsim_world
 
     root = Path(__file__).resolve().parents[1]
     flown = {}

@@ -1,12 +1,12 @@
 """Known-answer tests of the separation analysis, the disturbance audit and the verdict."""
 import numpy as np
 
-from harness.analysis import AnalysisContext, analyse
-from harness.audit import disturbance_audit, disturbance_series, zoh_double_integrator
-from harness.result import PlannerStep, Track, WorldResult
-from harness.separation import chord_min_inf, intersample_lower_bound
-from harness.verdict import BrokenAssumption, decide
-from planners.base import Plan, SolveStats, VehicleLimits
+from harness.analysis.world_analysis import AnalysisContext, analyse
+from harness.analysis.audit import disturbance_audit, disturbance_series, zoh_double_integrator
+from harness.sim.results import PlannerStep, Track, WorldResult
+from harness.analysis.separation import chord_min_inf, intersample_lower_bound
+from harness.analysis.verdict import BrokenAssumption, decide
+from planners.contract import Plan, SolveStats, VehicleLimits
 
 LIM = {"a": VehicleLimits(60, 2, 0.3), "b": VehicleLimits(60, 2, 0.3)}
 

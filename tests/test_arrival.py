@@ -12,9 +12,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import harness.scenario as scenario_mod
-from harness.arrival_report import arrival_metrics, side_by_side
-from harness.result import PlannerStep, Track, WorldResult
+import harness.scenario.model as scenario_mod
+from harness.analysis.arrival_metrics import arrival_metrics, side_by_side
+from harness.sim.results import PlannerStep, Track, WorldResult
 from planners.arrival import (
     AlongProfile,
     ArrivalOptions,
@@ -28,10 +28,10 @@ from planners.arrival import (
     turns_long_way,
     zoh_track,
 )
-from planners.base import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
+from planners.contract import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
                            resolve_planner, validate_options)
-from planners.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
-from planners.info_filter import InformationFilter, contribution, report_covariance
+from planners.arrival.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
+from planners.arrival.info_filter import InformationFilter, contribution, report_covariance
 from tests.arrival_driver import fly, setup_from_scenario
 
 SCEN = "scenarios/arrival4.yaml"

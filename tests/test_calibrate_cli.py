@@ -1,4 +1,4 @@
-"""`harness calibrate` (harness/calibrate.py) and its stand-alone tool on real JSBSim: the file it writes
+"""`harness calibrate` (harness/airframe_calibration.py) and its stand-alone tool on real JSBSim: the file it writes
 next to the profile, determinism per seed, the margins it prints, bad input."""
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import yaml
 
 import aircraft.profile as profile_mod
 from aircraft.profile import load_profile
-from harness import calibrate as cal
+from harness import airframe_calibration as cal
 
 QUICK = ["--max-steps", "4", "--random-steps", "2"]
 

@@ -30,7 +30,7 @@ def test_equivalent_disturbance_inverts_the_double_integrator(x0, u, w, T):
 
 def test_equivalent_disturbance_is_the_audits():
     # The harness audit computes w = pinv(B) (x1 - A x0) - u: the same numbers.
-    from harness.audit import zoh_double_integrator
+    from harness.analysis.audit import zoh_double_integrator
 
     rng = np.random.default_rng(4)
     X, U = rng.normal(size=(6, 4)) * 100, rng.normal(size=(5, 2))

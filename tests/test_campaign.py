@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from harness import campaign as cmp
-from harness.campaign_summary import quantiles, summarize, wilson
-from harness.scenario import ScenarioError
+from harness.campaigns import spec as cmp
+from harness.campaigns.summary import quantiles, summarize, wilson
+from harness.scenario.model import ScenarioError
 
 ROOT = Path(__file__).resolve().parents[1]
 HEADON = str(ROOT / "scenarios" / "headon2.yaml")
@@ -143,7 +143,7 @@ def test_wilson_interval_known_values():
 def test_wilson_interval_holds_its_rate_and_the_rates_figure_draws_every_group():
     """The interval contains k/n for every k <= n (at k = 0 or n only rounding could put an end past it: 0 of 3
     gave a lower end of 1e-17, a negative error bar, and the sweep ended in an error after all its runs)."""
-    from harness.campaign_report import rates_figure
+    from harness.campaigns.summary_report import rates_figure
 
     for n in range(1, 301):
         for k in range(n + 1):

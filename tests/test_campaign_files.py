@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from harness import campaign
+from harness.campaigns import spec as campaign
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPECTED_RUNS = {"cross5_turbulence": 200, "cross5_guarantee": 80, "cross5_wind": 60, "headon2_link": 80,

@@ -2,9 +2,9 @@
 feasible with it (the linear twin flown again with that bound)."""
 from pathlib import Path
 
-from harness import scenario as sc
-from harness.counterfactual import counterfactual
-from harness.run import load_profiles, vehicle_limits
+from harness.scenario import model as sc
+from harness.analysis.counterfactual import counterfactual
+from harness.sim.run_worlds import load_profiles, vehicle_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -79,7 +79,7 @@ def test_mavlogdump_decodes_plan_chunks_after_the_dialect_is_installed(tmp_path)
     down = [r for r in rows if r["meta"]["srcSystem"] == DEFAULT_GCS_SYSTEM_ID]
     up = [r for r in rows if r["meta"]["srcSystem"] in (1, 2)]
     assert len(down) == len(up) == 16
-    from harness.link.bench import straight_plan
+    from harness.link.link_bench import straight_plan
 
     for r in rows:
         d = r["data"]

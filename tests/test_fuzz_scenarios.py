@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from harness import scenario as sc
+from harness.scenario import model as sc
 from harness.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]

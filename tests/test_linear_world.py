@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from harness.linear_world import min_separation_exact, run_linear_world
-from planners.base import Plan, PlannerOutput, PlannerSetup, SolveStats, VehicleLimits
+from harness.sim.linear_twin import min_separation_exact, run_linear_world
+from planners.contract import Plan, PlannerOutput, PlannerSetup, SolveStats, VehicleLimits
 
 
 class ConstantAccel:
@@ -110,7 +110,7 @@ def test_min_separation_exact_against_dense_sampling():
 def test_exact_separation_covers_the_last_interval_before_arrival():
     """Two aircraft converge during the interval that ends with one's arrival: the exact minimum of
     that interval must be in the analysis (it used to be dropped with the arrival step)."""
-    from harness.linear_world import exact_min_separation
+    from harness.sim.linear_twin import exact_min_separation
 
     s = setup2()
     x0 = {"a": np.array([0.0, 0.0, 1.0, 0.0]), "b": np.array([4.0, 0.05, -1.0, 0.0])}
@@ -123,7 +123,7 @@ def test_exact_separation_covers_the_last_interval_before_arrival():
 
 
 def test_non_finite_state_is_divergence_not_held():
-    from harness.analysis import AnalysisContext, analyse
+    from harness.analysis.world_analysis import AnalysisContext, analyse
 
     s = setup2()
     x0 = {"a": np.array([np.nan, 0.0, 1.0, 0.0]), "b": np.array([0.0, 5.0, 1.0, 0.0])}

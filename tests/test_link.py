@@ -1,6 +1,6 @@
 """The MAVLink ground link on its own: real pymavlink bytes, the link model, signing, the tlog.
 
-Aircraft states come from an analytic straight flight (harness.link.bench.straight_states, lat/lon by
+Aircraft states come from an analytic straight flight (harness.link.link_bench.straight_states, lat/lon by
 pymap3d); clients that read the tlog (mavlogdump.py) and watch the mirror (MAVProxy) are in
 test_link_clients.py.
 """
@@ -19,9 +19,9 @@ from hypothesis import strategies as st
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, G2V, V2G, Channel, ChannelImpairments, MavLinkNetwork, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.bench import straight_plan, straight_states
-from harness.scenario import Link, Origin
-from planners.base import Plan
+from harness.link.link_bench import straight_plan, straight_states
+from harness.scenario.model import Link, Origin
+from planners.contract import Plan
 
 ORIGIN = Origin(lat_deg=47.0, lon_deg=8.0, alt_m=400.0)
 KEY = "a5" * 32
@@ -382,7 +382,7 @@ def test_v2_even_if_mavutil_was_imported_first_in_v1_mode():
         "assert mavutil.mavlink.WIRE_PROTOCOL_VERSION == '1.0'\n"
         "import numpy as np\n"
         "from harness.link import MavLinkNetwork\n"
-        "from harness.scenario import Link, Origin\n"
+        "from harness.scenario.model import Link, Origin\n"
         "net = MavLinkNetwork(Link(), ['A'], Origin(lat_deg=0, lon_deg=0), np.random.default_rng(0), None)\n"
         "net.send_plans(0.0, {})\n"
         "assert os.environ['MAVLINK20'] == '1'\n"

@@ -21,8 +21,8 @@ import pytest
 
 from aircraft.state import AircraftState
 from harness.link import DEFAULT_GCS_SYSTEM_ID, MavLinkNetwork, codec
-from harness.link.bench import straight_plan, straight_states
-from harness.scenario import Link, Origin
+from harness.link.link_bench import straight_plan, straight_states
+from harness.scenario.model import Link, Origin
 
 ORIGIN = Origin(lat_deg=47.0, lon_deg=8.0, alt_m=400.0)
 FT = 0.3048

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.bench import straight_states
+from harness.link.link_bench import straight_states
 from tests.test_link import KEY, ORIGIN
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, MavLinkNetwork, validate_link_settings
-from harness.scenario import Link
+from harness.scenario.model import Link
 from tests.test_link import KEY, ORIGIN
 
 

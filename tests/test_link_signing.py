@@ -7,8 +7,8 @@ import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, G2V, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.bench import straight_plan
-from planners.base import Plan
+from harness.link.link_bench import straight_plan
+from planners.contract import Plan
 from tests.test_link import KEY, fly, make, tlog_packets
 
 

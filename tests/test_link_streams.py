@@ -8,7 +8,7 @@ import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.bench import straight_states
+from harness.link.link_bench import straight_states
 from harness.link.endpoint import Endpoint
 from tests.test_link import DT, ORIGIN, make, tlog_packets
 

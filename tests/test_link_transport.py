@@ -11,7 +11,7 @@ import pytest
 from harness.link import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, Delivery, InProcessTransport, LinkModel,
                           MavLinkNetwork, Transport)
 from harness.link.transport import link_channels
-from harness.scenario import Link
+from harness.scenario.model import Link
 from tests.test_link import DT, KEY, ORIGIN, fly, make
 
 
@@ -119,7 +119,7 @@ def _run(getters: bool, tmp_path):
     net = make(tmp_path, ids=ids, seed=5, signing={"key_hex": KEY},
                impairments={"loss": 0.2, "latency_s": 0.3, "jitter_s": 0.1, "reorder": 0.05})
     n = int(round(20.0 / DT))
-    from harness.link.bench import straight_plan, straight_states
+    from harness.link.link_bench import straight_plan, straight_states
 
     times = np.arange(n + 1) * DT
     states = [straight_states(ORIGIN, i, times) for i in range(len(ids))]

@@ -10,9 +10,9 @@ import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, G2V, V2G, MavLinkNetwork, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.bench import straight_plan
+from harness.link.link_bench import straight_plan
 from harness.link.endpoint import Endpoint
-from harness.scenario import Link
+from harness.scenario.model import Link
 from tests.test_link import KEY, ORIGIN, fly, make, tlog_packets
 
 GCS = DEFAULT_GCS_SYSTEM_ID

@@ -1,4 +1,4 @@
-"""DMPC along routes beyond the horizon's reach (planners/route_dmpc.py) in the linear twin: the theorem's
+"""DMPC along routes beyond the horizon's reach (planners/dmpc/routes/route_planner.py) in the linear twin: the theorem's
 world. Random crossings with random and worst-case disturbances inside the bound keep separation with
 every candidate feasible and no infeasible sub-problem; the plans follow their routes (little extra path);
 runs whose goals are all in reach never take the route path; tools/gen_crossings.py is seeded."""
@@ -15,9 +15,9 @@ import yaml
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from harness.linear_world import exact_min_separation, run_linear_world
-from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
-from planners.dmpc import DMPCPlanner
+from harness.sim.linear_twin import exact_min_separation, run_linear_world
+from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
+from planners.dmpc.decentralized import DMPCPlanner
 
 ROOT = Path(__file__).resolve().parents[1]
 # A small fixed-wing vehicle (the paper's units): the horizon of 12 steps of 1 s reaches ~12 m, the goals
@@ -35,8 +35,8 @@ def _fly(setup, x0, goals, disturbance, seed, duration_s=90.0, routes=None):
     planner = DMPCPlanner(setup)
     if routes:
         # (run_linear_world flies direct routes; a route of several legs goes through the loop's Timeline)
-        from harness.loop import Timeline, run_world
-        from harness.worlds.linear import LinearWorld
+        from harness.sim.loop import Timeline, run_world
+        from harness.worlds.linear_world import LinearWorld
 
         world = LinearWorld(x0, {v: 50.0 for v in setup.vehicles}, setup.limits, disturbance, 1.0,
                             np.random.default_rng(seed), 2.0, 1)
@@ -174,7 +174,7 @@ def test_route_of_several_legs_turns_at_its_waypoints():
 
 
 def test_goals_in_reach_never_take_the_route_path():
-    """Today's behaviour for goals within reach: the DMPC step never enters planners/route_dmpc.py."""
+    """Today's behaviour for goals within reach: the DMPC step never enters planners/dmpc/routes/route_planner.py."""
     names = ("v1", "v2")
     setup = _setup(names, horizon=24)
     x0 = {"v1": np.array([-5.0, 1.0, 0.5, 0.0]), "v2": np.array([-5.0, -1.0, 0.5, 0.0])}
@@ -209,7 +209,7 @@ def test_gen_crossings_is_seeded_and_within_its_ranges(tmp_path):
         assert 20_000.0 - 1.0 <= length <= 200_000.0 + 1.0
     gaps = [np.max(np.abs(starts[i] - starts[j])) for i in range(len(starts)) for j in range(i + 1, len(starts))]
     assert min(gaps) >= 3 * doc["planner"]["separation_L_m"]
-    from harness.scenario import load
+    from harness.scenario.model import load
 
     scn = load(tmp_path / "a.yaml")
     assert all(len(x.route) == 1 and (x.goal.x_m, x.goal.y_m) == (x.route[-1].x_m, x.route[-1].y_m)

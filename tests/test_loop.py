@@ -1,13 +1,13 @@
-"""The one loop (harness/loop.py) as both worlds go through it: every accepted rate honoured exactly,
+"""The one loop (harness/sim/loop.py) as both worlds go through it: every accepted rate honoured exactly,
 membership, skipped steps and what the verdict makes of them."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from harness import scenario as sc
-from harness.analysis import analyse_run
-from harness.run import load_profiles, run_scenario, vehicle_limits
+from harness.scenario import model as sc
+from harness.analysis.world_analysis import analyse_run
+from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 STRAIGHT = "planner.name=tests.user_planners:GoStraight"
@@ -71,7 +71,7 @@ def test_a_link_that_loses_everything_is_no_guarantee_at_all():
 
 
 def test_worlds_in_parallel_processes_give_the_serial_result():
-    from harness.report import truth_csv
+    from harness.outputs.report import truth_csv
 
     scn = _scn("simulation.duration_s=20", "simulation.turbulence.severity=2")
     par = run_scenario(scn, parallel=True)

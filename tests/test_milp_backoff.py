@@ -1,4 +1,4 @@
-"""The route MILP's back-off (planners/milp_backoff.py): after a MILP that found nothing better, the
+"""The route MILP's back-off (planners/milp/backoff.py): after a MILP that found nothing better, the
 vehicle's next MILPs wait 1, 2, 4, ... steps while its sub-problem keeps its shape; the plans flown
 meanwhile are anchored plans that passed every check."""
 from __future__ import annotations
@@ -10,10 +10,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from harness import scenario as sc
-from harness.run import run_scenario
-from planners.milp_backoff import MilpBackoff
-from planners.solve import RESTING, SOLVED_STATUSES
+from harness.scenario import model as sc
+from harness.sim.run_worlds import run_scenario
+from planners.milp.backoff import MilpBackoff
+from planners.dmpc.subproblem import RESTING, SOLVED_STATUSES
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from planners.milp import Budget, Milp, _ctrl_c_held
+from planners.milp.container import Budget, Milp, _ctrl_c_held
 
 
 def _sigint_now() -> None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from planners.milp import Budget, Milp
+from planners.milp.container import Budget, Milp
 
 
 def _random_model(rng: np.random.Generator, n_rows: int, n_cols: int, density: float, duplicates: bool) -> Milp:

@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planners.base import Plan
+from planners.contract import Plan
 
 
 def _zoh_plan(acc: np.ndarray, t0: float, dt: float, p0=(100.0, -50.0), v0=(40.0, 20.0)) -> Plan:

@@ -11,15 +11,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import planners.dmpc
-from harness.linear_world import run_linear_world
-from planners.anchored import own_arrival_bound
-from planners.base import PlannerSetup, VehicleLimits
-from planners.common import check_all
-from planners.dmpc import DMPCPlanner
-from planners.milp import Budget, LpSession, Milp
-from planners.options import MilpOptions
-from planners.solve import OPTIMAL, SOLVED_STATUSES, solve_single
+import planners.dmpc.decentralized
+from harness.sim.linear_twin import run_linear_world
+from planners.dmpc.anchored import own_arrival_bound
+from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.plumbing import check_all
+from planners.dmpc.decentralized import DMPCPlanner
+from planners.milp.container import Budget, LpSession, Milp
+from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.subproblem import OPTIMAL, SOLVED_STATUSES, solve_single
 
 LIM = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)
 EXACT = {"local_radius": None, "mip_min_gain": 1}
@@ -29,14 +29,14 @@ def _capture(monkeypatch, setup, x0, goals, disturbance, seed, steps):
     """Fly DMPC for ``steps`` planner steps and record every sub-problem it solved with a feasible
     candidate: (vm, x0, goal, G, others, cand, setup, step, tol)."""
     seen = []
-    real = planners.dmpc.solve_single
+    real = planners.dmpc.decentralized.solve_single
 
     def record(vm, x, goal, G, others, cand, cand_ok, s, opts, step, tol, **kw):
         if cand is not None and cand_ok and not kw:
             seen.append((vm, x, goal, G, others, cand, s, step, tol))
         return real(vm, x, goal, G, others, cand, cand_ok, s, opts, step, tol, **kw)
 
-    monkeypatch.setattr(planners.dmpc, "solve_single", record)
+    monkeypatch.setattr(planners.dmpc.decentralized, "solve_single", record)
     run_linear_world(setup, DMPCPlanner(setup), x0, goals, altitudes_m={v: 0.0 for v in setup.vehicles},
                      goal_changes={}, disturbance=disturbance, fraction=1.0, rng=np.random.default_rng(seed),
                      duration_s=float(steps), truth_hz=1.0)

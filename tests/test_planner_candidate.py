@@ -16,12 +16,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from harness.linear_world import exact_min_separation, run_linear_world
-from planners.base import PlannerSetup, VehicleLimits
-from planners.centralized import CentralizedPlanner
-from planners.dmpc import DMPCPlanner
-from planners.margins import sampled_separation
-from planners.solve import SOLVED_STATUSES
+from harness.sim.linear_twin import exact_min_separation, run_linear_world
+from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.centralized import CentralizedPlanner
+from planners.dmpc.decentralized import DMPCPlanner
+from planners.model.margins import sampled_separation
+from planners.dmpc.subproblem import SOLVED_STATUSES
 
 L = 0.6
 # L' for two of these vehicles: per-axis force extent 0.2 m/s^2 (8-gon) and F_w = 0.02 m/s^2 each

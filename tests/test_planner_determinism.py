@@ -10,9 +10,9 @@ import sys
 import numpy as np
 import pytest
 
-from harness.linear_world import run_linear_world
-from planners.base import PlannerSetup, VehicleLimits
-from planners.dmpc import DMPCPlanner
+from harness.sim.linear_twin import run_linear_world
+from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.decentralized import DMPCPlanner
 
 
 def _paper_like(n: int = 7):

@@ -9,11 +9,11 @@ import sys
 import numpy as np
 import pytest
 
-from harness.linear_world import exact_min_separation, run_linear_world
-from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
-from planners.centralized import CentralizedPlanner
-from planners.dmpc import DMPCPlanner
-from planners.solve import SOLVED_STATUSES
+from harness.sim.linear_twin import exact_min_separation, run_linear_world
+from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
+from planners.dmpc.centralized import CentralizedPlanner
+from planners.dmpc.decentralized import DMPCPlanner
+from planners.dmpc.subproblem import SOLVED_STATUSES
 
 
 def run(setup, planner, x0, goals, disturbance="random", seed=0, goal_changes=None, duration_s=40.0):
@@ -47,7 +47,7 @@ def test_minimum_speed_respected_in_every_plan_and_at_every_step():
 def test_minimum_speed_is_active_on_a_turn_back():
     """A goal behind the vehicle: without V_min the quickest plan brakes through a near-stop and reverses;
     with it every plan keeps |v| >= V_min + c(j) (outside the inner polygon) and turns instead."""
-    from planners.margins import robust_margins
+    from planners.model.margins import robust_margins
 
     out = {}
     for vmin in (0.6, 0.0):
@@ -158,9 +158,9 @@ def test_planners_import_without_simulator_link_or_recorder():
         "import sys\n"
         "for m in ('jsbsim', 'pymavlink', 'rerun', 'harness'):\n"
         "    sys.modules[m] = None\n"
-        "import planners, planners.base, planners.dmpc, planners.centralized, planners.problem\n"
-        "import planners.milp, planners.margins, planners.linear_model, planners.common, planners.options\n"
-        "import planners.solve, planners.anchored, planners.avoidance, planners.checks, planners.solution\n"
+        "import planners, planners.contract, planners.dmpc.decentralized, planners.dmpc.centralized, planners.dmpc.problem\n"
+        "import planners.milp.container, planners.model.margins, planners.model.linear_model, planners.dmpc.plumbing, planners.dmpc.milp_options\n"
+        "import planners.dmpc.subproblem, planners.dmpc.anchored, planners.dmpc.avoidance, planners.dmpc.candidate, planners.milp.mip_start\n"
         "print('ok')\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -170,9 +170,9 @@ def test_planners_import_without_simulator_link_or_recorder():
 
 def test_candidate_removes_any_state_error_in_two_steps():
     """On 6-DOF the measured error e is any 4-vector, not only B w: the deadbeat correction absorbs it."""
-    from planners.checks import candidate_from
-    from planners.problem import make_vehicle_model
-    from planners.linear_model import simulate
+    from planners.dmpc.candidate import candidate_from
+    from planners.dmpc.problem import make_vehicle_model
+    from planners.model.linear_model import simulate
 
     vm = make_vehicle_model("a", VehicleLimits(v_max_mps=60.0, f_max_mps2=2.0, f_w_mps2=0.3), 5.0, 10)
     rng = np.random.default_rng(2)

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from harness import scenario as sc
-from harness.run import load_profiles, run_one_world
+from harness.scenario import model as sc
+from harness.sim.run_worlds import load_profiles, run_one_world
 
 ROOT = Path(__file__).resolve().parents[1]
 # cross5 with this seed, each vehicle's whole sub-problem solved (init_goal_sectors off): the

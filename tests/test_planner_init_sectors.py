@@ -1,4 +1,4 @@
-"""The initialisation's goal-sector restriction (planners.options init_goal_sectors): with no candidate, a
+"""The initialisation's goal-sector restriction (planners.dmpc.milp_options init_goal_sectors): with no candidate, a
 sub-problem is first solved with every step's minimum-speed sector fixed to the one facing the goal. It is
 a restriction, so (1) its plan is a point of the whole sub-problem, by HiGHS's own verdict on it as a MIP
 start of the whole MILP, (2) it never arrives earlier than the whole sub-problem's optimum, and (3) when it
@@ -11,14 +11,14 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from harness import scenario as sc
-from harness.run import load_profiles, run_one_world
-from planners.base import PlannerSetup, VehicleLimits
-from planners.common import Other
-from planners.milp import Budget
-from planners.options import MilpOptions
-from planners.problem import make_vehicle_model
-from planners.solve import solve_single
+from harness.scenario import model as sc
+from harness.sim.run_worlds import load_profiles, run_one_world
+from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.plumbing import Other
+from planners.milp.container import Budget
+from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.problem import make_vehicle_model
+from planners.dmpc.subproblem import solve_single
 
 ROOT = Path(__file__).resolve().parents[1]
 # a fixed-wing-like vehicle: a speed band 0.45-0.8 m/s, so every step has minimum-speed binaries

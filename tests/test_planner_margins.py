@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planners.linear_model import deadbeat_gain, double_integrator, polygon, polygon_axis_extent, simulate
-from planners.margins import (norm_inf_to_2, pair_margin_centralized, pair_margin_decentralized,
+from planners.model.linear_model import deadbeat_gain, double_integrator, polygon, polygon_axis_extent, simulate
+from planners.model.margins import (norm_inf_to_2, pair_margin_centralized, pair_margin_decentralized,
                               robust_margins, sampled_separation)
 
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from pydantic import BaseModel
 
-from planners.base import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState,
+from planners.contract import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState,
                            capabilities_of, validate_options)
-from planners.centralized import CentralizedPlanner
-from planners.dmpc import DMPCPlanner
+from planners.dmpc.centralized import CentralizedPlanner
+from planners.dmpc.decentralized import DMPCPlanner
 
 PLANNERS = [DMPCPlanner, CentralizedPlanner]
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from harness.linear_world import run_linear_world
-from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats, VehicleLimits, resolve_planner
+from harness.sim.linear_twin import run_linear_world
+from planners.contract import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats, VehicleLimits, resolve_planner
 
 
 class StraightAtGoal:

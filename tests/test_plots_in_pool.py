@@ -5,8 +5,8 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-from harness import scenario as sc
-from harness.execute import execute, prepare_run_dir
+from harness.scenario import model as sc
+from harness.outputs.run_directory import execute, prepare_run_dir
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,7 +25,7 @@ def test_figures_drawn_beside_the_recording_are_the_figures_drawn_here(tmp_path)
 
 
 def test_the_tight_layout_leaves_no_engine_and_the_same_pixels():
-    """harness.plots lays a figure out as fig.tight_layout() does, without the layout engine tight_layout
+    """harness.outputs.plots lays a figure out as fig.tight_layout() does, without the layout engine tight_layout
     leaves behind (with one, savefig draws the figure twice): the same subplot parameters, the same PNG."""
     import io
 
@@ -34,7 +34,7 @@ def test_the_tight_layout_leaves_no_engine_and_the_same_pixels():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from harness.plots import _tight
+    from harness.outputs.plots import _tight
 
     def fig_and_png(layout):
         fig, axes = plt.subplots(2, 1, figsize=(8, 5))

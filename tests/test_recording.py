@@ -17,12 +17,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rerun.chunk import RrdReader
 
-from harness.separation import pair_series
-from harness.recording import RecordingError, attitude_quaternions, blueprint, write_recording
-from harness.result import Event, PlannerStep, RunResult, Track, WorldResult
-from harness.scenario import parse
-from harness.view import has_display, view
-from planners.base import Plan, SolveStats, VehicleLimits
+from harness.analysis.separation import pair_series
+from harness.outputs.recording.recorder import RecordingError, attitude_quaternions, blueprint, write_recording
+from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult
+from harness.scenario.model import parse
+from harness.outputs.view import has_display, view
+from planners.contract import Plan, SolveStats, VehicleLimits
 
 ORIGIN = (47.0, 8.0, 400.0)  # lat, lon (deg), ground elevation (m MSL)
 ALT_M = 1000.0  # assigned altitude, m MSL
@@ -136,7 +136,7 @@ def _steps(tracks: dict[str, Track]) -> list[PlannerStep]:
 
 
 def _loop_events() -> list[Event]:
-    """What the loop logs for the steps above (harness/loop.py writes these kinds)."""
+    """What the loop logs for the steps above (harness/sim/loop.py writes these kinds)."""
     return [Event(2 * T_S, "timeout", "A2", "A2: sub-problem stopped on its solve budget"),
             Event(3 * T_S, "fallback", "A1", "A1 flew its candidate"),
             Event(10.0, "goal_change", "A1", "goal of A1 moved")]
@@ -363,7 +363,7 @@ def test_has_display():
 
 def test_summary_carries_each_world_s_verdict(recording, run_result):
     """The recording's /summary shows the verdict and explanation of the run's analysis."""
-    from harness.analysis import analyse_run
+    from harness.analysis.world_analysis import analyse_run
 
     path, _ = recording
     result, limits = run_result

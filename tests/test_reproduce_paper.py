@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.linear_world import min_separation_exact
+from harness.sim.linear_twin import min_separation_exact
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,6 +1,6 @@
 """What a route sub-problem computes once and shares: orderings' memo and its one conflict_regions call
-per lane (planners/route_problem.py), the progress bounds of parallel lanes (planners/arrival_bounds.py),
-the vertex bookkeeping of planners/terminal.py and the pair margins of planners/common.py. Each shared
+per lane (planners/dmpc/routes/route_subproblem.py), the progress bounds of parallel lanes (planners/dmpc/reach_bounds.py),
+the vertex bookkeeping of planners/dmpc/terminal_sets.py and the pair margins of planners/dmpc/plumbing.py. Each shared
 result must be exactly what the computation for one lane, one other vehicle or one step on its own gives,
 so the plans do not change with the sharing."""
 from __future__ import annotations
@@ -11,14 +11,14 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planners.arrival_bounds import progress_bounds
-from planners.base import PlannerSetup, VehicleLimits
-from planners.common import Other, pair_bounds, pair_separation
-from planners.problem import make_vehicle_model
-from planners.route import Lane, offset_lane
-from planners.route_avoidance import FACES8
-from planners.route_problem import RouteOther, Schedule, orderings
-from planners.terminal import (Ray, _first_of_each, conflict_region, conflict_regions, exclusion_region, lane_end,
+from planners.dmpc.reach_bounds import progress_bounds
+from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.plumbing import Other, pair_bounds, pair_separation
+from planners.dmpc.problem import make_vehicle_model
+from planners.dmpc.routes.lanes import Lane, offset_lane
+from planners.dmpc.routes.route_avoidance import FACES8
+from planners.dmpc.routes.route_subproblem import RouteOther, Schedule, orderings
+from planners.dmpc.terminal_sets import (Ray, _first_of_each, conflict_region, conflict_regions, exclusion_region, lane_end,
                                speed_range)
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
@@ -30,7 +30,7 @@ def _unit(brg_deg: float) -> np.ndarray:
 
 
 def _lanes(brg: float, brg_next: float, offset_m: float) -> tuple[Lane, ...]:
-    """A leg, its four offset lanes (as planners/route.py:Route.options makes them) and a next leg."""
+    """A leg, its four offset lanes (as planners/dmpc/routes/lanes.py:Route.options makes them) and a next leg."""
     leg = Lane(index=0, origin=np.array([-30_000.0, 0.0]), d=_unit(brg), length_m=60_000.0, rest_m=40_000.0,
                final=False)
     nxt = Lane(index=1, origin=leg.end, d=_unit(brg_next), length_m=40_000.0, rest_m=0.0, final=True)
@@ -76,7 +76,7 @@ def test_orderings_with_a_shared_memo_are_those_of_each_lane_alone(brg, brg_next
     memo: dict = {}
     shared = [orderings(vms["p"], lanes[i:i + 1], others, setup, 150.0, 100.0, a_start[i:i + 1], memo)
               for i in range(len(lanes))]
-    # each lane against each other on its own, from the region's definition (planners/terminal.py)
+    # each lane against each other on its own, from the region's definition (planners/dmpc/terminal_sets.py)
     vp = vms["p"]
     alone = []
     for lane, a0 in zip(lanes, a_start):

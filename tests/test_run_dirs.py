@@ -7,8 +7,8 @@ import sys
 import time
 from pathlib import Path
 
-from harness.execute import default_run_dir, label_for_path
-from harness import scenario as sc
+from harness.outputs.run_directory import default_run_dir, label_for_path
+from harness.scenario import model as sc
 
 ROOT = Path(__file__).resolve().parents[1]
 FAST = ["--world", "linear", "--quiet", "--trust-planner", "tests.user_planners", "--set",

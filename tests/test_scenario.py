@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from harness import scenario as sc
+from harness.scenario import model as sc
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -78,7 +78,7 @@ def test_planner_defaults_are_written_to_the_resolved_scenario():
 
 
 def test_planner_disturbance_bound_replaces_every_profiles_f_w():
-    from harness.run import load_profiles, vehicle_limits
+    from harness.sim.run_worlds import load_profiles, vehicle_limits
 
     scn = sc.load(ROOT / "scenarios/cross5.yaml", ["planner.disturbance_bound_mps2=0.09"])
     lim = vehicle_limits(load_profiles(scn))

@@ -17,9 +17,9 @@ import pytest
 import yaml
 from pydantic import BaseModel, ConfigDict
 
-from harness.campaign import CampaignError
-from harness.sweep import sweep
-from harness.sweep_store import LOG
+from harness.campaigns.spec import CampaignError
+from harness.campaigns.sweep import sweep
+from harness.campaigns.store import LOG
 from tests.user_planners import GoStraight
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -226,7 +226,7 @@ def test_both_worlds_fly_on_dask_workers(tmp_path):
 def test_a_report_that_fails_keeps_the_runs_and_resume_writes_it(tmp_path, monkeypatch):
     """An error while writing the campaign's report (after all its runs) is an internal error with the way
     back, not a bad-input line: the runs are stored, and --resume writes the report from them."""
-    import harness.campaign_report as report
+    import harness.campaigns.summary_report as report
 
     camp = campaign(tmp_path, seeds=1, axes={"simulation.linear_disturbance.mode": ["random"]},
                     set={"simulation.duration_s": 20})

@@ -9,12 +9,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from harness import campaign as cmp
-from harness.sweep import tasks_for
-from harness.sweep_groups import MAX_GROUP, group_tasks
-from harness.sweep import sweep
-from harness.sweep_store import LOG
-from harness.sweep_worker import TaskGroup, run_group, run_task
+from harness.campaigns import spec as cmp
+from harness.campaigns.sweep import tasks_for
+from harness.campaigns.groups import MAX_GROUP, group_tasks
+from harness.campaigns.sweep import sweep
+from harness.campaigns.store import LOG
+from harness.campaigns.worker import TaskGroup, run_group, run_task
 from tests.user_planners import GoStraight
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -142,7 +142,7 @@ def test_a_run_that_starts_otherwise_solves_its_own_first_step(tmp_path):
 def _flight(scn) -> tuple:
     """The linear twin's flight, without its wall-clock figures: tracks, ZOH segments, arrivals and the
     plans of every planner step."""
-    from harness.run import load_profiles, run_one_world
+    from harness.sim.run_worlds import load_profiles, run_one_world
 
     w = run_one_world(scn, "linear", load_profiles(scn))
     tracks = {v: (t.t_s.tobytes(), t.pos_m.tobytes(), t.vel_mps.tobytes()) for v, t in w.tracks.items()}
@@ -155,7 +155,7 @@ def _flight(scn) -> tuple:
                                       "simulation.settle_s=10", "link.enabled=false", "outputs.plots=false",
                                       "analysis.counterfactual=false", "name=renamed"])
 def test_the_twin_never_reads_what_groups_ignore(override):
-    from harness import scenario as sc
+    from harness.scenario import model as sc
 
     base = ["simulation.duration_s=30"]
     assert _flight(sc.load(ROOT / "scenarios/headon2.yaml", base + [override])) == \
@@ -163,7 +163,7 @@ def test_the_twin_never_reads_what_groups_ignore(override):
 
 
 def test_the_twin_reads_its_own_model():
-    from harness import scenario as sc
+    from harness.scenario import model as sc
 
     base = ["simulation.duration_s=30"]
     assert _flight(sc.load(ROOT / "scenarios/headon2.yaml", base + ["simulation.linear_disturbance.mode=worst_case"])) != \

@@ -1,4 +1,4 @@
-"""The receding terminal set for routes (planners/terminal.py, planners/route.py, planners/route_solve.py):
+"""The receding terminal set for routes (planners/dmpc/terminal_sets.py, planners/dmpc/routes/lanes.py, planners/dmpc/routes/route_solve.py):
 the ordering condition against the continuations' flight, the sampled check it promises, the lane snap,
 the closed-form progress and arrival bounds against the LPs they stand in for, and the route geometry."""
 from __future__ import annotations
@@ -10,14 +10,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from planners.base import VehicleLimits
-from planners.linear_model import simulate
-from planners.milp import Budget, LpSession
-from planners.problem import Build, Traj, add_vehicle, make_vehicle_model
-from planners.route import Lane, Route, offset_lane, on_lane
-from planners.route_avoidance import FACES8, NORM1
-from planners.arrival_bounds import arrival_bound, progress_bound
-from planners.terminal import Ray, conflict_region, exclusion_region, snap_to_lane, speed_range
+from planners.contract import VehicleLimits
+from planners.model.linear_model import simulate
+from planners.milp.container import Budget, LpSession
+from planners.dmpc.problem import Build, Traj, add_vehicle, make_vehicle_model
+from planners.dmpc.routes.lanes import Lane, Route, offset_lane, on_lane
+from planners.dmpc.routes.route_avoidance import FACES8, NORM1
+from planners.dmpc.reach_bounds import arrival_bound, progress_bound
+from planners.dmpc.terminal_sets import Ray, conflict_region, exclusion_region, snap_to_lane, speed_range
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 T = 5.0
@@ -195,7 +195,7 @@ def test_progress_bound_is_never_below_the_lp_and_close_to_it(brg_lane, brg_v, s
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.floats(0, 360), st.floats(2000.0, 9000.0), st.floats(-200, 200))
 def test_arrival_bound_is_never_later_than_the_earliest_lp_arrival(brg, dist, cross):
-    from planners.anchored import own_arrival_bound
+    from planners.dmpc.anchored import own_arrival_bound
 
     vm = _vm(N=30)
     lane = _lane(brg)
@@ -227,8 +227,8 @@ def test_route_lanes_offsets_and_cost_to_go():
 
 @pytest.mark.parametrize("n", [4, 8, 12])
 def test_unit_polygon_vertices_in_closed_form(n):
-    from planners.linear_model import polygon, polygon_vertices
-    from planners.arrival_bounds import unit_vertices
+    from planners.model.linear_model import polygon, polygon_vertices
+    from planners.dmpc.reach_bounds import unit_vertices
 
     assert np.allclose(unit_vertices(n), polygon_vertices(polygon(n), 1.0))
 
@@ -238,8 +238,8 @@ def test_an_ordering_with_one_side_left_caps_the_progress():
     first from where it can be (a* <= -2 km, at most 55 m/s), so it goes second: at 44 m/s it must not be
     past the box's near edge (9.5 km) before q has left its far edge (nu = 10.5 km, after 210 s):
     a* <= 9500 - 210 * 44 = 260 m."""
-    from planners.route_problem import Schedule
-    from planners.route_solve import ordering_caps
+    from planners.dmpc.routes.route_subproblem import Schedule
+    from planners.dmpc.routes.route_solve import ordering_caps
 
     lane = _lane(90.0, origin=(-10_000.0, 0.0))
     ray = Ray(0.0, np.array([0.0, -10_000.0]), np.array([0.0, 50.0]), math.inf)

@@ -7,8 +7,8 @@ import io
 
 import numpy as np
 
-from harness.report import truth_csv
-from harness.result import Track, WorldResult
+from harness.outputs.report import truth_csv
+from harness.sim.results import Track, WorldResult
 
 
 def _track(t, pos, vel, active) -> Track:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.base import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.contract import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
 
 
 class GoStraight:

@@ -51,7 +51,7 @@ def bare(scn, profiles, sim_s: float, in_turn: int = 0) -> float:
     time in turn, or with in_turn > 0 all of them that many ticks at a time in turn (as a loop with a
     per-aircraft autopilot must: switching between the FDMs costs on its own)."""
     from aircraft.jsbsim_aircraft import JSBSimAircraft
-    from harness.run import derive_seeds, initial_speed
+    from harness.sim.run_worlds import derive_seeds, initial_speed
 
     seeds = derive_seeds(scn.seed, len(scn.aircraft))
     sim = scn.simulation
@@ -77,8 +77,8 @@ def bare(scn, profiles, sim_s: float, in_turn: int = 0) -> float:
 def loop(scenario: str, sim_s: float, extra: list[str]) -> dict:
     """The JSBSim world of the run loop with the closed-form GoStraight planner (overrides ``extra``):
     sim_s (simulated, s), wall_s, x_real_time."""
-    from harness import scenario as sc
-    from harness.run import run_scenario
+    from harness.scenario import model as sc
+    from harness.sim.run_worlds import run_scenario
 
     # the scenario's planner options are its own planner's (cross5 sets DMPC's): none for GoStraight
     scn = sc.load(scenario, ["planner.name=tests.user_planners:GoStraight", "planner.options={}",
@@ -122,8 +122,8 @@ def main() -> int:
                     help="runs of the bare stepping and of each loop; the fastest is kept (default 3)")
     args = ap.parse_args()
 
-    from harness import scenario as sc
-    from harness.run import load_profiles
+    from harness.scenario import model as sc
+    from harness.sim.run_worlds import load_profiles
 
     scn = sc.load(args.scenario)
     sim_s = args.sim_s or scn.simulation.duration_s
@@ -134,7 +134,7 @@ def main() -> int:
     # the modules the loop imports lazily (the 17,000-line MAVLink dialect among them), imported untimed:
     # the figures are the loop's, not a first import's
     import harness.link  # noqa: F401
-    import harness.worlds.jsbsim  # noqa: F401
+    import harness.worlds.jsbsim_world  # noqa: F401
 
     ap_ticks = int(round(scn.simulation.fdm_hz / scn.simulation.autopilot_hz))
     # The autopilot at a quarter of its rate: the Python wake-ups (autopilot, state reads, the link's ticks)

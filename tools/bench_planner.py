@@ -14,7 +14,7 @@ Fixed-wing case: scenarios/cross5.yaml flown in the linear world (see fixed_wing
 wind given to the planner (the speed band in airspeed terms) and without (the band in ground speed).
 
 --solver-compare: the same 7-vehicle sub-problem MILP solved through highspy directly and through
-cvxpy + HiGHS (the measurement behind the choice documented in planners/milp.py).
+cvxpy + HiGHS (the measurement behind the choice documented in planners/milp/container.py).
 
 --levers: what each way of solving less gives on the paper protocol (tools/reproduce_paper.py, random
 disturbance, the same instances for every lever): DMPC step-2 time at 5 and 7 vehicles (wall and CPU,
@@ -42,10 +42,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from reproduce_paper import PARAMS, CpuTimed, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
 
-from harness.linear_world import exact_min_separation, run_linear_world  # noqa: E402
-from planners.base import PlannerSetup, VehicleLimits  # noqa: E402
-from planners.centralized import CentralizedPlanner  # noqa: E402
-from planners.dmpc import DMPCPlanner  # noqa: E402
+from harness.sim.linear_twin import exact_min_separation, run_linear_world  # noqa: E402
+from planners.contract import PlannerSetup, VehicleLimits  # noqa: E402
+from planners.dmpc.centralized import CentralizedPlanner  # noqa: E402
+from planners.dmpc.decentralized import DMPCPlanner  # noqa: E402
 
 
 def scaled_instance(P: int, rng: np.random.Generator):
@@ -122,7 +122,7 @@ def solver_compare(seed=0):
     """The same sub-problem through highspy directly and through cvxpy + HiGHS."""
     import cvxpy as cp
 
-    import planners.milp as pm
+    import planners.milp.container as pm
 
     captured = []
     orig = pm.Milp.solve

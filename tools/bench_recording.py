@@ -2,7 +2,7 @@
 
 A synthetic RunResult shaped like cross5 (5 aircraft, 400 s at 10 Hz truth rate, a planner step
 every 5 s = 80 steps with 15-step plans, both worlds; the 6-DOF world with attitude and six
-channels) is written with harness.recording.write_recording several times. For scale it also
+channels) is written with harness.outputs.recording.recorder.write_recording several times. For scale it also
 times bare JSBSim stepping of five c172p for the same simulated time (120 Hz), the floor of any run.
 
     python tools/bench_recording.py [--repeat 5] [--out bench_recording.json] [--no-jsbsim]
@@ -24,10 +24,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from harness.recording import write_recording  # noqa: E402
-from harness.result import Event, PlannerStep, RunResult, Track, WorldResult  # noqa: E402
-from harness.scenario import parse  # noqa: E402
-from planners.base import Plan, SolveStats, VehicleLimits  # noqa: E402
+from harness.outputs.recording.recorder import write_recording  # noqa: E402
+from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult  # noqa: E402
+from harness.scenario.model import parse  # noqa: E402
+from planners.contract import Plan, SolveStats, VehicleLimits  # noqa: E402
 
 
 def synthetic_result(rng: np.random.Generator, n_aircraft: int = 5, duration_s: float = 400.0,

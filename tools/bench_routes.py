@@ -36,10 +36,10 @@ def _range(text: str) -> list[int]:
 
 def fly(path: Path) -> dict:
     """One crossing in the linear world: its figures (s, m, %)."""
-    from harness import scenario as sc
-    from harness.analysis import analyse_run
-    from harness.audit import solve_timing
-    from harness.run import load_profiles, run_scenario, vehicle_limits
+    from harness.scenario import model as sc
+    from harness.analysis.world_analysis import analyse_run
+    from harness.analysis.audit import solve_timing
+    from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
     scn = sc.load(path)
     limits = vehicle_limits(load_profiles(scn))

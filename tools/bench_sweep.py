@@ -5,7 +5,7 @@ parallel efficiency, and the per-run overhead of each executor against the run i
                                 [--duration S] [--set KEY.PATH=VALUE ...] [--out tools/results/bench_sweep.json]
 
 Each configuration flies the same campaign (the scenario, --runs seeds) through the sweep's own loop
-(harness.sweep.drive, the code path of ``harness sweep``), into a fresh directory. Figures:
+(harness.campaigns.sweep.drive, the code path of ``harness sweep``), into a fresh directory. Figures:
 
 - startup_s: opening the executor (starting the LocalCluster and its workers; a process pool spawns
   its workers at the first submission, so its start is in the first runs);
@@ -39,11 +39,11 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # tools/bench_harness.py
 
-from harness import campaign as cmp  # noqa: E402
-from harness.sweep import drive, tasks_for  # noqa: E402
-from harness.sweep_groups import group_tasks  # noqa: E402
-from harness.sweep_backends import open_backend  # noqa: E402
-from harness.sweep_store import open_out_dir  # noqa: E402
+from harness.campaigns import spec as cmp  # noqa: E402
+from harness.campaigns.sweep import drive, tasks_for  # noqa: E402
+from harness.campaigns.groups import group_tasks  # noqa: E402
+from harness.campaigns.backends import open_backend  # noqa: E402
+from harness.campaigns.store import open_out_dir  # noqa: E402
 
 
 def bench_one(camp: Path, out: Path, workers: int, dask: str | None) -> dict:
@@ -104,8 +104,8 @@ def _bare_s_per_sim_s(scenario: Path, repeat: int = 3) -> float:
     ``repeat`` runs of 300 simulated seconds)."""
     from bench_harness import bare
 
-    from harness import scenario as sc
-    from harness.run import load_profiles
+    from harness.scenario import model as sc
+    from harness.sim.run_worlds import load_profiles
 
     scn = sc.load(scenario)
     profiles = load_profiles(scn)

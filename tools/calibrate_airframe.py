@@ -3,7 +3,7 @@
 
     python tools/calibrate_airframe.py c172p [--turbulence 3 --windspeed 7.7] [--T 5] [--seed 0] [--no-write]
 
-Same options and output as ``harness calibrate`` (harness/calibrate.py documents them).
+Same options and output as ``harness calibrate`` (harness/airframe_calibration.py documents them).
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a source tree without install
 
-from harness.calibrate import main  # noqa: E402
+from harness.airframe_calibration import main  # noqa: E402
 
 if __name__ == "__main__":
     raise SystemExit(main())

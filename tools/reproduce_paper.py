@@ -6,7 +6,7 @@ Protocol (the paper's experiment): per team size P, random instances: vehicles s
 segment (-5, 5)-(-5, -5) flying +x, goals uniform on (5, 5)-(5, -5); disturbance uniform random with
 per-axis bound F_w = 10 % of F. DMPC for every size, centralized MPC for P <= --centralized-max, on the
 same instances, from the same initial solution (computed once per instance, centralized for P <= 3,
-sequential above; recorded as ``init``). Both run to the goals in harness.linear_world.
+sequential above; recorded as ``init``). Both run to the goals in harness.sim.linear_twin.
 ``--disturbance worst_case`` replaces the random disturbance by the bound's vertex that pushes each
 vehicle towards its nearest neighbour (the realised separation then meets the tightened bound exactly).
 
@@ -40,7 +40,7 @@ per planner step while the vehicle is in the problem: columns t_s, x_m, y_m, vx_
 ay_mps2, where (ax, ay) is the total acceleration (plan input + disturbance) held over [t, t + T) (the
 last row, at arrival, has zeros). The motion between rows is the exact ZOH parabola
 r(t + tau) = r + v tau + a tau^2 / 2, so separation can be recomputed exactly by anyone (e.g. with
-harness.linear_world.min_separation_exact on each step of each pair).
+harness.sim.linear_twin.min_separation_exact on each step of each pair).
 """
 from __future__ import annotations
 
@@ -57,11 +57,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from harness.linear_world import min_separation_exact, run_linear_world  # noqa: E402
-from planners.base import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
-from planners.centralized import CentralizedPlanner  # noqa: E402
-from planners.initial import initial_solution  # noqa: E402
-from planners.dmpc import DMPCPlanner  # noqa: E402
+from harness.sim.linear_twin import min_separation_exact, run_linear_world  # noqa: E402
+from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
+from planners.dmpc.centralized import CentralizedPlanner  # noqa: E402
+from planners.dmpc.initialisation import initial_solution  # noqa: E402
+from planners.dmpc.decentralized import DMPCPlanner  # noqa: E402
 from paper_summary import compare_arrivals, compare_paths, fastest_of, path_length_m, print_summary, summarize  # noqa: E402
 
 PARAMS = dict(T_s=1.0, V_mps=0.8, F_mps2=0.2, Fw_fraction=0.1, L_m=0.6, goal_tolerance_m=0.3, horizon=24,

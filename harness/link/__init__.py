@@ -14,9 +14,9 @@ import os
 
 os.environ["MAVLINK20"] = "1"
 
-from .network import MavLinkNetwork  # noqa: E402
-from .settings import DEFAULT_GCS_SYSTEM_ID, load_signing_key, validate_link_settings  # noqa: E402
-from .transport import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, Delivery, InProcessTransport,  # noqa: E402
+from harness.link.network import MavLinkNetwork  # noqa: E402
+from harness.link.settings import DEFAULT_GCS_SYSTEM_ID, load_signing_key, validate_link_settings  # noqa: E402
+from harness.link.transport import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, Delivery, InProcessTransport,  # noqa: E402
                         LinkModel, Transport)
 
 __all__ = ["MavLinkNetwork", "Transport", "InProcessTransport", "LinkModel", "ChannelImpairments", "Channel",

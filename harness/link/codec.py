@@ -13,9 +13,9 @@ from types import MappingProxyType
 import numpy as np
 import pymap3d
 
-from planners.base import Plan
+from planners.contract import Plan
 
-from . import mavlink_dialect as mav2
+from harness.link import mavlink_dialect as mav2
 
 # Samples per HARNESS_PLAN_CHUNK (the dialect's array length).
 CHUNK_SAMPLES = 4

@@ -21,7 +21,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .gen_dialect import DIALECT_NAME, OUT, XML, pymavlink_definitions
+from harness.link.gen_dialect import DIALECT_NAME, OUT, XML, pymavlink_definitions
 
 
 def _files(target: Path) -> list[tuple[Path, Path]]:

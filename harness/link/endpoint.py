@@ -13,8 +13,8 @@ from __future__ import annotations
 import hashlib
 from typing import Mapping
 
-from . import codec
-from . import mavlink_dialect as mav2
+from harness.link import codec
+from harness.link import mavlink_dialect as mav2
 
 VERIFIED = object()  # Endpoint.decode: accepted, not unpacked
 

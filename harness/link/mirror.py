@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import socket
 
-from .settings import is_loopback, resolve_udpout
+from harness.link.settings import is_loopback, resolve_udpout
 
 MAX_DATAGRAMS_PER_POLL = 256  # bounds one poll's work if a watcher floods the port
 

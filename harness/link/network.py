@@ -37,19 +37,19 @@ from typing import Sequence
 
 import numpy as np
 
-from planners.base import Plan, VehicleState
+from planners.contract import Plan, VehicleState
 
-from . import codec
-from .ground import GroundLink
-from .mirror import UdpMirror
-from .pacing import WallClockPacer
-from .routing import Router
-from .settings import TELEMETRY, load_signing_key, validate_link_settings
-from .stats import PlanLag, channel_sections, trust_section
-from .streams import period_us
-from .tlog import GroundRecord, TlogWriter
-from .transport import G2V, V2G, Channel, ChannelImpairments, InProcessTransport, LinkModel, Transport, link_channels
-from .vehicle import VehicleLink
+from harness.link import codec
+from harness.link.ground import GroundLink
+from harness.link.mirror import UdpMirror
+from harness.link.pacing import WallClockPacer
+from harness.link.routing import Router
+from harness.link.settings import TELEMETRY, load_signing_key, validate_link_settings
+from harness.link.stats import PlanLag, channel_sections, trust_section
+from harness.link.streams import period_us
+from harness.link.tlog import GroundRecord, TlogWriter
+from harness.link.transport import G2V, V2G, Channel, ChannelImpairments, InProcessTransport, LinkModel, Transport, link_channels
+from harness.link.vehicle import VehicleLink
 
 GCS_HEARTBEAT_PERIOD_US = 1_000_000  # a GCS sends HEARTBEAT at 1 Hz on every link
 
@@ -57,8 +57,8 @@ GCS_HEARTBEAT_PERIOD_US = 1_000_000  # a GCS sends HEARTBEAT at 1 Hz on every li
 class MavLinkNetwork:
     """Ground station + aircraft over real MAVLink 2 bytes, in simulated time.
 
-    cfg: harness.scenario.Link (checked with :func:`validate_link_settings`). aircraft_ids: in scenario
-    order (index i gets system id cfg.first_system_id + i). origin: harness.scenario.Origin of the local
+    cfg: harness.scenario.model.Link (checked with :func:`validate_link_settings`). aircraft_ids: in scenario
+    order (index i gets system id cfg.first_system_id + i). origin: harness.scenario.model.Origin of the local
     ENU frame. rng: the link's Generator (one child stream per channel is spawned from it). tlog_path:
     where to write the tlog (None: no tlog). mirror: ``udpout:HOST:PORT`` for a live ground station
     (overrides cfg.mirror). realtime: hold simulated time to the wall clock in :meth:`advance`.

@@ -17,12 +17,12 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from . import mavlink_dialect as mav2
-from .ground import GroundLink
-from .stats import PlanLag
-from .tlog import GroundRecord
-from .transport import G2V, Transport
-from .vehicle import VehicleLink
+from harness.link import mavlink_dialect as mav2
+from harness.link.ground import GroundLink
+from harness.link.stats import PlanLag
+from harness.link.tlog import GroundRecord
+from harness.link.transport import G2V, Transport
+from harness.link.vehicle import VehicleLink
 
 
 class Router:

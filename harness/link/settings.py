@@ -43,7 +43,7 @@ def _finite_number(x: Any) -> bool:
 def validate_link_settings(link: Any, aircraft_count: int | None = None, tick_hz: float | None = None) -> None:
     """Raise ValueError (one line: key path, what is wrong, the allowed values) for any bad setting.
 
-    link: ``harness.scenario.Link`` (or a mapping with its keys). aircraft_count: checks the aircraft
+    link: ``harness.scenario.model.Link`` (or a mapping with its keys). aircraft_count: checks the aircraft
     system ids against the GCS's and 254; tick_hz: the autopilot rate (Hz), which no telemetry rate may
     exceed (a message is sent at most once per tick). Reads the key file if one is named; resolves
     the mirror's host. Returns None when everything is usable.

@@ -9,7 +9,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .transport import DIRECTIONS, G2V, V2G, Channel, ChannelStats
+from harness.link.transport import DIRECTIONS, G2V, V2G, Channel, ChannelStats
 
 TRUST_REJECTIONS = ("rejected_unsigned", "rejected_wrong_key", "rejected_replayed", "rejected_wrong_link",
                     "rejected_sysid")

@@ -23,8 +23,8 @@ from __future__ import annotations
 import math
 from types import MappingProxyType
 
-from . import mavlink_dialect as mav2
-from .settings import TELEMETRY
+from harness.link import mavlink_dialect as mav2
+from harness.link.settings import TELEMETRY
 
 # Message id of each scheduled telemetry message, in TELEMETRY's order.
 MESSAGE_IDS = (mav2.MAVLINK_MSG_ID_HEARTBEAT, mav2.MAVLINK_MSG_ID_SYS_STATUS, mav2.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,

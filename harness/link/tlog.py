@@ -13,8 +13,8 @@ import os
 import struct
 from pathlib import Path
 
-from . import codec
-from .mirror import UdpMirror
+from harness.link import codec
+from harness.link.mirror import UdpMirror
 
 _STAMP = struct.Struct(">Q")
 

@@ -13,13 +13,13 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from planners.base import Plan
+from planners.contract import Plan
 
-from . import codec
-from . import mavlink_dialect as mav2
-from .endpoint import Endpoint
-from .streams import TelemetrySchedule
-from .transport import V2G, Channel, Transport
+from harness.link import codec
+from harness.link import mavlink_dialect as mav2
+from harness.link.endpoint import Endpoint
+from harness.link.streams import TelemetrySchedule
+from harness.link.transport import V2G, Channel, Transport
 
 VEHICLE_COMPONENT = mav2.MAV_COMP_ID_AUTOPILOT1
 COORD_NAME = "ARR_T"  # NAMED_VALUE_FLOAT name of the agreed arrival time (s); at most 10 characters

@@ -2,7 +2,7 @@
 
 Each vehicle i flies a planned path to its goal. Its coordination variable is its arrival time: the
 vehicle's own ETA (remaining path length / speed) seeds it, and the vehicles agree on it by projected
-consensus over a directed, possibly time-varying graph with delays (planners/consensus.py: time-stamped
+consensus over a directed, possibly time-varying graph with delays (planners/arrival/consensus.py: time-stamped
 values, so a delay does not bias the agreed time, and projection onto the times each vehicle can meet).
 Each vehicle then commands the cruise speed that makes its remaining path take the agreed time, inside
 [v_min, v_max] and reached through the along-track acceleration limits; when even v_min would be early
@@ -14,7 +14,7 @@ there is no central node. Each vehicle plans from the speed its current plan giv
 measured speed is within ``plan_speed_tol_mps`` of it: a report is as old as its fix, and re-planning
 every step from a speed 0.2-0.4 s old would restart every ramp from it and slow the aircraft less than
 planned. With report noise set, each vehicle's state comes from a decentralized
-information filter (planners/info_filter.py) fusing its own noisy report with its in-neighbours' reports
+information filter (planners/arrival/info_filter.py) fusing its own noisy report with its in-neighbours' reports
 of it. Threat circles force a detour (visibility graph around circumscribed polygons, corners filleted
 to the turn radius).
 
@@ -36,10 +36,10 @@ Units: m, s, m/s, m/s^2; frame ENU (x east, y north). Pure: numpy and pydantic o
 from __future__ import annotations
 
 from planners.arrival.lengthening import dogleg, lengthen, weave
-from planners.arrival.options import ArrivalOptions, Threat, TopologyChange, parse_options
+from planners.arrival.arrival_options import ArrivalOptions, Threat, TopologyChange, parse_options
 from planners.arrival.path import Path, turn_to, turns_long_way
-from planners.arrival.planner import ArrivalPlanner, effective_exchange
-from planners.arrival.profile import AlongProfile, TimeModel, ramp_distance, travel_time
+from planners.arrival.arrival_planner import ArrivalPlanner, effective_exchange
+from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
 from planners.arrival.routes import build_path, fillet, route_around
 from planners.arrival.tracking import zoh_track
 

@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planners.arrival.options import ArrivalOptions
+from planners.arrival.arrival_options import ArrivalOptions
 from planners.arrival.path import Path
-from planners.base import VehicleLimits
-from planners.consensus import ConsensusAgent
-from planners.info_filter import InformationFilter
+from planners.contract import VehicleLimits
+from planners.arrival.consensus import ConsensusAgent
+from planners.arrival.info_filter import InformationFilter
 
 # Turns are sized for this fraction of the lateral limit: the rest is authority to correct tracking errors.
 TURN_FRACTION = 0.8

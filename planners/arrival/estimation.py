@@ -12,7 +12,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from planners.arrival.agent import Agent
-from planners.info_filter import InformationFilter, contribution, report_covariance
+from planners.arrival.info_filter import InformationFilter, contribution, report_covariance
 
 
 @dataclass(frozen=True)

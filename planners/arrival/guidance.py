@@ -15,7 +15,7 @@ import numpy as np
 from planners.arrival.agent import Agent, Envelope
 from planners.arrival.lengthening import lengthen
 from planners.arrival.path import EPS, Path, turns_long_way
-from planners.arrival.profile import AlongProfile, TimeModel, ramp_distance, travel_time
+from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
 from planners.arrival.routes import build_path, route_around
 
 
