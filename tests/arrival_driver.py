@@ -1,5 +1,5 @@
 """A small pure closed-loop driver for the arrival planner (the tests' stand-in for the harness loop).
-A helper module for tests/test_arrival.py (``from tests.arrival_driver import fly``), not a test module.
+A helper module for tests/planners/test_arrival.py (``from tests.arrival_driver import fly``), not a test module.
 
 Each vehicle is a 2-D point mass with the planner's own limits: speed clipped to [v_min, v_max],
 along-track acceleration clipped to [a_min, a_max], lateral acceleration clipped to a_lat. An autopilot

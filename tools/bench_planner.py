@@ -37,10 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from reproduce_paper import PARAMS, CpuTimed, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
+from tools.reproduce_paper import PARAMS, CpuTimed, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
 
 from harness.sim.linear_twin import exact_min_separation, run_linear_world  # noqa: E402
 from planners.contract import PlannerSetup, VehicleLimits  # noqa: E402
@@ -183,7 +182,7 @@ LEVERS = (
 def levers(instances: int, repeat: int, seed: int, out: Path, raw_dir: Path) -> dict:
     """Run the paper protocol once per lever (see LEVERS) and tabulate; the first lever (today's solver)
     and the last (the defaults) also fly centralized MPC at 5 vehicles, with the same HiGHS settings."""
-    import reproduce_paper
+    from tools import reproduce_paper
 
     raw_dir.mkdir(parents=True, exist_ok=True)
     rows = []

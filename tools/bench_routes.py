@@ -26,7 +26,6 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tools"))
 
 
 def _range(text: str) -> list[int]:
@@ -73,7 +72,7 @@ def main() -> int:
     ap.add_argument("--seeds", default="0-4", help="generator seeds lo-hi")
     ap.add_argument("--out", default="bench_routes.json")
     args = ap.parse_args()
-    import gen_crossings
+    from tools import gen_crossings
 
     rows = []
     with tempfile.TemporaryDirectory() as d:

@@ -37,7 +37,6 @@ from pathlib import Path
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # tools/bench_harness.py
 
 from harness.campaigns import spec as cmp  # noqa: E402
 from harness.campaigns.sweep import drive, tasks_for  # noqa: E402
@@ -102,7 +101,7 @@ def _world_cost(runs_dir: Path, recs: list[dict], world: str) -> float | None:
 def _bare_s_per_sim_s(scenario: Path, repeat: int = 3) -> float:
     """Bare JSBSim stepping of the scenario's aircraft, wall seconds per simulated second (fastest of
     ``repeat`` runs of 300 simulated seconds)."""
-    from bench_harness import bare
+    from tools.bench_harness import bare
 
     from harness.scenario import model as sc
     from harness.sim.run_worlds import load_profiles

@@ -4,7 +4,7 @@ Run ``python -m harness.link.gen_dialect`` after editing the XML or upgrading py
 module is committed so a run never depends on code generation; it includes common.xml (and
 standard.xml, minimal.xml) from the installed pymavlink. Its header is stamped with the pymavlink
 version and the sha256 of every XML it was made from, so a stale module is easy to spot (and
-tests/test_dialect_regenerate.py regenerates it and compares every message id and CRC_EXTRA).
+tests/link/test_dialect_regenerate.py regenerates it and compares every message id and CRC_EXTRA).
 """
 from __future__ import annotations
 

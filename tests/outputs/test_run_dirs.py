@@ -1,0 +1,79 @@
+"""Run directories never mix: new or empty, --overwrite clears, unwritable places are one line, default
+names are unique, a scenario name is a label, Ctrl-C keeps the partial run."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from harness.outputs.run_directory import default_run_dir, label_for_path
+from harness.scenario import model as sc
+
+ROOT = Path(__file__).resolve().parents[2]
+FAST = ["--world", "linear", "--quiet", "--trust-planner", "tests.user_planners", "--set",
+        "planner.name=tests.user_planners:GoStraight", "--set", "outputs.recording=false", "--set", "outputs.plots=false"]
+
+
+def _run(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), *args],
+                          capture_output=True, text=True, cwd=cwd)
+
+
+def test_non_empty_out_is_refused_and_overwrite_clears_it(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "jsbsim").mkdir()
+    (out / "jsbsim" / "truth.csv").write_text("old run\n")
+    p = _run("--out", str(out), *FAST)
+    assert p.returncode == 2 and "not empty" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert (out / "jsbsim" / "truth.csv").exists()  # refused: nothing touched
+    p = _run("--out", str(out), "--overwrite", *FAST)
+    assert p.returncode == 0, p.stderr
+    assert not (out / "jsbsim").exists() and (out / "linear" / "truth.csv").exists() and (out / "report.json").exists()
+
+
+def test_unwritable_out_is_one_line(tmp_path):
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    for out in (str(f), "/proc/harness-run"):
+        p = _run("--out", out, *FAST)
+        assert p.returncode == 2 and "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_default_names_are_unique_and_names_are_labels(tmp_path):
+    scn = sc.load(ROOT / "scenarios/headon2.yaml", [f"outputs.dir={tmp_path}"])
+    names = {default_run_dir(scn) for _ in range(50)}
+    assert len(names) == 50 and all(p.parent == tmp_path for p in names)
+    assert label_for_path("../../escape") == "escape" and "/" not in label_for_path("/abs/path")
+    p = _run("--set", "name=../../escape", *FAST)
+    assert p.returncode == 2 and "a label, not a path" in p.stderr
+
+
+def test_ctrl_c_keeps_the_partial_run_and_exits_130(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"), "--out",
+                             str(out), "--world", "jsbsim", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=ROOT)
+    end = time.monotonic() + 120
+    while not (out / "PARTIAL").exists() and time.monotonic() < end:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert (out / "PARTIAL").exists() and not (out / "report.json").exists()
+
+
+def test_a_reader_that_goes_away_is_no_internal_error(tmp_path):
+    """`harness run ... | head`: when stdout's reader has gone, the run says nothing more and exits as
+    SIGPIPE would (141), without an 'internal error' line; the run itself is complete."""
+    r, w = os.pipe()
+    os.close(r)  # the reader is gone before the first line
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"),
+                        "--out", str(out), *FAST], stdout=w, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    os.close(w)
+    assert p.returncode == 141 and p.stderr == "", p.stderr
+    assert (out / "report.json").exists()
