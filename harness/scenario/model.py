@@ -16,7 +16,7 @@ from typing import Any, Literal
 import yaml
 
 from harness.scenario.yaml_input import YamlError
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 
 class ScenarioError(ValueError):
@@ -133,11 +133,27 @@ class PlannerSpec(_Strict):
     # The disturbance bound F_w (m/s^2, per axis) the planner is designed with, for every aircraft; None:
     # each profile's calibrated f_w_mps2. A larger bound buys the guarantee in rougher air (the profiles'
     # calibration gives the figure per turbulence severity) at the price of the 3 sqrt2 F_w force margin.
-    disturbance_bound_mps2: float | None = Field(default=None, gt=0, le=100)
+    # 0 is the nominal MPC: no robust margins (the linear twin then flies no disturbance unless
+    # simulation.linear_disturbance.bound_mps2 gives the world one of its own).
+    disturbance_bound_mps2: float | None = Field(default=None, ge=0, le=100)
     # Planner-specific, validated by the planner's own Options model when the scenario is loaded; the
     # resolved scenario holds every default.
     options: dict[str, Any] = {}
+    # A planner class handed over in code (harness.run(..., planner=MyPlanner)) rather than named: it is not
+    # data, so it is neither dumped nor read back; ``name`` then only labels it.
+    _cls: type | None = PrivateAttr(default=None)
 
+    def planner_class(self) -> type:
+        """The planner's class: the one handed over in code, else the one ``name`` resolves to."""
+        from planners.contract import resolve_planner
+
+        return self._cls if self._cls is not None else resolve_planner(self.name)
+
+    def with_class(self, cls: type) -> "PlannerSpec":
+        """This spec flying ``cls`` (labelled by its import path)."""
+        spec = self.model_copy(update={"name": f"{cls.__module__}:{cls.__qualname__}"})
+        spec._cls = cls
+        return spec
 
     @field_validator("order")
     @classmethod
@@ -159,10 +175,27 @@ class Turbulence(_Strict):
 
 
 class LinearDisturbance(_Strict):
-    """The linear twin's disturbance: per-axis bound is each vehicle's F_w times `fraction`."""
+    """The linear twin's disturbance: per-axis bound is `fraction` times the world's bound, which is
+    `bound_mps2` (m/s^2) for every aircraft when set, else each vehicle's F_w as the planner assumes it.
 
-    mode: Literal["random", "worst_case", "none"] = "random"
+    mode 'sequence' flies `sequence`: per aircraft id, one (x, y) pair per planner step k (from t = 0),
+    each component a fraction in [-1, 1] of the bound; no disturbance past the sequence's end (and for an
+    aircraft not listed). It is what an adversary (``harness falsify``) chooses."""
+
+    mode: Literal["random", "worst_case", "none", "sequence"] = "random"
     fraction: float = Field(default=1.0, ge=0, le=100)
+    # The world's own bound: a planner that assumes less than the air does can be flown (and searched)
+    bound_mps2: float | None = Field(default=None, ge=0, le=100)
+    sequence: dict[str, list[tuple[float, float]]] = Field(default={}, max_length=MAX_AIRCRAFT)
+
+    @field_validator("sequence")
+    @classmethod
+    def _fractions(cls, v):
+        for vid, rows in v.items():
+            for k, row in enumerate(rows):
+                if not all(-1.0 <= x <= 1.0 for x in row):
+                    raise ValueError(f"{vid}.{k}: {list(row)}: each component is a fraction of the bound in [-1, 1]")
+        return v
 
 
 class Simulation(_Strict):
@@ -288,6 +321,17 @@ class Scenario(_Strict):
                 )
         return self
 
+    @model_validator(mode="after")
+    def _check_disturbance_sequence(self) -> "Scenario":
+        ld = self.simulation.linear_disturbance
+        unknown = sorted(set(ld.sequence) - set(self.ordered_ids()))
+        if unknown:
+            raise ValueError(f"simulation.linear_disturbance.sequence: unknown aircraft {unknown[0]!r}; "
+                             f"allowed: {', '.join(self.ordered_ids())}")
+        if ld.sequence and ld.mode != "sequence":
+            raise ValueError("simulation.linear_disturbance.sequence is flown only with mode: sequence")
+        return self
+
     def ordered_ids(self) -> tuple[str, ...]:
         return tuple(a.id for a in self.aircraft)
 
@@ -399,7 +443,7 @@ def resolve_planner_options(scn: Scenario, source: str = "<scenario>", trusted_p
     from planners.contract import UnknownPlannerError, resolve_planner, validate_options
 
     try:
-        cls = resolve_planner(scn.planner.name, trusted_planners)
+        cls = scn.planner._cls or resolve_planner(scn.planner.name, trusted_planners)
     except UnknownPlannerError as exc:
         raise ScenarioError(f"{source}: planner.name: {exc}") from None
     try:

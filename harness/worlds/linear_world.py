@@ -9,7 +9,12 @@ step, with ||w||_inf <= fraction * F_w of that aircraft:
                  nearest other active aircraft (away from the plan's end when alone), the direction that
                  eats the avoidance margin; the sign flips on every other step when the neighbour is level
                  on that axis, so both vertex orderings are exercised;
+* 'sequence'   : w = bound * s_k, s_k the given fractions in [-1, 1] per planner step k and axis (an
+                 adversary's choice); 0 past the sequence's end;
 * 'none'       : w = 0.
+
+The bound is fraction * F_w, F_w the planner's assumption for that aircraft unless the world is given
+a bound of its own (bound_mps2): a planner that assumes less than the air does can then be flown.
 
 Between commands the trajectory is the exact ZOH parabola: truth samples are computed from it, and
 every segment flown is kept (WorldOutput.segments) for the exact continuous-time separation. Aircraft
@@ -26,7 +31,7 @@ from harness.sim.results import Track
 from harness.worlds.protocol import Measurement, WorldOutput
 from planners.contract import Plan, PlannerOutput, VehicleLimits, VehicleState
 
-DISTURBANCE_MODES = ("random", "worst_case", "none")
+DISTURBANCE_MODES = ("random", "worst_case", "none", "sequence")
 
 
 def input_at(plan: Plan | None, t_s: float) -> np.ndarray:
@@ -59,14 +64,16 @@ def disturbance(mode: str, bound: float, v: str, x: Mapping[str, np.ndarray], ac
 
 class LinearWorld:
     """The linear twin. x0: (x, y, vx, vy) per aircraft (m, m/s); altitudes_m: ENU z of each track (m);
-    limits: the planner's envelope (F_w scales the disturbance); mode, fraction: the disturbance;
-    tick_hz: the tick clock (Hz); truth_ticks: ticks between truth samples."""
+    limits: the planner's envelope (its F_w scales the disturbance unless bound_mps2, m/s^2, is given);
+    mode, fraction: the disturbance; sequence: aircraft id -> per planner step (x, y) fractions of the
+    bound (mode 'sequence'); tick_hz: the tick clock (Hz); truth_ticks: ticks between truth samples."""
 
     name = "linear"
 
     def __init__(self, x0: Mapping[str, np.ndarray], altitudes_m: Mapping[str, float],
                  limits: Mapping[str, VehicleLimits], mode: str, fraction: float, rng: np.random.Generator,
-                 tick_hz: float, truth_ticks: int) -> None:
+                 tick_hz: float, truth_ticks: int, bound_mps2: float | None = None,
+                 sequence: Mapping[str, Sequence[Sequence[float]]] | None = None) -> None:
         if mode not in DISTURBANCE_MODES:
             raise ValueError(f"disturbance mode {mode!r}; allowed: {', '.join(DISTURBANCE_MODES)}")
         if not (fraction >= 0 and math.isfinite(fraction)):
@@ -77,6 +84,8 @@ class LinearWorld:
         self._alt = dict(altitudes_m)
         self._limits = limits
         self._mode, self._fraction, self._rng = mode, float(fraction), rng
+        self._bound = None if bound_mps2 is None else float(bound_mps2)
+        self._sequence = {v: np.asarray(rows, float).reshape(-1, 2) for v, rows in (sequence or {}).items()}
         # current segment per aircraft: start tick, start state, acceleration, in the problem
         self._seg0 = {v: 0 for v in self.ids}
         self._xs = {v: np.asarray(x0[v], float).copy() for v in self.ids}
@@ -140,9 +149,13 @@ class LinearWorld:
             acc = np.zeros(2)
             if v in active:
                 plan = self._plans.get(v)
-                bound = self._fraction * self._limits[v].f_w_mps2
+                bound = self._fraction * (self._limits[v].f_w_mps2 if self._bound is None else self._bound)
                 away = plan.positions_m[-1] if plan is not None else now[v][:2]
-                w = disturbance(self._mode, bound, v, now, active, away, self._rng, self._k)
+                if self._mode == "sequence":
+                    seq = self._sequence.get(v)
+                    w = bound * seq[self._k] if seq is not None and self._k < len(seq) else np.zeros(2)
+                else:
+                    w = disturbance(self._mode, bound, v, now, active, away, self._rng, self._k)
                 self.w_log[v].append(w.tolist())
                 acc = input_at(plan, t_s) + w
             self._seg0[v], self._xs[v], self._acc[v] = self._now, now[v], acc
@@ -170,4 +183,5 @@ class LinearWorld:
                               active=np.array([e[2] for e in s], bool))
         segs = {v: np.array(rows, float).reshape(-1, 9) for v, rows in self._segments.items()}
         return WorldOutput(tracks=tracks, segments=segs,
-                           info={"disturbance": self._mode, "fraction": self._fraction, "w": self.w_log})
+                           info={"disturbance": self._mode, "fraction": self._fraction, "w": self.w_log,
+                                 **({"bound_mps2": self._bound} if self._bound is not None else {})})
