@@ -236,6 +236,18 @@ class Signing(_Strict):
     key_file: str | None = Field(default=None, max_length=4096)  # a file holding the key (hex)
 
 
+class Watcher(_Strict):
+    """Third-party ground stations on the live mirror (harness/link/watcher_port.py): their queries are
+    always answered; what would change the flight only with ``control``."""
+
+    # accept a watcher's changes of what the flight depends on (the rates the planner reads); each one is
+    # logged in the report and the tlog, and the run is then not reproducible from its seed
+    control: bool = False
+    # the ground-station telemetry (GPS_RAW_INT, HOME_POSITION, ...) on each aircraft's watcher port;
+    # None: only when a mirror is configured
+    telemetry: bool | None = None
+
+
 class Link(_Strict):
     enabled: bool = True
     # The harness's own ground station. Not 255: MAVProxy and QGroundControl use 255, and a ground station
@@ -247,6 +259,7 @@ class Link(_Strict):
     signing: Signing = Signing()
     mirror: str | None = Field(default=None, max_length=300)  # e.g. udpout:127.0.0.1:14550
     realtime: bool = False
+    watcher: Watcher = Watcher()
 
 
 class Analysis(_Strict):
