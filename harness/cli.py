@@ -10,13 +10,22 @@ import sys
 from pathlib import Path
 
 
+def _version() -> str:
+    import harness
+
+    return str(harness.__version__)
+
+
 def _build_parser() -> argparse.ArgumentParser:
+    from harness.worlds import WORLD_CHOICES, WORLDS
+
     p = argparse.ArgumentParser(prog="harness", description="Fly linear-model planners around JSBSim 6-DOF aircraft.")
+    p.add_argument("--version", action="version", version=f"harness {_version()}")
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scenario: linear twin + JSBSim, report, recording, tlog")
     r.add_argument("scenario")
     r.add_argument("--out", default=None, help="run directory, new or empty (default: <outputs.dir>/<name>-<time>-<id>)")
-    r.add_argument("--world", choices=["linear", "jsbsim", "both"], default="both")
+    r.add_argument("--world", choices=list(WORLD_CHOICES), default="both")
     r.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a scenario value, e.g. --set planner.T_s=3 (value parsed as YAML)")
     r.add_argument("--mavlink", default=None, metavar="udpout:HOST:PORT", help="mirror the link to a ground station")
@@ -28,7 +37,7 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="allow the scenario's planner.name to import MODULE:Class (a scenario file is data)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
-    c.add_argument("--world", choices=["linear", "jsbsim"], default=None,
+    c.add_argument("--world", choices=list(WORLDS), default=None,
                    help="with two runs: the world to compare (default jsbsim when present)")
     v = sub.add_parser("view", help="open a run's rerun recording")
     v.add_argument("run")
@@ -45,13 +54,14 @@ def cmd_run(args) -> int:
     from harness.scenario.preflight import preflight
     from harness.sim.progress import Progress
     from harness.scenario.model import load
+    from harness.worlds import worlds_for
 
     scn = load(args.scenario, args.set, tuple(args.trust_planner))
     preflight(scn, args.scenario, args.mavlink)  # nothing runs or is written before the input is known good
     if args.dry_run:
         print(f"{args.scenario}: valid ({len(scn.aircraft)} aircraft, planner {scn.planner.name})")
         return 0
-    worlds = ("linear", "jsbsim") if args.world == "both" else (args.world,)
+    worlds = worlds_for(args.world)
     run_dir = prepare_run_dir(Path(args.out) if args.out else default_run_dir(scn), overwrite=args.overwrite)
     try:
         rep = execute(scn, run_dir, worlds=worlds, progress_factory=None if args.quiet else Progress,

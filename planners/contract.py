@@ -106,6 +106,11 @@ class Plan:
     accels_mps2: np.ndarray
     arrival_step: int | None = None
 
+    def __post_init__(self) -> None:
+        problem = plan_problem(self)
+        if problem:
+            raise ValueError(f"Plan for {self.vehicle!r}: {problem}")
+
     @property
     def n_steps(self) -> int:
         return int(self.accels_mps2.shape[0])
@@ -135,6 +140,29 @@ class Plan:
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Positions (len(times), 2) at the given times (m)."""
         return np.array([self.reference(float(t))[0] for t in np.asarray(times_s)])
+
+
+def plan_problem(plan: Plan) -> str | None:
+    """What is wrong with a plan's shapes, time base or values, in words; None when nothing is.
+
+    Checked where a plan is made (and again by the loop, since arrays can change after): a plan that is
+    wrong here would fail much later, far from the planner that made it, or fly as NaN."""
+    acc = np.asarray(plan.accels_mps2)
+    if acc.ndim != 2 or acc.shape[1] != 2 or acc.shape[0] < 1:
+        return f"accels_mps2 has shape {acc.shape}; expected (N, 2) with N >= 1"
+    n = acc.shape[0]
+    for name in ("positions_m", "velocities_mps"):
+        arr = np.asarray(getattr(plan, name))
+        if arr.shape != (n + 1, 2):
+            return f"{name} has shape {arr.shape}; expected (N + 1, 2) = ({n + 1}, 2) for {n} accelerations"
+    for name in ("positions_m", "velocities_mps", "accels_mps2"):
+        if not np.isfinite(getattr(plan, name)).all():
+            return f"{name} holds a non-finite value (NaN or inf)"
+    if not (np.isfinite(plan.t0_s) and np.isfinite(plan.dt_s) and plan.dt_s > 0):
+        return f"time base t0_s = {plan.t0_s}, dt_s = {plan.dt_s}; expected finite numbers with dt_s > 0"
+    if plan.arrival_step is not None and not 0 <= plan.arrival_step <= n:
+        return f"arrival_step = {plan.arrival_step}; expected None or 0..{n}"
+    return None
 
 
 class PlanSampler:

@@ -102,7 +102,7 @@ def broken_assumptions(world: WorldResult, audit: Mapping[str, Any], T_s: float)
             ph = _phase(world, v, t, T_s)
             out.append(BrokenAssumption(name, len(hits), t, v, ph,
                                         sentence=f"The planner worked on {what} {len(hits)} times; the first: {v} at {_t(t)} ({ph})."))
-    if not any(st.stats for st in world.steps):
+    if not any(st.plans for st in world.steps):
         out.append(BrokenAssumption("the planner ran", 0, None, None, None,
                                     sentence="The planner never produced a plan: nothing it guarantees was in force."))
     return out

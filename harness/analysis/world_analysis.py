@@ -321,7 +321,7 @@ def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
     """The analysis context of a scenario: its L, H, T_s, assigned altitudes and the planner's claims."""
     from planners.contract import capabilities_of, resolve_planner
 
-    caps = capabilities_of(resolve_planner(scn.planner.name))
+    caps = capabilities_of(scn.planner.planner_class())
     return AnalysisContext(
         L_m=scn.planner.separation_L_m, H_m=scn.analysis.vertical_separation_m, T_s=scn.planner.T_s, limits=limits,
         assigned_z_m={a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft},

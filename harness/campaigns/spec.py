@@ -28,8 +28,8 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from harness.scenario.model import ScenarioError
+from harness.worlds import WORLD_CHOICES
 
-WORLD_CHOICES = {"linear": ("linear",), "jsbsim": ("jsbsim",), "both": ("linear", "jsbsim")}
 
 
 class CampaignError(ScenarioError):

@@ -85,7 +85,7 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
     if baselines:
         from planners.contract import capabilities_of, resolve_planner
 
-        caps = capabilities_of(resolve_planner(scn.planner.name))
+        caps = capabilities_of(scn.planner.planner_class())
         rep["baseline"] = {"what": caps.baseline_label or f"planner options {dict(caps.baseline or {})}",
                            "options": dict(caps.baseline or {}),
                            "worlds": {name: {"arrival": an.arrival, "min_separation_m": an.min_separation_m,

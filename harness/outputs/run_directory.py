@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from harness.scenario.model import Scenario, ScenarioError, dump
+from harness.worlds import WORLDS
 
 PARTIAL = "PARTIAL"
 
@@ -59,10 +60,17 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
     return run_dir
 
 
-def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear", "jsbsim"),
-            progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
-            keep: str = "full", parallel: bool = True, linear=None, start_memo=None) -> dict[str, Any]:
-    """Fly the scenario into an already prepared run_dir and return report.json's content.
+def execute(scn: Scenario, run_dir: Path, **kwargs: Any) -> dict[str, Any]:
+    """Fly the scenario into an already prepared run_dir and return report.json's content (see
+    :func:`fly_into` for the keyword arguments)."""
+    return fly_into(scn, run_dir, **kwargs)[0]
+
+
+def fly_into(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = WORLDS,
+             progress_factory: Callable | None = None, mirror: str | None = None, realtime: bool = False,
+             keep: str = "full", parallel: bool = True, linear=None, start_memo=None):
+    """Fly the scenario into an already prepared run_dir; returns (report.json's content, the RunResult,
+    each world's WorldAnalysis).
 
     keep: 'full' (every output) or 'report' (report.json, report.md and the resolved scenario only).
     parallel: fly the two worlds in two processes (off in campaigns, which are parallel across runs).
@@ -81,7 +89,7 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     if not full or not outs.tlog:
         scn = scn.model_copy(update={"outputs": outs.model_copy(update={"tlog": False})})
     phases: dict[str, float] = {}  # wall seconds per phase of the run, in report.json's timing
-    with _pool(parallel and set(worlds) == {"linear", "jsbsim"} and full and outs.plots) as pool:
+    with _pool(parallel and set(worlds) == set(WORLDS) and full and outs.plots) as pool:
         t = time.perf_counter()
         result = run_scenario(scn, worlds=worlds, run_dir=run_dir if full else None, progress_factory=progress_factory,
                               mirror=mirror, realtime=realtime, parallel=parallel, pool=pool, linear=linear,
@@ -93,6 +101,32 @@ def execute(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = ("linear"
     rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
     rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
     (run_dir / PARTIAL).unlink()
+    return rep, result, analyses
+
+
+def report_for(result, analyses, limits, phases: dict[str, float] | None = None) -> dict[str, Any]:
+    """report.json's content (without ``timing``) of a flown and analysed run: the worlds, the planner's
+    baseline when it flew, and the 6-DOF world's counterfactual; also kept as ``result.report``.
+    phases: wall seconds of the analysis and the counterfactual are added to it."""
+    from harness.analysis.world_analysis import analyse_run, context_for
+    from harness.outputs import report as rpt
+    from harness.sim.results import RunResult
+    from harness.sim.run_worlds import load_profiles
+
+    t = time.perf_counter()
+    scn = result.scenario
+    base = analyse_run(RunResult(scenario=scn, worlds=result.baselines), limits) if result.baselines else None
+    rep = rpt.build_report(result, analyses, limits, base)
+    t1 = time.perf_counter()
+    if "jsbsim" in rep["worlds"] and scn.analysis.counterfactual and context_for(scn, limits).claims_separation:
+        from harness.analysis.counterfactual import counterfactual
+
+        rep["worlds"]["jsbsim"]["counterfactual"] = rpt._clean(counterfactual(
+            scn, load_profiles(scn), limits, rep["worlds"]["jsbsim"], rep["worlds"].get("linear")))
+    if phases is not None:
+        phases["analysis"] = phases.get("analysis", 0.0) + (t1 - t)
+        phases["counterfactual"] = time.perf_counter() - t1
+    result.report = rep
     return rep
 
 
@@ -118,10 +152,9 @@ def _pool(wanted: bool):
 def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, phases: dict[str, float]):
     """Analysis, counterfactual, truth.csv, recording and plots of a flown run (the plots in ``pool`` when
     given, beside the recording); returns (report dict, analyses, recording info, plot names)."""
-    from harness.outputs import report as rpt
     from harness.analysis.world_analysis import analyse_run
+    from harness.outputs import report as rpt
     from harness.sim.results import RunResult
-    from harness.sim.run_worlds import load_profiles
 
     t = time.perf_counter()
     outs = scn.outputs
@@ -134,18 +167,9 @@ def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, pha
     if full:
         for name, w in result.worlds.items():
             rpt.atomic_write(run_dir / name / "truth.csv", rpt.truth_csv(w))
-    base = analyse_run(RunResult(scenario=result.scenario, worlds=result.baselines), limits) if result.baselines else None
-    rep = rpt.build_report(result, analyses, limits, base)
-    phases["analysis"], t = time.perf_counter() - t, time.perf_counter()
-    from harness.analysis.world_analysis import context_for
-
-    if "jsbsim" in rep["worlds"] and scn.analysis.counterfactual and context_for(scn, limits).claims_separation:
-        from harness.analysis.counterfactual import counterfactual
-
-        rep["worlds"]["jsbsim"]["counterfactual"] = rpt._clean(counterfactual(
-            scn, load_profiles(scn), limits, rep["worlds"]["jsbsim"], rep["worlds"].get("linear")))
-    phases["counterfactual"], t = time.perf_counter() - t, time.perf_counter()
-    result.report = rep
+    phases["analysis"] = time.perf_counter() - t
+    rep = report_for(result, analyses, limits, phases)
+    t = time.perf_counter()
     rec = None
     if full and outs.recording:
         from harness.outputs.recording.recorder import write_recording

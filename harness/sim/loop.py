@@ -21,6 +21,7 @@ import numpy as np
 from harness.sim.results import Event, PlannerStep, WorldResult
 from harness.worlds.protocol import World
 from planners.contract import PlannerInput
+from planners.output_check import check_output
 
 # Tolerance (s) for "is due by now": times come from one integer tick clock, so only rounding remains.
 _DUE_S = 1e-9
@@ -59,6 +60,11 @@ def _solve_beside(pool, world: World, planner, inp: PlannerInput, n: int, tl: Ti
         m += tl.hold_ticks
         world.advance_to(m, tuple(active))
     return fut.result(), m
+
+
+def _label(planner: object) -> str:
+    """The planner's name for error messages: its own ``label`` when it has one (a wrapper's), else its class."""
+    return str(getattr(planner, "label", type(planner).__qualname__))
 
 
 def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], None] | None = None) -> WorldResult:
@@ -153,6 +159,7 @@ def _run(world: World, planner, tl: Timeline, progress, pool) -> WorldResult:
                 out, n_ready = _solve_beside(pool, world, planner, inp, n, tl, active)
                 t_cmd, end = n_ready / hz, n_ready
                 n = max(n, ((n_ready + tl.plan_ticks - 1) // tl.plan_ticks - 1) * tl.plan_ticks)
+            check_output(_label(planner), inp, out)
             if k == 0 and progress is not None and hasattr(progress, "note"):
                 progress.note("")
             for st in out.stats:

@@ -5,7 +5,7 @@ Frame: local ENU (x east, y north, z up) in metres; times in seconds of simulate
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -59,14 +59,30 @@ class PlannerStep:
     final: bool = False
 
 
+EventKind = Literal[
+    # the loop's
+    "goal_change", "join", "drop_out", "arrival", "divergence", "timeout", "fallback", "infeasible",
+    "candidate_infeasible", "no_plan", "stale_state", "predicted_plan", "step_skipped",
+    # a world's link
+    "link_loss",
+    # the analysis's
+    "separation_lost", "separation_regained",
+]
+EVENT_KINDS: frozenset[str] = frozenset(get_args(EventKind))
+
+
 @dataclass
 class Event:
+    """Something that happened at t_s (s) to ``vehicle`` (None: to the run), described in ``text``."""
+
     t_s: float
-    # goal_change, join, drop_out, arrival, divergence, timeout, fallback, infeasible, candidate_infeasible,
-    # no_plan, stale_state, predicted_plan, step_skipped (the loop); separation_lost/_regained (analysis)
-    kind: str
+    kind: EventKind
     vehicle: str | None
     text: str
+
+    def __post_init__(self) -> None:
+        if self.kind not in EVENT_KINDS:
+            raise ValueError(f"event kind {self.kind!r}; allowed: {', '.join(sorted(EVENT_KINDS))}")
 
 
 @dataclass

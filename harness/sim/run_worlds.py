@@ -17,9 +17,9 @@ import numpy as np
 from harness.sim.loop import Timeline, run_world
 from harness.sim.results import RunResult, WorldResult
 from harness.scenario.model import AircraftSpec, Scenario
+from harness.worlds import WORLDS
 from planners.contract import PlannerSetup, VehicleLimits, capabilities_of, resolve_planner, validate_options
 
-WORLDS = ("linear", "jsbsim")
 
 
 @dataclass(frozen=True)
@@ -190,7 +190,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
         setup = planner_setup(scn, limits, seeds.planner, link=scn.link.enabled, realtime=realtime, wind=True)
     else:
         raise ValueError(f"unknown world {world!r}; allowed: {', '.join(WORLDS)}")
-    planner = resolve_planner(scn.planner.name)(setup)
+    planner = scn.planner.planner_class()(setup)
     if start_memo is not None and world == "jsbsim":
         planner = start_memo.wrap(planner, setup)
     res = run_world(w, planner, timeline(scn, realtime=realtime and world == "jsbsim"), progress)
@@ -201,7 +201,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
 def baseline_scenario(scn: Scenario) -> Scenario | None:
     """The scenario flown by the planner's declared baseline (its option overrides), or None when the
     planner declares none or the overrides change nothing (the run already is the baseline)."""
-    cls = resolve_planner(scn.planner.name)
+    cls = scn.planner.planner_class()
     caps = capabilities_of(cls)
     if not caps.baseline:
         return None

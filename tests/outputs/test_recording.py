@@ -299,10 +299,11 @@ def test_failed_write_keeps_the_previous_recording(run_result, tmp_path):
     result, limits = run_result
     write_recording(result, tmp_path, limits)
     before = (tmp_path / "recording.rrd").read_bytes()
-    # A malformed plan (odd number of coordinates) fails half-way through the write.
+    # A plan made well and then broken (an odd number of coordinates) fails half-way through the write.
     lin = result.worlds["linear"]
-    bad_step = PlannerStep(k=99, t_s=19.0, states={}, stats=[],
-                           plans={"A1": Plan("A1", 19.0, T_S, np.zeros(3), np.zeros((1, 2)), np.zeros((0, 2)))})
+    broken = Plan("A1", 19.0, T_S, np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((1, 2)))
+    broken.positions_m = np.zeros(3)
+    bad_step = PlannerStep(k=99, t_s=19.0, states={}, stats=[], plans={"A1": broken})
     bad = RunResult(scenario=result.scenario, worlds={
         "linear": WorldResult(world="linear", tracks=lin.tracks, steps=lin.steps + [bad_step]),
         "jsbsim": result.worlds["jsbsim"]})

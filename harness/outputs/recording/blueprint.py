@@ -9,7 +9,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-WORLDS = ("linear", "jsbsim")
+from harness.worlds import WORLDS
 WORLD_LABELS = MappingProxyType({"linear": "linear twin", "jsbsim": "6-DOF"})
 TIMELINE = "sim_time"
 
