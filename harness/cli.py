@@ -35,6 +35,9 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--dry-run", action="store_true", help="validate the scenario (and everything it names) and exit")
     r.add_argument("--trust-planner", action="append", default=[], metavar="MODULE",
                    help="allow the scenario's planner.name to import MODULE:Class (a scenario file is data)")
+    r.add_argument("--allow-infeasible-start", action="store_true",
+                   help="fly even when the first planning problem has no feasible plan (the report says the "
+                        "guarantee never began)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
     c.add_argument("--world", choices=list(WORLDS), default=None,
@@ -61,6 +64,14 @@ def cmd_run(args) -> int:
     if args.dry_run:
         print(f"{args.scenario}: valid ({len(scn.aircraft)} aircraft, planner {scn.planner.name})")
         return 0
+    if not args.allow_infeasible_start:
+        from harness.sim.start_check import check_start
+
+        chk = check_start(scn, tuple(args.trust_planner))  # before anything is written
+        if not chk.feasible:
+            print(f"harness run: {args.scenario}: {chk.message} Not flown: the guarantee would never begin "
+                  "(--allow-infeasible-start flies it anyway).", file=sys.stderr)
+            return 2
     worlds = worlds_for(args.world)
     run_dir = prepare_run_dir(Path(args.out) if args.out else default_run_dir(scn), overwrite=args.overwrite)
     try:

@@ -7,7 +7,8 @@ no separation claim) | diverged (an aircraft's state could not be trusted: NaN, 
 An assumption of the guarantee is broken when: the disturbance left its bound; the speed left the
 planner's band; a sub-problem had no feasible plan; a candidate failed its checks; a planner step was
 skipped (an active aircraft not heard); the planner worked on a stale state or on an older plan's
-continuation (the plans were not exchanged every step); or the planner never ran at all.
+continuation (the plans were not exchanged every step); or the planner never ran at all. A first step
+without a feasible plan is named on its own: the guarantee never began.
 """
 from __future__ import annotations
 
@@ -64,8 +65,25 @@ def _phase(world: WorldResult, v: str | None, t: float | None, T_s: float) -> st
     return phase_of(t, first, arr - T_s if arr is not None else None)
 
 
+def _start(world: WorldResult) -> BrokenAssumption | None:
+    """The first planner step left vehicles without a feasible plan: the recursive guarantee never began
+    (a run flown anyway, harness run --allow-infeasible-start). The planner's own diagnosis when it gives
+    one (PlannerOutput.info['start']['message'])."""
+    first = next((st for st in world.steps if not st.skipped and not st.final), None)  # the first planner call
+    stuck = [] if first is None else list(dict.fromkeys(s.vehicle for s in first.stats if s.infeasible))
+    if not stuck:
+        return None
+    why = (first.info.get("start") or {}).get("message") if isinstance(first.info, Mapping) else None
+    return BrokenAssumption("a feasible start", len(stuck), first.t_s, stuck[0], "start-up",
+                            sentence=f"The guarantee never began: the first planning problem ({_t(first.t_s)}) had no "
+                                     f"robust feasible plan for {', '.join(stuck)}" + (f": {why}" if why else "."))
+
+
 def broken_assumptions(world: WorldResult, audit: Mapping[str, Any], T_s: float) -> list[BrokenAssumption]:
     out: list[BrokenAssumption] = []
+    start = _start(world)
+    if start is not None:
+        out.append(start)
     if audit.get("steps_exceeding", 0) > 0:
         fe, wo = audit["first_exceedance"], audit["worst"]
         out.append(BrokenAssumption(

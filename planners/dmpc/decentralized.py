@@ -34,7 +34,8 @@ from planners.dmpc.plumbing import (MilpOptions, Other, build_models, check_all,
                              pair_bounds, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
                              traj_to_plan)
 from planners.dmpc.candidate import candidate_from
-from planners.dmpc.routes.route_planner import route_step, wants_routes
+from planners.dmpc.routes.route_planner import flies_routes, route_step, start_on_routes, wants_routes
+from planners.dmpc.start_diagnosis import start_info
 from planners.dmpc.subproblem import solve_single
 
 
@@ -109,10 +110,20 @@ class DMPCPlanner:
                 check_reachable(self.models[v], x[v], goals[v], G_tol)
             from planners.dmpc.initialisation import initial_solution
 
-            plans, stats, method = initial_solution(self, inp, active, x, goals)
+            # a fixed-wing vehicle that finds no plan arriving inside the horizon may instead end on its
+            # final leg (the route formulation's safe terminal set): tried before any softened plan
+            can_hold = any(flies_routes(self.models[v]) for v in active)
+            plans, stats, method = initial_solution(self, inp, active, x, goals, soften=not can_hold)
+            if plans is None:
+                out = start_on_routes(self, inp)
+                out.stats[:0] = stats
+                return out
             self.init_method = method
             self._plans = dict(plans)
             self._plan_goals = {v: goals[v].copy() for v in plans}
+            diag = start_info(self, stats, active, x, goals)
+            if diag is not None:
+                info["start"] = diag
             info.update(init=method, step_time_s=time.perf_counter() - t0)
             return PlannerOutput(plans=dict(plans), stats=stats, arrived=arrived, info=info)
 

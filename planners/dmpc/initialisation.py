@@ -75,13 +75,14 @@ def _not_used(sts: list[SolveStats], label: str) -> list[SolveStats]:
     return sts
 
 
-def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goals: dict
-                     ) -> tuple[dict[str, Plan], list[SolveStats], str]:
+def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goals: dict, soften: bool = True
+                     ) -> tuple[dict[str, Plan] | None, list[SolveStats], str]:
     """The initial feasible solution for ``planner`` (a DMPCPlanner or CentralizedPlanner).
 
     Returns (plans, stats, method) with method 'given', 'centralized', 'sequential', 'sequential (pass k,
     stuck vehicles first)', or one of them with ' (soft)' (some vehicle
-    had no feasible plan: the run goes on, flagged)."""
+    had no feasible plan: the run goes on, flagged). ``soften`` False: no softened re-solve when every
+    pass got stuck; plans is then None (the caller has another start to try)."""
     setup, opts, models = planner.setup, planner.opts, planner.models
     T = setup.T_s
     if opts.initial_plans is not None:
@@ -107,6 +108,8 @@ def initial_solution(planner, inp: PlannerInput, active: list[str], x: dict, goa
     if done is None:
         done, method = _restarts(seq, active, stats)
     failed: list[str] = []
+    if done is None and not soften:
+        return None, stats, method
     if done is None:
         # every order got stuck: the scenario's order once more, with the softened re-solve
         done, seq_stats, failed = seq.run(list(active), setup, probe=False)

@@ -34,6 +34,7 @@ from planners.dmpc.problem import Traj, VehicleModel
 from planners.dmpc.routes.lanes import Route
 from planners.dmpc.routes.route_subproblem import Choice, RouteOther, lane_of
 from planners.dmpc.routes.route_solve import solve_route
+from planners.dmpc.start_diagnosis import start_info
 from planners.dmpc.terminal_sets import ray_of, reciprocal_width
 
 # Weight of sum |u| (relative to one step) in route sub-problems when options.input_weight is 0: keeps a
@@ -60,6 +61,9 @@ class RouteState:
         self.on_route: set[str] = set()  # solved as route sub-problems until they arrive
         self.offset: dict[str, float] = {}  # distance between its offset lanes (m), see offset_step
         self.backoff = MilpBackoff(max_steps)  # when each vehicle's MILP runs again (planners/milp/backoff.py)
+        # every fixed-wing vehicle flown on its route, so that ending on its final leg (not yet arrived) is
+        # always allowed: set when the initial solution finds no plan otherwise (see route_step)
+        self.hold_all = False
 
 
 def beyond_reach(vm: VehicleModel, x: np.ndarray, goal: np.ndarray, G_tol: float) -> bool:
@@ -98,6 +102,22 @@ def wants_routes(planner, inp: PlannerInput) -> bool:
         if beyond_reach(planner.models[v], x, goal, G):
             return True
     return False
+
+
+def _can_hold(planner, active: list) -> bool:
+    """Whether putting every fixed-wing vehicle on its route changes any sub-problem: some active one is
+    not on its route yet."""
+    rs = planner._route
+    return any(flies_routes(planner.models[v]) and v not in rs.on_route for v in active)
+
+
+def start_on_routes(planner, inp: PlannerInput) -> PlannerOutput:
+    """The first step in the route formulation with every fixed-wing vehicle on its route (its final leg
+    the safe terminal set): the start of a run whose goals are all within reach when the initialisation
+    that must arrive inside the horizon (planners/dmpc/initialisation.py) found no feasible plan."""
+    planner._route = RouteState(planner.opts.milp_backoff)
+    planner._route.hold_all = True
+    return route_step(planner, inp)
 
 
 def offset_step(setup, vm: VehicleModel) -> float:
@@ -201,7 +221,7 @@ def _round(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, go
         if p not in rs.offset:
             rs.offset[p] = offset_step(setup, vm)
         lanes = route.options(rs.leg[p], rs.offset[p], N_OFFSETS)
-        if scratch and flies_routes(vm) and (len(route.lanes) - rs.leg[p] > 1 or
+        if scratch and flies_routes(vm) and (rs.hold_all or len(route.lanes) - rs.leg[p] > 1 or
                                             beyond_reach(vm, x[p], goals[p], G_tol)):
             rs.on_route.add(p)
         elif scratch and prev is None and beyond_reach(vm, x[p], goals[p], G_tol):
@@ -289,13 +309,32 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
     # one finds no plan, the earlier ones could not see it: another round, everyone against everyone's
     # newest plans (all made at this time, so the pair margins are the centralized ones both ways), until a
     # round in which every vehicle has a plan, which is then feasible for every pair.
-    for rnd in range(INIT_ROUNDS if first else 1):
-        new, stats = _round(planner, rs, inp, active, x, goals, heard, first, budget, gap, w_in)
+    # A vehicle whose goal is within reach is solved arrival-only, so it must arrive inside the horizon:
+    # at the edge of its reach that leaves it no room to give way. When the rounds leave some vehicle with
+    # no plan, the rounds again with every fixed-wing vehicle on its route, whose final leg is its safe
+    # terminal set (planners/dmpc/terminal_sets.py): arriving later is allowed.
+    n_rounds, legs = 0, dict(rs.leg)
+    for hold in ((False, True) if first else (False,)):
+        if hold:
+            if rs.hold_all or not _can_hold(planner, active):
+                break
+            rs.hold_all, heard = True, {}
+            rs.leg.update(legs)
+        for _ in range(INIT_ROUNDS if first else 1):
+            new, stats = _round(planner, rs, inp, active, x, goals, heard, first, budget, gap, w_in)
+            n_rounds += 1
+            if not any(st.infeasible for st in stats):
+                break
+            heard = new
         if not any(st.infeasible for st in stats):
             break
-        heard = new
     if first:
-        info["init_rounds"] = rnd + 1
+        info["init_rounds"] = n_rounds
+        if rs.hold_all:
+            info["init_holding"] = True
+        diag = start_info(planner, stats, active, x, goals)
+        if diag is not None:
+            info["start"] = diag
     planner._plans = dict(new)
     planner._plan_goals = {v: goals[v].copy() for v in new}
     if first:
