@@ -21,9 +21,11 @@ This module imports numpy only: planners never import jsbsim, pymavlink, rerun o
 from __future__ import annotations
 
 import importlib
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Mapping, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -163,6 +165,17 @@ def plan_problem(plan: Plan) -> str | None:
     if plan.arrival_step is not None and not 0 <= plan.arrival_step <= n:
         return f"arrival_step = {plan.arrival_step}; expected None or 0..{n}"
     return None
+
+
+def held_input(plan: Plan | None, t_s: float) -> np.ndarray:
+    """The ZOH input (2,) a plan holds over [t_j, t_j+1) containing t_s (m/s^2); zero without a plan and past
+    its end (the predicted continuation flies at constant velocity)."""
+    if plan is None:
+        return np.zeros(2)
+    j = int(math.floor((t_s - plan.t0_s) / plan.dt_s + 1e-9))
+    if 0 <= j < plan.n_steps:
+        return np.asarray(plan.accels_mps2[j], float)
+    return np.zeros(2)
 
 
 class PlanSampler:

@@ -13,30 +13,17 @@ Units: m, s, m/s, m/s^2.
 """
 from __future__ import annotations
 
-import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 from harness.sim.results import WorldResult
-from planners.contract import Plan, VehicleLimits
+from planners.contract import Plan, VehicleLimits, held_input
+from planners.model.linear_model import double_integrator
 
 RATIO_TOL = 1e-6  # relative: ||w|| / F_w > 1 + RATIO_TOL is an exceedance
 SPEED_TOL = 1e-6  # relative, for the speed band
-
-
-def zoh_double_integrator(T_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """A (4x4), B (4x2) of the 2-D ZOH double integrator for step T_s (s); x = (r, v)."""
-    I = np.eye(2)
-    Z = np.zeros((2, 2))
-    return np.block([[I, T_s * I], [Z, I]]), np.vstack([0.5 * T_s**2 * I, T_s * I])
-
-
-def _input(plan: Plan | None, t_s: float) -> np.ndarray:
-    if plan is None:
-        return np.zeros(2)
-    j = int(math.floor((t_s - plan.t0_s) / plan.dt_s + 1e-9))
-    return np.asarray(plan.accels_mps2[j], float) if 0 <= j < plan.n_steps else np.zeros(2)
 
 
 def phase_of(t_s: float, first_t_s: float, last_t_s: float | None) -> str:
@@ -54,7 +41,7 @@ def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, Vehi
     """Per aircraft: t_s (step times), w_mps2 (n, 2), w_inf_mps2, ratio (w_inf / F_w), speed_mps at t_k
     (relative to the world's steady wind, east and north in m/s, as the planner bounds it),
     accel_inf_mps2 = ||u_k + w_k||_inf (the acceleration actually flown), phase per step."""
-    A, B = zoh_double_integrator(T_s)
+    A, B = double_integrator(T_s)
     Bp = np.linalg.pinv(B)
     steps = world.steps
     last_plan: dict[str, Plan] = {}
@@ -70,7 +57,7 @@ def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, Vehi
             if abs(nxt.t_s - st.t_s - T_s) > 1e-6:
                 continue
             x0, x1 = st.truth[v], nxt.truth[v]
-            u = _input(last_plan.get(v), st.t_s)
+            u = held_input(last_plan.get(v), st.t_s)
             w = Bp @ (x1 - A @ x0) - u
             d = rows.setdefault(v, {"t_s": [], "w_mps2": [], "speed_mps": [], "accel_inf_mps2": []})
             d["t_s"].append(st.t_s)

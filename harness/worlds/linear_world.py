@@ -10,7 +10,9 @@ step, with ||w||_inf <= fraction * F_w of that aircraft:
                  eats the avoidance margin; the sign flips on every other step when the neighbour is level
                  on that axis, so both vertex orderings are exercised;
 * 'sequence'   : w = bound * s_k, s_k the given fractions in [-1, 1] per planner step k and axis (an
-                 adversary's choice); 0 past the sequence's end;
+                 adversary's choice), along east and north, or in the frame 'nearest' along worst_case's
+                 vertex direction per axis (s_k = (1, 1) every step is the worst_case sequence); 0 past
+                 the sequence's end;
 * 'none'       : w = 0.
 
 The bound is fraction * F_w, F_w the planner's assumption for that aircraft unless the world is given
@@ -23,25 +25,15 @@ not in the problem (waiting to join) fly at constant velocity. Units: m, s, m/s,
 from __future__ import annotations
 
 import math
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from harness.sim.results import Track
 from harness.worlds.protocol import Measurement, WorldOutput
-from planners.contract import Plan, PlannerOutput, VehicleLimits, VehicleState
+from planners.contract import Plan, PlannerOutput, VehicleLimits, VehicleState, held_input
 
 DISTURBANCE_MODES = ("random", "worst_case", "none", "sequence")
-
-
-def input_at(plan: Plan | None, t_s: float) -> np.ndarray:
-    """The ZOH input (2,) the plan holds over [t, t + dt) (m/s^2); zero past its end (constant velocity)."""
-    if plan is None:
-        return np.zeros(2)
-    j = int(math.floor((t_s - plan.t0_s) / plan.dt_s + 1e-9))
-    if 0 <= j < plan.n_steps:
-        return np.asarray(plan.accels_mps2[j], float)
-    return np.zeros(2)
 
 
 def disturbance(mode: str, bound: float, v: str, x: Mapping[str, np.ndarray], active: Sequence[str],
@@ -51,6 +43,13 @@ def disturbance(mode: str, bound: float, v: str, x: Mapping[str, np.ndarray], ac
         return np.zeros(2)
     if mode == "random":
         return rng.uniform(-bound, bound, size=2)
+    return bound * toward_nearest(v, x, active, away_from, k)
+
+
+def toward_nearest(v: str, x: Mapping[str, np.ndarray], active: Sequence[str], away_from: np.ndarray,
+                   k: int) -> np.ndarray:
+    """Per axis the sign (+-1) towards the nearest other active aircraft (inf-norm; away from away_from
+    when alone), alternating with k on an axis where it is level: the worst_case vertex direction."""
     others = [q for q in active if q != v]
     if others:
         d = np.array([x[q][:2] - x[v][:2] for q in others])
@@ -59,21 +58,22 @@ def disturbance(mode: str, bound: float, v: str, x: Mapping[str, np.ndarray], ac
         near = x[v][:2] - away_from
     s = np.sign(near)
     s[s == 0] = 1.0 if k % 2 == 0 else -1.0
-    return bound * s
+    return s
 
 
 class LinearWorld:
     """The linear twin. x0: (x, y, vx, vy) per aircraft (m, m/s); altitudes_m: ENU z of each track (m);
     limits: the planner's envelope (its F_w scales the disturbance unless bound_mps2, m/s^2, is given);
     mode, fraction: the disturbance; sequence: aircraft id -> per planner step (x, y) fractions of the
-    bound (mode 'sequence'); tick_hz: the tick clock (Hz); truth_ticks: ticks between truth samples."""
+    bound (mode 'sequence'), in sequence_frame 'enu' (east, north) or 'nearest' (per axis, + is towards
+    the nearest other aircraft: all +1 is the worst_case vertex); tick_hz: the tick clock (Hz); truth_ticks: ticks between truth samples."""
 
     name = "linear"
 
     def __init__(self, x0: Mapping[str, np.ndarray], altitudes_m: Mapping[str, float],
                  limits: Mapping[str, VehicleLimits], mode: str, fraction: float, rng: np.random.Generator,
                  tick_hz: float, truth_ticks: int, bound_mps2: float | None = None,
-                 sequence: Mapping[str, Sequence[Sequence[float]]] | None = None) -> None:
+                 sequence: Mapping[str, Sequence[Sequence[float]]] | None = None, sequence_frame: str = "enu") -> None:
         if mode not in DISTURBANCE_MODES:
             raise ValueError(f"disturbance mode {mode!r}; allowed: {', '.join(DISTURBANCE_MODES)}")
         if not (fraction >= 0 and math.isfinite(fraction)):
@@ -86,6 +86,7 @@ class LinearWorld:
         self._mode, self._fraction, self._rng = mode, float(fraction), rng
         self._bound = None if bound_mps2 is None else float(bound_mps2)
         self._sequence = {v: np.asarray(rows, float).reshape(-1, 2) for v, rows in (sequence or {}).items()}
+        self._frame = sequence_frame
         # current segment per aircraft: start tick, start state, acceleration, in the problem
         self._seg0 = {v: 0 for v in self.ids}
         self._xs = {v: np.asarray(x0[v], float).copy() for v in self.ids}
@@ -154,10 +155,12 @@ class LinearWorld:
                 if self._mode == "sequence":
                     seq = self._sequence.get(v)
                     w = bound * seq[self._k] if seq is not None and self._k < len(seq) else np.zeros(2)
+                    if self._frame == "nearest":
+                        w = w * toward_nearest(v, now, active, away, self._k)
                 else:
                     w = disturbance(self._mode, bound, v, now, active, away, self._rng, self._k)
                 self.w_log[v].append(w.tolist())
-                acc = input_at(plan, t_s) + w
+                acc = held_input(plan, t_s) + w
             self._seg0[v], self._xs[v], self._acc[v] = self._now, now[v], acc
             self._seg_active[v] = v in active
         self._k += 1

@@ -30,11 +30,11 @@ def test_equivalent_disturbance_inverts_the_double_integrator(x0, u, w, T):
 
 def test_equivalent_disturbance_is_the_audits():
     # The harness audit computes w = pinv(B) (x1 - A x0) - u: the same numbers.
-    from harness.analysis.audit import zoh_double_integrator
+    from planners.model.linear_model import double_integrator
 
     rng = np.random.default_rng(4)
     X, U = rng.normal(size=(6, 4)) * 100, rng.normal(size=(5, 2))
-    A, B = zoh_double_integrator(5.0)
+    A, B = double_integrator(5.0)
     want = np.array([np.linalg.pinv(B) @ (X[k + 1] - A @ X[k]) - U[k] for k in range(5)])
     assert np.allclose(equivalent_disturbance(X, U, 5.0), want)
 

@@ -1,12 +1,13 @@
 """Known-answer tests of the separation analysis, the disturbance audit and the verdict."""
 import numpy as np
 
-from harness.analysis.world_analysis import AnalysisContext, analyse
-from harness.analysis.audit import disturbance_audit, disturbance_series, zoh_double_integrator
-from harness.sim.results import PlannerStep, Track, WorldResult
+from harness.analysis.audit import disturbance_audit, disturbance_series
 from harness.analysis.separation import chord_min_inf, intersample_lower_bound
 from harness.analysis.verdict import BrokenAssumption, decide
+from harness.analysis.world_analysis import AnalysisContext, analyse
+from harness.sim.results import PlannerStep, Track, WorldResult
 from planners.contract import Plan, SolveStats, VehicleLimits
+from planners.model.linear_model import double_integrator
 
 LIM = {"a": VehicleLimits(60, 2, 0.3), "b": VehicleLimits(60, 2, 0.3)}
 
@@ -74,7 +75,7 @@ def test_vertical_separation_by_assigned_levels_is_not_an_operational_loss():
 
 
 def _steps_with_disturbance(ws, T=5.0, first_x=(0.0, 0.0, 50.0, 0.0)):
-    A, B = zoh_double_integrator(T)
+    A, B = double_integrator(T)
     rng = np.random.default_rng(0)
     x = np.array(first_x)
     xs, us = [x], []
