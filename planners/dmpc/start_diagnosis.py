@@ -13,7 +13,8 @@ plan at the first step, :func:`diagnose_start` looks for the constraint that bin
    planners/dmpc/routes/route_avoidance.py), so its infeasibility *proves* that no start exists. The
    suggested fix is the least distance (in steps of ``_STEP_M``) by which starting one of the two further
    back along its heading makes the pair feasible.
-3. Otherwise: not proven; the vehicles nearest on their start courses are named.
+3. **The whole team** (up to ``_JOINT_MAX`` vehicles) in the same relaxation: infeasible proves it.
+4. Otherwise: not proven; the vehicles nearest on their start courses are named.
 
 Everything here is deterministic (work-bounded HiGHS solves, fixed seeds): the same start gives the same
 diagnosis.
@@ -35,6 +36,8 @@ _NODES = 2000
 # The start offsets tried for a fix (m): _STEP_M, 2 _STEP_M, ... up to _MAX_OFFSET_M.
 _STEP_M = 250.0
 _MAX_OFFSET_M = 4000.0
+# The whole team's relaxed problem is tried only up to this many vehicles (its MILP grows with the pairs).
+_JOINT_MAX = 8
 
 
 @dataclass(frozen=True)
@@ -186,10 +189,16 @@ def diagnose_start(planner, stuck: list[str], active: list[str], x: dict, goals:
     blocked = {p: near[p][:2] for p in stuck}
     names = ", ".join(stuck)
     by = "; ".join(f"{p} nearest {', '.join(v)}" for p, v in blocked.items() if v)
+    if len(active) <= _JOINT_MAX and escape_status(planner, list(active), x, goals) == "infeasible":
+        fix = f"the starts of {names} further from the others"
+        return StartDiagnosis(tuple(stuck), "separation", True, fix,
+                              f"the {len(active)} vehicles cannot all be kept apart ({by}; proven: all of them "
+                              f"together, any terminal state, have no plan, though every pair has); try {fix}.", blocked)
     fix = f"a horizon longer than {setup.horizon}, or the starts of {names} further from the others"
     return StartDiagnosis(tuple(stuck), "not proven", False, fix,
-                          f"no feasible start found for {names} ({by}): no single vehicle or pair is provably "
-                          f"infeasible, so the joint problem may still have one; try {fix}.", blocked)
+                          f"no feasible start found for {names} ({by}): the initialisation found none, but no "
+                          f"vehicle, pair or the whole team is provably infeasible (with any terminal state they "
+                          f"have plans), so one may exist; try {fix}.", blocked)
 
 
 def start_info(planner, stats, active: list[str], x: dict, goals: dict) -> dict | None:
