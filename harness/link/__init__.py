@@ -16,8 +16,17 @@ os.environ["MAVLINK20"] = "1"
 
 from harness.link.network import MavLinkNetwork  # noqa: E402
 from harness.link.settings import DEFAULT_GCS_SYSTEM_ID, load_signing_key, validate_link_settings  # noqa: E402
-from harness.link.transport import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, Delivery, InProcessTransport,  # noqa: E402
-                        LinkModel, Transport)
+from harness.link.transport import (  # noqa: E402
+                        G2V,
+                        V2G,
+                        Channel,
+                        ChannelImpairments,
+                        ChannelStats,
+                        Delivery,
+                        InProcessTransport,
+                        LinkModel,
+                        Transport,
+)
 
 __all__ = ["MavLinkNetwork", "Transport", "InProcessTransport", "LinkModel", "ChannelImpairments", "Channel",
            "ChannelStats", "Delivery", "load_signing_key", "validate_link_settings", "DEFAULT_GCS_SYSTEM_ID",

@@ -13,9 +13,8 @@ from types import MappingProxyType
 import numpy as np
 import pymap3d
 
-from planners.contract import Plan
-
 from harness.link import mavlink_dialect as mav2
+from planners.contract import Plan
 
 # Samples per HARNESS_PLAN_CHUNK (the dialect's array length).
 CHUNK_SAMPLES = 4
@@ -27,8 +26,9 @@ MAX_PLAN_SAMPLES = 254  # n_samples is a uint8 and 255 is reserved
 SIM_EPOCH_UNIX_S = 1_735_689_600
 _SIGNING_EPOCH_UNIX_S = 1_420_070_400  # MAVLink signing counts 10 us units from 2015-01-01T00:00:00Z
 
-# ArduPlane's mode numbers, so ground stations that map fixed-wing modes by number (MAVProxy, QGC)
-# print a name; the vehicle does not claim to be ArduPilot (autopilot = MAV_AUTOPILOT_GENERIC).
+# ArduPlane's mode numbers. HEARTBEAT says MAV_AUTOPILOT_ARDUPILOTMEGA: ground stations name a custom
+# mode only for an autopilot type they know (MAVSDK reports UNKNOWN for MAV_AUTOPILOT_GENERIC), and
+# these aircraft answer as ArduPlane does wherever they answer at all (.watcher_port).
 MODE_NUMBERS = MappingProxyType({"MANUAL": 0, "CRUISE": 7, "AUTO": 10, "RTL": 11, "LOITER": 12, "GUIDED": 15})
 
 _SENSORS = (
@@ -38,6 +38,7 @@ _SENSORS = (
     | mav2.MAV_SYS_STATUS_SENSOR_ANGULAR_RATE_CONTROL | mav2.MAV_SYS_STATUS_SENSOR_ATTITUDE_STABILIZATION
     | mav2.MAV_SYS_STATUS_SENSOR_YAW_POSITION | mav2.MAV_SYS_STATUS_SENSOR_Z_ALTITUDE_CONTROL
     | mav2.MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL | mav2.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
+    | mav2.MAV_SYS_STATUS_PREARM_CHECK  # healthy: pre-arm checks pass (MAVSDK's is_armable, as ArduPilot sets it)
 )
 # The setpoint is horizontal: the autopilot holds the assigned altitude, so z and yaw are ignored.
 SETPOINT_TYPE_MASK = (
@@ -75,6 +76,13 @@ def _deg360(a_rad: float) -> float:
     return math.degrees(float(a_rad)) % 360.0
 
 
+def text_field(value) -> str:
+    """A MAVLink char[] field as text (pymavlink gives str or bytes, NUL-padded)."""
+    if isinstance(value, (bytes, bytearray)):
+        value = value.decode("ascii", "replace")
+    return value.rstrip("\x00")
+
+
 def pack(mav: mav2.MAVLink, msg: mav2.MAVLink_message) -> bytes:
     """Real MAVLink 2 bytes of ``msg`` from ``mav`` (its system id, sequence and signing)."""
     buf = msg.pack(mav)
@@ -87,22 +95,28 @@ def pack(mav: mav2.MAVLink, msg: mav2.MAVLink_message) -> bytes:
 # ---- telemetry (vehicle side) ---------------------------------------------------------------------
 
 def heartbeat(mav: mav2.MAVLink, armed: bool, mode: str) -> mav2.MAVLink_message:
-    base = mav2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mav2.MAV_MODE_FLAG_STABILIZE_ENABLED
+    """base_mode as ArduPlane computes it (GCS_MAVLINK_Plane::base_mode): MANUAL manual input, CRUISE
+    stabilised, the navigating modes guided and stabilised; custom mode always on."""
+    base = mav2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+    if mode == "MANUAL":
+        base |= mav2.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
+    elif mode == "CRUISE":
+        base |= mav2.MAV_MODE_FLAG_STABILIZE_ENABLED
+    else:
+        base |= mav2.MAV_MODE_FLAG_GUIDED_ENABLED | mav2.MAV_MODE_FLAG_STABILIZE_ENABLED
     if armed:
         base |= mav2.MAV_MODE_FLAG_SAFETY_ARMED
-    if mode == "GUIDED":
-        base |= mav2.MAV_MODE_FLAG_GUIDED_ENABLED
-    elif mode in ("AUTO", "CRUISE", "LOITER", "RTL"):
-        base |= mav2.MAV_MODE_FLAG_AUTO_ENABLED
     return mav.heartbeat_encode(
-        mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_GENERIC, base, MODE_NUMBERS[mode],
+        mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_ARDUPILOTMEGA, base, MODE_NUMBERS[mode],
         mav2.MAV_STATE_ACTIVE if armed else mav2.MAV_STATE_STANDBY,
     )
 
 
 def sys_status(mav: mav2.MAVLink, drop_rate_comm: int, errors_comm: int) -> mav2.MAVLink_message:
     """drop_rate_comm: uplink packets lost as the vehicle infers them (per 10 000); errors_comm: CRC
-    and signature failures. The airframes have no battery model: voltage and current unknown."""
+    and signature failures. The airframes have no battery model: voltage, current and charge "not sent"
+    (UINT16_MAX, -1, -1), as common.xml says, and no battery sensor (QGroundControl and MAVProxy show
+    none; MAVSDK 4.1 reads the UINT16_MAX as 65.535 V)."""
     return mav.sys_status_encode(
         _SENSORS, _SENSORS, _SENSORS, 0, 0xFFFF, -1, -1, min(drop_rate_comm, 10000),
         min(errors_comm, 0xFFFF), 0, 0, 0, 0,

@@ -11,7 +11,7 @@ sender's link id, which is the sender's own link, and are accepted.
 from __future__ import annotations
 
 import hashlib
-from typing import Mapping
+from collections.abc import Mapping
 
 from harness.link import codec
 from harness.link import mavlink_dialect as mav2

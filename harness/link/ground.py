@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import math
 
-from planners.contract import Plan
-
 from harness.link import codec
 from harness.link import mavlink_dialect as mav2
 from harness.link.endpoint import VERIFIED, Endpoint
 from harness.link.transport import G2V, Channel, Transport
 from harness.link.vehicle import COORD_NAME, text_field
+from planners.contract import Plan
 
 GCS_COMPONENT = mav2.MAV_COMP_ID_MISSIONPLANNER
 # One second is longer than a round trip on a telemetry radio and short against a planner step of

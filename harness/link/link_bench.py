@@ -15,10 +15,9 @@ import numpy as np
 import pymap3d
 
 from aircraft.state import AircraftState
+from harness.link import MavLinkNetwork
 from harness.scenario.model import Link, Origin
 from planners.contract import Plan
-
-from harness.link import MavLinkNetwork
 
 
 def straight_states(origin: Origin, index: int, times_s: np.ndarray, speed_mps: float = 50.0) -> list[AircraftState]:

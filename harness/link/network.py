@@ -27,19 +27,26 @@ dialect message would add only a receiver field, which a broadcast on a shared g
 float32 resolves a mission time of 1000 s to 0.06 ms.
 
 The .tlog is the ground station's: packets received from the aircraft (stamped on arrival) and
-packets the ground sent (stamped on sending), in time order. The live mirror sends the same stream.
+packets the ground sent (stamped on sending), in time order, plus what a watcher sent and the
+aircraft's watcher ports answered. The live mirror sends what came from the aircraft (main channels
+and watcher ports), not the harness ground station's own packets.
+
+Watchers (:mod:`.watcher_port`): with a mirror, each aircraft has a second MAVLink channel that
+answers a ground station's queries (identity, parameters, mission, home, GPS, message intervals) and
+sends the ground-station telemetry (GPS_RAW_INT, ...); ``link.watcher.telemetry`` turns that
+telemetry on without a mirror (into the tlog). What would change the flight is refused unless
+``link.watcher.control`` is on.
 """
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
-from planners.contract import Plan, VehicleState
-
 from harness.link import codec
+from harness.link.gcs_params import Airframe
 from harness.link.ground import GroundLink
 from harness.link.mirror import UdpMirror
 from harness.link.pacing import WallClockPacer
@@ -48,8 +55,19 @@ from harness.link.settings import TELEMETRY, load_signing_key, validate_link_set
 from harness.link.stats import PlanLag, channel_sections, trust_section
 from harness.link.streams import period_us
 from harness.link.tlog import GroundRecord, TlogWriter
-from harness.link.transport import G2V, V2G, Channel, ChannelImpairments, InProcessTransport, LinkModel, Transport, link_channels
+from harness.link.transport import (
+    G2V,
+    V2G,
+    Channel,
+    ChannelImpairments,
+    InProcessTransport,
+    LinkModel,
+    Transport,
+    link_channels,
+)
 from harness.link.vehicle import VehicleLink
+from harness.link.watcher_port import WatcherPort
+from planners.contract import Plan, VehicleState
 
 GCS_HEARTBEAT_PERIOD_US = 1_000_000  # a GCS sends HEARTBEAT at 1 Hz on every link
 
@@ -64,12 +82,15 @@ class MavLinkNetwork:
     (overrides cfg.mirror). realtime: hold simulated time to the wall clock in :meth:`advance`.
     transport: another medium than the default in-process one (it gets :class:`Channel` objects and
     reports its own :meth:`Transport.stats`; :meth:`close` closes it). route_watcher: deliver what the
-    mirror's ground station sends to the aircraft it targets (see :mod:`.routing` for why not by default).
+    mirror's ground station sends to the watcher ports of the aircraft it targets (None: whenever there
+    is a mirror; see :mod:`.routing`). airframes: {aircraft: Airframe} for the parameter set and the
+    mission's altitude (absent: the link's own parameters only, altitudes unknown).
     """
 
     def __init__(self, cfg, aircraft_ids: Sequence[str], origin, rng: np.random.Generator,
                  tlog_path: Path | None, mirror: str | None = None, realtime: bool = False,
-                 transport: Transport | None = None, route_watcher: bool = False) -> None:
+                 transport: Transport | None = None, route_watcher: bool | None = None,
+                 airframes: Mapping[str, Airframe] | None = None) -> None:
         ids = list(aircraft_ids)
         if not ids:
             raise ValueError("MavLinkNetwork: no aircraft")
@@ -100,7 +121,9 @@ class MavLinkNetwork:
         tlog = TlogWriter(Path(tlog_path)) if tlog_path is not None else None
         self._record = GroundRecord(tlog, self._mirror)
         self._router = Router(self._vehicles, self._ground, transport, self._record, self._lags)
-        self._route_watcher = route_watcher
+        self._route_watcher = (self._mirror is not None) if route_watcher is None else bool(route_watcher)
+        self._watcher = _watcher_settings(cfg)
+        self._attach_ports(origin3, airframes or {})
         self._pacer = WallClockPacer() if (realtime or cfg.realtime) else None
         self._next_gcs_hb_us = 0
         self._retry_at_s = math.inf
@@ -115,6 +138,16 @@ class MavLinkNetwork:
     @property
     def transport(self) -> Transport:
         return self._transport
+
+    def _attach_ports(self, origin3: tuple[float, float, float], airframes: Mapping[str, Airframe]) -> None:
+        """A watcher port on every aircraft when a watcher can be answered or its telemetry is wanted."""
+        control, telemetry = self._watcher
+        streams = (self._mirror is not None) if telemetry is None else telemetry
+        if not (streams or (self._route_watcher and self._mirror is not None)):
+            return
+        for v in self._vehicles:
+            v.attach_port(WatcherPort(v, self._key, self._record.add, origin3, airframes.get(v.aircraft_id),
+                                      control, streams))
 
     def _i(self, where: str, aircraft_id: str) -> int:
         try:
@@ -134,7 +167,7 @@ class MavLinkNetwork:
 
     def set_vehicle_status(self, aircraft_id: str, mode: str | None = None, armed: bool | None = None) -> None:
         """Override what the aircraft's HEARTBEAT reports (mode: one of codec.MODE_NUMBERS; None = automatic:
-        GUIDED once it has a plan, CRUISE before)."""
+        AUTO once it has a plan, CRUISE before)."""
         v = self._vehicles[self._i("set_vehicle_status", aircraft_id)]
         if mode is not None and mode not in codec.MODE_NUMBERS:
             raise ValueError(f"mode {mode!r}: known modes are {', '.join(codec.MODE_NUMBERS)}")
@@ -302,11 +335,21 @@ class MavLinkNetwork:
         tl = self._record.tlog
         if tl is not None:
             out["tlog"] = {"path": str(tl.path), "packets": tl.records, "bytes": tl.bytes}
+        out["watcher"] = self._watcher_stats()
         if self._mirror is not None:
             out["mirror"] = {"spec": self._mirror.spec, "datagrams": self._mirror.datagrams,
                              "send_errors": self._mirror.errors, "from_watcher": dict(self._router.watcher_messages),
                              "routed_to_aircraft": self._router.watcher_routed}
         return out
+
+    def _watcher_stats(self) -> dict:
+        """What watchers asked and got, per aircraft; ``reproducible`` is False once one changed the flight."""
+        control, _ = self._watcher
+        ports = {aid: v.port.stats() for aid, v in zip(self.ids, self._vehicles) if v.port is not None}
+        changes = sum(len(p["changes"]) for p in ports.values())
+        return {"routed": self._route_watcher and self._mirror is not None, "ports": bool(ports),
+                "control": control, "changes_accepted": changes, "reproducible": changes == 0,
+                "refused": sum(sum(p["refused"].values()) for p in ports.values()), "aircraft": ports}
 
     def close(self) -> None:
         """Write out what is buffered, then close the tlog (atomic rename), the mirror and the transport.
@@ -318,8 +361,14 @@ class MavLinkNetwork:
         self._record.close()
         self._transport.close()
 
-    def __enter__(self) -> "MavLinkNetwork":
+    def __enter__(self) -> MavLinkNetwork:
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _watcher_settings(cfg) -> tuple[bool, bool | None]:
+    """(control, telemetry) of ``link.watcher`` (absent: off, automatic)."""
+    w = getattr(cfg, "watcher", None)
+    return (False, None) if w is None else (bool(w.control), w.telemetry)

@@ -5,17 +5,17 @@ signature included, go out on every other aircraft's link, so a value crosses tw
 both links' losses and delays.
 
 A ground station watching the live mirror is a second ground station on the ground's router. What
-it sends is counted by message type. It is routed to the aircraft it targets only when asked for
-(``route_watcher``): the experiment must not depend on who watches (each routed packet would change
-what the aircraft send, and so the seeded link draws), and the aircraft accept commands only from
-the configured ground station's system id anyway (MAVProxy uses 255, the harness 245 by default), so
-a watcher's REQUEST_DATA_STREAM is answered only if it is started as that ground station
-(``mavproxy.py --source-system 245``, plus the key when signing). Routed packets go straight to the
-aircraft, not through the link model, for the same reason.
+it sends is counted by message type and, with ``route_watcher`` (the default whenever there is a
+mirror), routed to the watcher port of the aircraft it targets (every aircraft for a broadcast) and
+recorded in the tlog. Routed packets and the ports' answers go straight between the router and the
+ports, not through the link model, and never reach an aircraft's main channel: the experiment must
+not depend on who watches (a packet on the simulated radio would change the seeded link draws, and a
+command on the main channel the flight). Whatever a watcher's system id, it is never taken for the
+harness's ground station.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from harness.link import mavlink_dialect as mav2
 from harness.link.ground import GroundLink
@@ -43,7 +43,7 @@ class Router:
 
     def ground_send(self, t_s: float, index: int, data: bytes) -> None:
         """The ground sends ``data`` to aircraft ``index`` at t_s (s): recorded, then on the uplink."""
-        self.record.add(t_s, data)
+        self.record.add(t_s, data, mirror=False)
         self.transport.send(t_s, self.grounds[index].up, data)
 
     def deliver(self, t_s: float) -> None:
@@ -75,7 +75,8 @@ class Router:
                     self.transport.send(t_s, other.up, data)
 
     def from_watcher(self, t_s: float, datagrams: Sequence[bytes], route: bool) -> None:
-        """Count (and if ``route``, deliver at t_s) what a watching ground station sent."""
+        """Count (and if ``route``, record and deliver at t_s to the watcher ports) what a watching
+        ground station sent."""
         p = self._watcher_parser
         for dg in datagrams:
             try:
@@ -90,6 +91,8 @@ class Router:
                 target = getattr(m, "target_system", 0)
                 targets = self.vehicles if target == 0 else [v for v in (self._by_sysid.get(target),) if v is not None]
                 raw = bytes(m.get_msgbuf())
+                self.record.add(t_s, raw, mirror=False)
                 for v in targets:
-                    self.watcher_routed += 1
-                    self._to_vehicle(t_s, v.index, raw)
+                    if v.port is not None:
+                        self.watcher_routed += 1
+                        v.port.receive(t_s, raw)

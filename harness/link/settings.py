@@ -68,6 +68,13 @@ def validate_link_settings(link: Any, aircraft_count: int | None = None, tick_hz
     mirror = _get(link, "mirror")
     if mirror is not None:
         resolve_udpout(mirror, "link.mirror")
+    watcher = _get(link, "watcher")
+    if watcher is not None:
+        control, telemetry = _get(watcher, "control", False), _get(watcher, "telemetry")
+        if not isinstance(control, bool):
+            raise ValueError(f"link.watcher.control={control!r}: expected true or false (default false)")
+        if telemetry is not None and not isinstance(telemetry, bool):
+            raise ValueError(f"link.watcher.telemetry={telemetry!r}: expected true, false or null (null: with a mirror)")
 
 
 def _check_rates(rates: Any, tick_hz: float | None) -> None:

@@ -5,7 +5,7 @@ building the report reads the counters and changes nothing, so it can be called 
 """
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 

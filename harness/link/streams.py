@@ -37,6 +37,8 @@ STREAM_GROUPS = MappingProxyType({
     mav2.MAV_DATA_STREAM_EXTRA1: ("attitude",),
     mav2.MAV_DATA_STREAM_EXTRA2: ("vfr_hud",),
 })
+# The same groups as indices into TELEMETRY.
+_MAIN_GROUPS = MappingProxyType({sid: tuple(TELEMETRY.index(n) for n in names) for sid, names in STREAM_GROUPS.items()})
 # ArduPilot's bounds on a requested interval (GCS_MAVLINK::set_message_interval), us.
 MIN_INTERVAL_US = 1_000
 MAX_INTERVAL_US = 60_000_000
@@ -48,16 +50,24 @@ def period_us(hz: float) -> int:
 
 
 class TelemetrySchedule:
-    """Integer-microsecond schedule of the telemetry messages (index k follows ``TELEMETRY``).
+    """Integer-microsecond schedule of telemetry messages (the main link's: index k follows ``TELEMETRY``).
 
     A message is due at the first tick at or after its due time; the next due time advances by whole
     periods, so the mean rate is exact whatever the tick rate, and a caller ticking slower than a rate
     skips rather than bursts.
+
+    message_ids: the MAVLink id of message k (default: the main link's ``MESSAGE_IDS``); groups: the
+    REQUEST_DATA_STREAM stream id -> the indices it sets (default: ArduPlane's groups of ``TELEMETRY``).
     """
 
-    __slots__ = ("default_us", "period_us", "next_us", "next_due_us")
+    __slots__ = ("default_us", "period_us", "next_us", "next_due_us", "message_ids", "groups")
 
-    def __init__(self, periods_us: list[int]) -> None:
+    def __init__(self, periods_us: list[int], message_ids: tuple[int, ...] = MESSAGE_IDS,
+                 groups=_MAIN_GROUPS) -> None:
+        if len(message_ids) != len(periods_us):
+            raise ValueError("TelemetrySchedule: one message id per period")
+        self.message_ids = tuple(message_ids)
+        self.groups = groups
         self.default_us = list(periods_us)  # from the scenario: what interval 0 goes back to
         self.period_us = list(periods_us)  # 0 = off
         self.next_us = [0 if p > 0 else math.inf for p in periods_us]
@@ -97,18 +107,18 @@ class TelemetrySchedule:
             return False
         hz = rate_hz if start_stop == 1 else 0
         if stream_id == mav2.MAV_DATA_STREAM_ALL:
-            names = [n for group in STREAM_GROUPS.values() for n in group]
+            ks = [k for group in self.groups.values() for k in group]
         else:
-            names = list(STREAM_GROUPS.get(stream_id, ()))
-        for name in names:
-            self.set_period(TELEMETRY.index(name), period_us(hz), t_us)
-        return bool(names)
+            ks = list(self.groups.get(stream_id, ()))
+        for k in ks:
+            self.set_period(k, period_us(hz), t_us)
+        return bool(ks)
 
     def set_message_interval(self, msg_id: int, interval_us: int, t_us: int) -> int:
         """MAV_CMD_SET_MESSAGE_INTERVAL as ArduPilot handles it; returns the MAV_RESULT."""
-        if msg_id not in MESSAGE_IDS:
+        if msg_id not in self.message_ids:
             return mav2.MAV_RESULT_FAILED
-        k = MESSAGE_IDS.index(msg_id)
+        k = self.message_ids.index(msg_id)
         if interval_us == 0:
             period = self.default_us[k]
         elif interval_us == -1:
@@ -122,11 +132,11 @@ class TelemetrySchedule:
 
     def message_interval_us(self, msg_id: int) -> int:
         """MESSAGE_INTERVAL.interval_us: the period (us), -1 when off, 0 for a message never sent."""
-        if msg_id not in MESSAGE_IDS:
+        if msg_id not in self.message_ids:
             return 0
-        p = self.period_us[MESSAGE_IDS.index(msg_id)]
+        p = self.period_us[self.message_ids.index(msg_id)]
         return p if p > 0 else -1
 
-    def rates_hz(self) -> dict[str, float]:
-        """Current rate of each message (Hz), for the report."""
-        return {f"{name}_hz": (1e6 / p if p > 0 else 0.0) for name, p in zip(TELEMETRY, self.period_us)}
+    def rates_hz(self, names: tuple[str, ...] = TELEMETRY) -> dict[str, float]:
+        """Current rate of each message (Hz), for the report; ``names`` of the messages in order."""
+        return {f"{name}_hz": (1e6 / p if p > 0 else 0.0) for name, p in zip(names, self.period_us)}

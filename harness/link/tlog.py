@@ -54,7 +54,9 @@ class TlogWriter:
 
 class GroundRecord:
     """Every packet the ground sent (stamped on sending) or received (stamped on arrival), to the tlog
-    and the mirror, in time order.
+    and the mirror, in time order. The mirror gets only what the aircraft sent (``mirror=False`` for
+    the rest): a watcher must see the aircraft, not the harness's own ground station as one more
+    system (MAVSDK lists every system it hears, and its default identity is the harness's 245/190).
 
     A plan sent at t is recorded before the telemetry that arrived just before t is delivered, so
     records are buffered and written in stamp order up to the time the link has reached.
@@ -63,13 +65,14 @@ class GroundRecord:
     def __init__(self, tlog: TlogWriter | None, mirror: UdpMirror | None) -> None:
         self.tlog = tlog
         self.mirror = mirror
-        self._records: list[tuple[int, int, bytes]] = []  # (usec, n, bytes)
+        self._records: list[tuple[int, int, bytes, bool]] = []  # (usec, n, bytes, to the mirror)
         self._n = 0
 
-    def add(self, t_s: float, data: bytes) -> None:
+    def add(self, t_s: float, data: bytes, mirror: bool = True) -> None:
+        """Record ``data`` at t_s (s); ``mirror``: send it to the live mirror too."""
         if self.tlog is None and self.mirror is None:
             return
-        self._records.append((codec.tlog_usec(t_s), self._n, data))
+        self._records.append((codec.tlog_usec(t_s), self._n, data, mirror))
         self._n += 1
 
     def flush(self, upto_s: float, to_disk: bool = False) -> None:
@@ -83,10 +86,10 @@ class GroundRecord:
             if r[-1][0] > upto:
                 k = next(i for i, rec in enumerate(r) if rec[0] > upto)
             tl, mi = self.tlog, self.mirror
-            for usec, _, data in r[:k]:
+            for usec, _, data, to_mirror in r[:k]:
                 if tl is not None:
                     tl.write(usec, data)
-                if mi is not None:
+                if mi is not None and to_mirror:
                     mi.write(data)
             del r[:k]
         if to_disk and self.tlog is not None:

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import abc
 import heapq
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Mapping, NamedTuple, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -96,7 +97,7 @@ class Transport(abc.ABC):
     def close(self) -> None:
         """Release what the medium holds (sockets, files). Idempotent; the default holds nothing."""
 
-    def __enter__(self) -> "Transport":
+    def __enter__(self) -> Transport:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -8,28 +8,24 @@ the endpoint has already rejected unsigned, forged, replayed and copied-from-ano
 
 Plans: a complete, newer plan is flown and echoed back on the telemetry link (the plan exchange DMPC
 needs, and the ground's acknowledgement); an old plan arriving late is never flown.
+
+Ground stations watching the live mirror talk to the aircraft's second channel, its watcher port
+(:mod:`.watcher_port`, attached with :meth:`VehicleLink.attach_port`), never to this one.
 """
 from __future__ import annotations
 
-from typing import Mapping
-
-from planners.contract import Plan
+from collections.abc import Mapping
 
 from harness.link import codec
 from harness.link import mavlink_dialect as mav2
+from harness.link.codec import text_field
 from harness.link.endpoint import Endpoint
 from harness.link.streams import TelemetrySchedule
 from harness.link.transport import V2G, Channel, Transport
+from planners.contract import Plan
 
 VEHICLE_COMPONENT = mav2.MAV_COMP_ID_AUTOPILOT1
 COORD_NAME = "ARR_T"  # NAMED_VALUE_FLOAT name of the agreed arrival time (s); at most 10 characters
-
-
-def text_field(value) -> str:
-    """A MAVLink char[] field as text (pymavlink gives str or bytes, NUL-padded)."""
-    if isinstance(value, (bytes, bytearray)):
-        value = value.decode("ascii", "replace")
-    return value.rstrip("\x00")
 
 
 class VehicleLink:
@@ -65,6 +61,18 @@ class VehicleLink:
         self.coord_received = 0
         self.stream_requests = 0
         self.commands = 0
+        self.port = None  # the watcher port (watcher_port.WatcherPort), if the run has one
+
+    def attach_port(self, port) -> None:
+        self.port = port
+
+    def mode(self) -> str:
+        """The mode HEARTBEAT reports: the override, else AUTO once it flies a plan, CRUISE before.
+
+        AUTO, not GUIDED: the aircraft flies the whole plan it holds (downloadable as its mission, with
+        MISSION_CURRENT), on its own between plans, as ArduPlane flies a mission; and MAVSDK 4.1 names
+        AUTO (MISSION) but reports ArduPlane's GUIDED and CRUISE as UNKNOWN."""
+        return self.mode_override or ("AUTO" if self.plan is not None else "CRUISE")
 
     def send(self, t_s: float, msg) -> None:
         self._transport.send(t_s, self.down, self.ep.encode(t_s, msg))
@@ -75,13 +83,17 @@ class VehicleLink:
         """Send the telemetry due at t_s (s) from ``state`` (an AircraftState). One comparison when
         nothing is due (the state is not even looked at)."""
         t_us = int(round(t_s * 1e6))
+        port = self.port
+        if port is not None:
+            port.state = state
+            if t_us >= port.schedule.next_due_us:
+                port.tick(t_s, t_us, state)
         if t_us < self.schedule.next_due_us:
             return
         mav = self.ep.mav
         for k in self.schedule.due(t_us):
             if k == 0:
-                mode = self.mode_override or ("GUIDED" if self.plan is not None else "CRUISE")
-                msg = codec.heartbeat(mav, self.armed, mode)
+                msg = codec.heartbeat(mav, self.armed, self.mode())
             elif k == 1:
                 rx = self.ep.rx
                 seen = rx.received + rx.seq_gaps
@@ -158,6 +170,8 @@ class VehicleLink:
             self.plan, self.plan_id = plan, pid
             self.plans_decoded += 1
             started = pid
+            if self.port is not None:
+                self.port.plan_changed(t_s)
         elif pid != self.plan_id:
             return None  # an old plan arriving late: never fly backwards
         # Publish the plan now being flown; a retransmission of the current plan means the echo was lost.

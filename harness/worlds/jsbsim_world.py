@@ -207,10 +207,16 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
     link = None
     if scn.link.enabled:
         from harness.link import MavLinkNetwork
+        from harness.link.gcs_params import Airframe
 
         tlog = (run_dir / "link.tlog") if (run_dir is not None and scn.outputs.tlog) else None
-        link = MavLinkNetwork(scn.link, scn.ordered_ids(), scn.origin, link_rng, tlog, mirror=mirror or scn.link.mirror,
-                              realtime=realtime or scn.link.realtime)
+        mirror = mirror or scn.link.mirror
+        # With a mirror, what a watching ground station sends reaches the aircraft's watcher ports (their
+        # answers never change the flight); the airframes fill their parameter sets and missions.
+        airframes = {a.id: Airframe(profiles[a.id], autopilots[a.id].gains, a.altitude_m) for a in scn.aircraft}
+        link = MavLinkNetwork(scn.link, scn.ordered_ids(), scn.origin, link_rng, tlog, mirror=mirror,
+                              realtime=realtime or scn.link.realtime, route_watcher=bool(mirror),
+                              airframes=airframes)
     altitude = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
     return JSBSimWorld(aircraft, autopilots, altitude, link, fdm_hz, n_ap, n_truth, scn.planner.T_s,
                        wind_mps=(sim.wind.east_mps, sim.wind.north_mps))

@@ -119,7 +119,7 @@ def test_heartbeat_reports_armed_and_mode(tmp_path):
     net = make(tmp_path, ids=("A1",))
     fly(net, ("A1",), 1.0, plan_every_s=None)  # no plan yet: CRUISE
     net.send_plans(1.0, {"A1": straight_plan("A1", 0, 1.0)})
-    fly(net, ("A1",), 3.0, plan_every_s=None, t_start_s=1.025)  # plan decoded: GUIDED
+    fly(net, ("A1",), 3.0, plan_every_s=None, t_start_s=1.025)  # plan decoded: AUTO
     net.set_vehicle_status("A1", mode="LOITER", armed=False)
     fly(net, ("A1",), 4.0, plan_every_s=None, t_start_s=3.025)
     net.close()
@@ -131,8 +131,8 @@ def test_heartbeat_reports_armed_and_mode(tmp_path):
             armed = bool(msg.base_mode & mav2.MAV_MODE_FLAG_SAFETY_ARMED)
             mode = {v: k for k, v in codec.MODE_NUMBERS.items()}[msg.custom_mode]
             seen.append((armed, mode, msg.type, msg.autopilot))
-    assert seen[0] == (True, "CRUISE", mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_GENERIC)
-    assert (True, "GUIDED", mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_GENERIC) in seen
+    assert seen[0] == (True, "CRUISE", mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_ARDUPILOTMEGA)
+    assert (True, "AUTO", mav2.MAV_TYPE_FIXED_WING, mav2.MAV_AUTOPILOT_ARDUPILOTMEGA) in seen
     assert seen[-1][:2] == (False, "LOITER")
     with pytest.raises(ValueError, match="known modes"):
         net.set_vehicle_status("A1", mode="WARP")

@@ -143,10 +143,14 @@ def test_mirror_binds_loopback_and_reads_the_watcher(route, watcher_sysid):
         fly(net, ids, 2.0, plan_every_s=None, t_start_s=1.025)
         s = net.stats()
         assert s["mirror"]["from_watcher"] == {"HEARTBEAT": 1, "REQUEST_DATA_STREAM": 1}
-        obeyed = route and watcher_sysid == GCS
-        assert net.vehicle_rates("A1")["attitude_hz"] == (2.0 if obeyed else 10.0)
+        # Routed to the watcher port, never to the main channel: even a watcher with the harness's own
+        # system id cannot change the rates the planner reads (link.watcher.control is off).
+        assert net.vehicle_rates("A1")["attitude_hz"] == 10.0
         assert s["mirror"]["routed_to_aircraft"] == (2 if route else 0)
-        assert s[G2V]["A1"]["rejected_sysid"] == (2 if route and watcher_sysid != GCS else 0)
+        port = s["watcher"]["aircraft"]["A1"]
+        assert port["refused"] == ({"REQUEST_DATA_STREAM:MAV_DATA_STREAM_ALL": 1} if route else {})
+        assert port["rates"]["gps_raw_int_hz"] == (2.0 if route else 1.0)  # the port's own streams: the watcher's
+        assert s[G2V]["A1"]["rejected_sysid"] == 0 and s[G2V]["A1"]["received"] > 0
     finally:
         net.close()
         gcs_station.close()
