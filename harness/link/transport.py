@@ -94,7 +94,7 @@ class Transport(abc.ABC):
     def stats(self) -> dict[Channel, ChannelStats]:
         """What the medium did so far, per channel it has carried packets on. No side effects."""
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 (an optional hook: most media hold nothing to release)
         """Release what the medium holds (sockets, files). Idempotent; the default holds nothing."""
 
     def __enter__(self) -> Transport:

@@ -181,8 +181,12 @@ class WatcherPort:
         self.refused[what] = self.refused.get(what, 0) + 1
 
     def _changed(self, t_s: float, m, what: str, value: float) -> None:
+        """Log a change a watcher made to the flight: in the report, and in the tlog as a STATUSTEXT."""
         h = m._header
-        self.changes.append({"t_s": t_s, "from": f"{h.srcSystem}/{h.srcComponent}", "what": what, "value": value})
+        src = f"{h.srcSystem}/{h.srcComponent}"
+        self.changes.append({"t_s": t_s, "from": src, "what": what, "value": value})
+        text = f"{src} set {what.split(':')[-1]}={value:g}"
+        self.send(t_s, self.ep.mav.statustext_encode(mav2.MAV_SEVERITY_NOTICE, text.encode()[:50]))
 
     def _ack(self, t_s: float, m, command: int, result: int) -> None:
         h = m._header
