@@ -4,7 +4,11 @@ autopilot gets its answer from the aircraft's watcher port, what would change th
 with ``link.watcher.control``."""
 from __future__ import annotations
 
+import re
+import shutil
 import socket
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -291,3 +295,28 @@ def test_with_control_a_watcher_sets_the_rates_and_each_change_is_logged(tmp_pat
         if d[7] | d[8] << 8 | d[9] << 16 == mav2.MAVLINK_MSG_ID_STATUSTEXT:
             texts.append(codec.text_field(mav2.MAVLink(None).decode(bytearray(d)).text))
     assert "255/190 set GLOBAL_POSITION_INT=100000" in texts and "255/190 set SR1_EXTRA1=2" in texts
+
+
+def _tool(name: str, *args: str, cwd) -> str:
+    exe = shutil.which(name)
+    cmd = [exe] if exe else [sys.executable, "-m", f"pymavlink.tools.{name.removesuffix('.py')}"]
+    r = subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=120, cwd=cwd)
+    assert r.returncode == 0, r.stderr[-2000:]
+    return r.stdout
+
+
+def test_without_a_mirror_link_watcher_telemetry_puts_gps_in_the_tlog_for_pymavlink_tools(tmp_path):
+    net = MavLinkNetwork(Link(watcher={"telemetry": True}), ["A1"], ORIGIN, np.random.default_rng(0),
+                         tmp_path / "link.tlog")
+    fly(net, ("A1",), 10.0)
+    net.close()
+    assert net.stats()["watcher"]["aircraft"]["A1"]["answered"]["GPS_RAW_INT"] == 11  # 1 Hz, 0 .. 10 s
+    out = _tool("mavsummarize.py", "link.tlog", cwd=tmp_path)
+    dist = float(re.search(r"Total distance : ([0-9.]+)m", out).group(1))
+    assert 490.0 < dist < 510.0, out  # 10 s at 50 m/s
+    assert "Autonomous sections: 1" in out  # AUTO from the first plan on
+    out = _tool("mavtogpx.py", "link.tlog", cwd=tmp_path)
+    n = int(re.search(r"with (\d+) points", out).group(1))
+    gpx = (tmp_path / "link.tlog.gpx").read_text()
+    lats = [float(x) for x in re.findall(r'<trkpt lat="([0-9.]+)"', gpx)]
+    assert n == len(lats) > 10 and all(abs(la - ORIGIN.lat_deg) < 1e-4 for la in lats)
