@@ -16,14 +16,19 @@ Units: m, s, m/s, m/s^2; frame local ENU (x east, y north, z up) from the scenar
 """
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from harness.analysis.world_analysis import analyse_run
+from harness.outputs.run_directory import fly_into, prepare_run_dir, report_for
 from harness.scenario.model import Scenario, ScenarioError, apply_overrides, load_raw, parse, resolve_planner_options
+from harness.scenario.preflight import preflight
+from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 from harness.worlds import WORLDS, worlds_for
 
 if TYPE_CHECKING:  # pandas is imported when a table is first read
@@ -176,7 +181,6 @@ def run(scenario: str | Path | Mapping[str, Any] | Scenario, *, planner: str | t
     worlds: 'linear', 'jsbsim', 'both' or a sequence of world names. out: a run directory to write (new or
     empty; ``overwrite`` clears it), else nothing is written. The report equals ``harness run``'s for the
     same scenario and seed, apart from its ``timing``."""
-    from harness.scenario.preflight import preflight
 
     scn = load_scenario(scenario, planner=planner, overrides=overrides, seed=seed, trust_planner=trust_planner)
     chosen = worlds_for(worlds) if isinstance(worlds, str) else tuple(worlds)
@@ -193,7 +197,6 @@ def run(scenario: str | Path | Mapping[str, Any] | Scenario, *, planner: str | t
 
 
 def _run_into(scn: Scenario, out: Path, overwrite: bool, worlds: tuple[str, ...], parallel: bool) -> RunOutcome:
-    from harness.outputs.run_directory import fly_into, prepare_run_dir
 
     run_dir = prepare_run_dir(out, overwrite=overwrite)
     rep, result, analyses = fly_into(scn, run_dir, worlds=worlds, parallel=parallel)
@@ -201,9 +204,6 @@ def _run_into(scn: Scenario, out: Path, overwrite: bool, worlds: tuple[str, ...]
 
 
 def _run_in_memory(scn: Scenario, worlds: tuple[str, ...], parallel: bool) -> RunOutcome:
-    from harness.analysis.world_analysis import analyse_run
-    from harness.outputs.run_directory import report_for
-    from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
     # Nothing is written: no tlog, no recording (they need a run directory).
     scn = scn.model_copy(update={"outputs": scn.outputs.model_copy(update={"tlog": False})})

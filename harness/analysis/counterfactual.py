@@ -14,9 +14,12 @@ Units: m/s^2, s.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import replace
-from typing import Any, Mapping
+from typing import Any
 
+from harness.analysis.world_analysis import analyse, context_for
+from harness.sim.run_worlds import run_one_world
 from planners.contract import VehicleLimits
 
 
@@ -35,8 +38,6 @@ def _mean_arrival(arrivals: Mapping[str, Any]) -> float | None:
 def counterfactual(scn, profiles: Mapping[str, Any], limits: Mapping[str, VehicleLimits], jsbsim: Mapping[str, Any],
                    linear: Mapping[str, Any] | None) -> dict[str, Any]:
     """The counterfactual section of the JSBSim world (jsbsim, linear: the worlds' report dicts)."""
-    from harness.analysis.world_analysis import analyse, context_for
-    from harness.sim.run_worlds import run_one_world
 
     f_max, f_p99 = covering_bounds(jsbsim["disturbance_audit"])
     out: dict[str, Any] = {"f_w_max_mps2": f_max, "f_w_p99_mps2": f_p99,

@@ -16,8 +16,8 @@ Units: m, s, m/s, m/s^2.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from itertools import combinations
-from typing import Mapping
 
 import numpy as np
 

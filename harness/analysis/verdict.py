@@ -13,9 +13,11 @@ without a feasible plan is named on its own: the guarantee never began.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any
 
+from harness.analysis.audit import phase_of
 from harness.sim.results import WorldResult
 
 
@@ -56,7 +58,6 @@ def _first_stat(world: WorldResult, pred) -> tuple[int, float | None, str | None
 
 
 def _phase(world: WorldResult, v: str | None, t: float | None, T_s: float) -> str | None:
-    from harness.analysis.audit import phase_of
 
     if v is None or t is None:
         return None

@@ -11,16 +11,18 @@ separation < H, where two aircraft level at assigned altitudes H or more apart (
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
+from aircraft.profile import load_profile
 from harness.analysis import audit as audit_mod
 from harness.analysis import separation as sep
-from harness.sim.results import WorldResult
 from harness.analysis.verdict import Verdict, broken_assumptions, decide
-from planners.contract import VehicleLimits
+from harness.sim.results import WorldResult
+from planners.contract import VehicleLimits, capabilities_of
 
 NMAC_HORIZONTAL_M = 500 * 0.3048
 NMAC_VERTICAL_M = 100 * 0.3048
@@ -319,7 +321,6 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
 
 def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
     """The analysis context of a scenario: its L, H, T_s, assigned altitudes and the planner's claims."""
-    from planners.contract import capabilities_of, resolve_planner
 
     caps = capabilities_of(scn.planner.planner_class())
     return AnalysisContext(
@@ -332,7 +333,6 @@ def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
 
 def limits_cruise(a, scn) -> float:
     """An aircraft's start speed when the scenario leaves it to the profile (its cruise speed, m/s)."""
-    from aircraft.profile import load_profile
 
     return load_profile(a.profile).cruise_mps
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from harness.campaigns.spec import CampaignError
 from harness.campaigns.worker import one_line

@@ -10,8 +10,9 @@ run's seed). Goals are exit fixes, so aircraft leave the problem on arrival, as 
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError

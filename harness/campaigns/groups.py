@@ -17,11 +17,11 @@ flies its own.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from harness.campaigns.spec import canonical
-from harness.sim.run_worlds import start_free, twin_free
 from harness.campaigns.worker import Task, TaskGroup
+from harness.sim.run_worlds import start_free, twin_free
 
 # Runs per group at most: a larger group saves little more (one twin and one start in MAX_GROUP runs) and
 # would leave workers idle at the end of a campaign. A fixed number, so the grouping (and each record's

@@ -27,9 +27,11 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from harness.scenario import model as scn_mod
 from harness.scenario.model import ScenarioError
+from harness.scenario.preflight import preflight
+from harness.scenario.yaml_input import read
 from harness.worlds import WORLD_CHOICES
-
 
 
 class CampaignError(ScenarioError):
@@ -46,7 +48,7 @@ class Uniform(_Strict):
     uniform: tuple[float, float]
 
     @model_validator(mode="after")
-    def _ordered(self) -> "Uniform":
+    def _ordered(self) -> Uniform:
         if not self.uniform[0] <= self.uniform[1]:
             raise ValueError(f"uniform: [lo, hi] needs lo <= hi, got {list(self.uniform)}")
         return self
@@ -96,7 +98,7 @@ class Campaign(_Strict):
         return v
 
     @model_validator(mode="after")
-    def _consistent(self) -> "Campaign":
+    def _consistent(self) -> Campaign:
         both = sorted(set(self.axes) & set(self.set))
         if both:
             raise ValueError(f"{both[0]!r} is both an axis and in 'set'")
@@ -277,8 +279,6 @@ def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> CampaignPl
     """Load, validate and expand a campaign file; every axis point's scenario is validated and
     preflighted too. trusted_planners: modules a ``module:Class`` planner may be imported from (the
     --trust-planner of the command line). Raises CampaignError or ScenarioError (one line) on bad input."""
-    from harness.scenario import model as scn_mod
-    from harness.scenario.yaml_input import read
 
     src = Path(path)
     c = parse(read(src, "campaign", CampaignError), src)
@@ -313,8 +313,6 @@ def build_scenario(base_raw: dict | None, gen: Generator | None, run: RunSpec, s
                    trusted_planners: tuple[str, ...] = ()):
     """The run's Scenario from the raw base (or the generator), the run's overrides and its seed,
     preflighted (profiles, starts, link settings) like ``harness run`` does before anything runs."""
-    from harness.scenario import model as scn_mod
-    from harness.scenario.preflight import preflight
 
     if gen is not None:
         from harness.campaigns.generators import generate

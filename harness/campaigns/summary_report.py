@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import io
 import json
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
+
+from harness.campaigns.summary import wilson
+from harness.outputs.report import atomic_write
 
 VERDICT_COLOURS = {"held": "#2e7d32", "held_although_assumption_broke": "#f9a825", "lost_assumption_broke": "#ef6c00",
                    "lost_assumptions_held": "#b71c1c", "lost_no_guarantee": "#7b1fa2", "diverged": "#424242"}
@@ -41,7 +45,6 @@ def _continuous(values: Sequence[Any]) -> bool:
 def _binned(rows: list[dict], worlds: Sequence[str]) -> list[dict]:
     """A continuous axis's per-value rows (summary marginals) summed into BINS equal-width bins of its range:
     rows of the same form, the value a "[lo, hi)" label, the held rate's Wilson interval of the bin."""
-    from harness.campaigns.summary import wilson
 
     vals = np.array([float(r["value"]) for r in rows])
     edges = np.linspace(vals.min(), vals.max(), BINS + 1)
@@ -285,7 +288,6 @@ def markdown(summary: dict, plots: Sequence[str]) -> str:
 def write_report(out: Path, summary: dict, records: Sequence[dict]) -> list[str]:
     """Write DIR/plots/*.png and DIR/report.md; records: this campaign's runs.jsonl lines. Returns the
     plot paths relative to DIR."""
-    from harness.outputs.report import atomic_write
 
     plots = []
     done = list(records)

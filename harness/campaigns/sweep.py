@@ -20,11 +20,21 @@ import json
 import os
 import sys
 from collections import Counter, deque
+from collections.abc import Callable
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Callable
+from typing import IO, TYPE_CHECKING
 
+from harness.campaigns import spec as cmp
+from harness.campaigns import summary_report
+from harness.campaigns.backends import check_backend_args, open_backend
+from harness.campaigns.groups import group_tasks
 from harness.campaigns.spec import CampaignError, CampaignPlan, Generator
+from harness.campaigns.store import open_out_dir
+from harness.campaigns.summary import summarize
+from harness.campaigns.sweep_progress import RunProgress
 from harness.campaigns.worker import Task, TaskGroup, failure_record, one_line, publish_death, run_unit
+from harness.outputs.report import atomic_write
+from harness.outputs.run_directory import label_for_path
 
 if TYPE_CHECKING:
     from harness.campaigns.backends import Backend
@@ -139,15 +149,6 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
           resume: bool = False, quiet: bool = False, stream: IO[str] | None = None,
           trusted_planners: tuple[str, ...] = ()) -> int:
     """Run a campaign into out; returns the exit code. Bad input raises ScenarioError (one line)."""
-    from harness.campaigns import spec as cmp
-    from harness.campaigns.summary_report import write_report
-    from harness.campaigns.summary import summarize
-    from harness.outputs.run_directory import label_for_path
-    from harness.outputs.report import atomic_write
-    from harness.campaigns.backends import check_backend_args, open_backend
-    from harness.campaigns.groups import group_tasks
-    from harness.campaigns.sweep_progress import RunProgress
-    from harness.campaigns.store import open_out_dir
 
     stream = stream or sys.stderr
     plan = cmp.load(campaign, tuple(trusted_planners))
@@ -197,7 +198,7 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     atomic_write(out / "summary.json", json.dumps(summary, indent=1))
     keys = {x.key for x in plan.runs}
     try:
-        write_report(out, summary, [r for r in records if r["key"] in keys])
+        summary_report.write_report(out, summary, [r for r in records if r["key"] in keys])
     except Exception as exc:  # noqa: BLE001 - the runs are stored; a failing report must not read as bad input
         if os.environ.get("HARNESS_DEBUG"):
             raise

@@ -20,8 +20,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from harness.campaigns.spec import Generator, RunSpec
 from harness.analysis.counterfactual import covering_bounds
+from harness.campaigns.spec import Generator, RunSpec, build_scenario
+from harness.outputs.report import atomic_write
+from harness.outputs.run_directory import execute, prepare_run_dir
+from harness.sim.run_worlds import load_profiles, run_one_world, twin_view
+from harness.sim.shared_start import StartMemo
 
 RECORD = "record.json"
 
@@ -138,8 +142,6 @@ def publish_death(task: Task, rec: dict[str, Any]) -> None:
     becomes runs/<key>/ with the record, so every recorded run has its directory."""
     import json
 
-    from harness.outputs.report import atomic_write
-
     runs_dir = Path(task.runs_dir)
     attempts = partial_dirs(runs_dir, task.run.key)
     tmp = attempts[-1] if attempts else runs_dir / f".partial-{task.run.key}-{uuid.uuid4().hex[:6]}"
@@ -154,11 +156,6 @@ def run_task(task: Task, twin=None, view: str | None = None, start_memo=None) ->
     twin already flown and the twin_view of its scenario; the run uses it when its own view is the same.
     start_memo: its group's first JSBSim planner steps (harness/sim/shared_start.py)."""
     import json
-
-    from harness.campaigns.spec import build_scenario
-    from harness.outputs.run_directory import execute, prepare_run_dir
-    from harness.outputs.report import atomic_write
-    from harness.sim.run_worlds import twin_view
 
     run = task.run
     runs_dir = Path(task.runs_dir)
@@ -186,9 +183,6 @@ def run_task(task: Task, twin=None, view: str | None = None, start_memo=None) ->
 def run_group(group: TaskGroup) -> list[dict[str, Any]]:
     """Fly a group's runs with one linear twin (when they fly one) and their JSBSim worlds' first planner
     step shared where they start alike; their records, in the group's order."""
-    from harness.campaigns.spec import build_scenario
-    from harness.sim.run_worlds import load_profiles, run_one_world, twin_view
-    from harness.sim.shared_start import StartMemo
 
     first = group.tasks[0]
     twin = view = None

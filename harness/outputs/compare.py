@@ -3,8 +3,9 @@ their report.json (the analysis, never recomputed)."""
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from harness.scenario.model import ScenarioError
 

@@ -4,7 +4,7 @@ Returns PNG bytes; harness/outputs/report.py writes them."""
 from __future__ import annotations
 
 import io
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 

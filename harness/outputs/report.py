@@ -10,12 +10,14 @@ import io
 import math
 import os
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
 from harness.analysis.world_analysis import WorldAnalysis
+from harness.outputs import plots
 from harness.sim.results import RunResult, WorldResult
 from planners.contract import VehicleLimits
 
@@ -83,7 +85,7 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
 
         rep["comparison"] = pair_rows(worlds["linear"], worlds["jsbsim"])
     if baselines:
-        from planners.contract import capabilities_of, resolve_planner
+        from planners.contract import capabilities_of
 
         caps = capabilities_of(scn.planner.planner_class())
         rep["baseline"] = {"what": caps.baseline_label or f"planner options {dict(caps.baseline or {})}",
@@ -201,7 +203,6 @@ def link_summary(link: Mapping[str, Any]) -> str:
 
 def plot(result: RunResult, analyses: Mapping[str, WorldAnalysis], run_dir: Path) -> list[str]:
     """The report's figures (harness/outputs/plots.py), written atomically into run_dir; returns their names."""
-    from harness.outputs import plots
 
     return save_figures(run_dir, plots.figures(result, analyses))
 

@@ -14,10 +14,18 @@ import re
 import shutil
 import time
 import uuid
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
+from harness.analysis.audit import solve_timing
+from harness.analysis.world_analysis import analyse_run, context_for
+from harness.outputs import plots
+from harness.outputs import report as rpt
+from harness.outputs.report import atomic_write
 from harness.scenario.model import Scenario, ScenarioError, dump
+from harness.sim.results import RunResult
+from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 from harness.worlds import WORLDS
 
 PARTIAL = "PARTIAL"
@@ -54,7 +62,6 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
         raise
     except OSError as exc:
         raise ScenarioError(f"--out {run_dir}: cannot write there ({exc.strerror or exc})") from None
-    from harness.outputs.report import atomic_write
 
     atomic_write(run_dir / PARTIAL, "this run did not finish: its outputs are incomplete\n")
     return run_dir
@@ -77,9 +84,6 @@ def fly_into(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = WORLDS,
     linear: the linear twin already flown for a scenario that the twin cannot tell from this one
     (harness.sim.run_worlds.twin_view), as a campaign's runs share it. start_memo: the JSBSim world's first planner
     step shared with the runs before it that started alike (harness/sim/shared_start.py)."""
-    from harness.outputs import report as rpt
-    from harness.analysis.audit import solve_timing
-    from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
     full = keep == "full"
     t0 = time.perf_counter()
@@ -108,10 +112,6 @@ def report_for(result, analyses, limits, phases: dict[str, float] | None = None)
     """report.json's content (without ``timing``) of a flown and analysed run: the worlds, the planner's
     baseline when it flew, and the 6-DOF world's counterfactual; also kept as ``result.report``.
     phases: wall seconds of the analysis and the counterfactual are added to it."""
-    from harness.analysis.world_analysis import analyse_run, context_for
-    from harness.outputs import report as rpt
-    from harness.sim.results import RunResult
-    from harness.sim.run_worlds import load_profiles
 
     t = time.perf_counter()
     scn = result.scenario
@@ -132,7 +132,6 @@ def report_for(result, analyses, limits, phases: dict[str, float] | None = None)
 
 def _draw(payload: bytes) -> list[tuple[str, bytes]]:
     """The report's figures (name, PNG bytes) of a pickled (RunResult, analyses), in the pool's process."""
-    from harness.outputs import plots
 
     return plots.figures(*pickle.loads(payload))
 
@@ -152,9 +151,6 @@ def _pool(wanted: bool):
 def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, phases: dict[str, float]):
     """Analysis, counterfactual, truth.csv, recording and plots of a flown run (the plots in ``pool`` when
     given, beside the recording); returns (report dict, analyses, recording info, plot names)."""
-    from harness.analysis.world_analysis import analyse_run
-    from harness.outputs import report as rpt
-    from harness.sim.results import RunResult
 
     t = time.perf_counter()
     outs = scn.outputs

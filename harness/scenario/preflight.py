@@ -4,12 +4,14 @@ the worlds flown: a scenario is valid or not, not valid for one world only) and 
 Errors are ScenarioError, one line naming the file and the key path."""
 from __future__ import annotations
 
+from harness.link import validate_link_settings
+from harness.link.settings import resolve_udpout
 from harness.scenario.model import Scenario, ScenarioError
+from harness.sim.run_worlds import load_profiles
 
 
 def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
     """Check the scenario against its profiles and link settings; returns the profiles by aircraft id."""
-    from harness.sim.run_worlds import load_profiles
 
     try:
         profiles = load_profiles(scn)
@@ -23,8 +25,6 @@ def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
         if not p.stall_mps <= v <= 1.5 * p.v_max_mps:
             raise ScenarioError(f"{source}: aircraft.{i}.speed_mps={v:g}: outside what profile {p.name} can fly "
                                 f"({p.stall_mps:g} m/s stall .. {1.5 * p.v_max_mps:g} m/s)")
-    from harness.link import validate_link_settings
-    from harness.link.settings import resolve_udpout
 
     if mirror:
         try:
