@@ -12,7 +12,7 @@ MAV_CMD_REQUEST_MESSAGE (AUTOPILOT_VERSION, HOME_POSITION, GPS_GLOBAL_ORIGIN and
 sends), REQUEST_AUTOPILOT_CAPABILITIES, SET / GET_MESSAGE_INTERVAL, with COMMAND_ACK; REQUEST_DATA_STREAM;
 the parameter protocol (:mod:`.gcs_params`) and the mission protocol (the plan being flown,
 :mod:`.gcs_mission`). Its own streams (``PORT_TELEMETRY``: GPS_RAW_INT, SYSTEM_TIME, EXTENDED_SYS_STATE,
-POSITION_TARGET_GLOBAL_INT, NAV_CONTROLLER_OUTPUT, MISSION_CURRENT) are the watcher's to set.
+POSITION_TARGET_GLOBAL_INT, NAV_CONTROLLER_OUTPUT, MISSION_CURRENT, HOME_POSITION) are the watcher's to set.
 
 What would change the flight is refused unless the run allows it (``link.watcher.control``): the main
 channel's rates (which the planner's fixes come from: SET_MESSAGE_INTERVAL of a main message,
@@ -37,12 +37,15 @@ from harness.link.streams import TelemetrySchedule, period_us
 
 WATCHER_LINK_ID_BASE = 128  # signing link id of aircraft i's watcher port: 128 + i (its main link is i)
 # The port's own telemetry, its default rates (Hz) and ArduPlane's stream group of each.
+# HOME_POSITION at PX4's 0.5 Hz: a ground station that connects late (or a MAVSDK plugin made after the
+# answer to its request went by) learns home without asking.
 PORT_TELEMETRY = ("gps_raw_int", "system_time", "extended_sys_state", "position_target_global_int",
-                  "nav_controller_output", "mission_current")
-PORT_RATES_HZ = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
+                  "nav_controller_output", "mission_current", "home_position")
+PORT_RATES_HZ = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.5)
 PORT_MESSAGE_IDS = (mav2.MAVLINK_MSG_ID_GPS_RAW_INT, mav2.MAVLINK_MSG_ID_SYSTEM_TIME,
                     mav2.MAVLINK_MSG_ID_EXTENDED_SYS_STATE, mav2.MAVLINK_MSG_ID_POSITION_TARGET_GLOBAL_INT,
-                    mav2.MAVLINK_MSG_ID_NAV_CONTROLLER_OUTPUT, mav2.MAVLINK_MSG_ID_MISSION_CURRENT)
+                    mav2.MAVLINK_MSG_ID_NAV_CONTROLLER_OUTPUT, mav2.MAVLINK_MSG_ID_MISSION_CURRENT,
+                    mav2.MAVLINK_MSG_ID_HOME_POSITION)
 PORT_GROUPS = {mav2.MAV_DATA_STREAM_EXTENDED_STATUS: (0, 2, 3, 4, 5), mav2.MAV_DATA_STREAM_EXTRA3: (1,)}
 # Commands that would change the flight and that this autopilot never obeys (it flies only the plans).
 _FLIGHT_COMMANDS = frozenset((

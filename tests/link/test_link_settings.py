@@ -80,7 +80,7 @@ def test_the_schema_model_is_checked_the_same_way_and_good_settings_pass(tmp_pat
 
 
 def test_the_network_refuses_what_validation_refuses(tmp_path):
-    for settings, n, tick_hz, path, text in _bad_settings(tmp_path):
+    for settings, n, tick_hz, _path, _text in _bad_settings(tmp_path):
         if tick_hz is not None:
             continue  # the network does not know the autopilot rate
         try:

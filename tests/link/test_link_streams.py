@@ -8,8 +8,8 @@ import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.link_bench import straight_states
 from harness.link.endpoint import Endpoint
+from harness.link.link_bench import straight_states
 from tests.link.test_link import DT, ORIGIN, make, tlog_packets
 
 GCS = DEFAULT_GCS_SYSTEM_ID

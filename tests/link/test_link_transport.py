@@ -8,8 +8,18 @@ from collections import deque
 import numpy as np
 import pytest
 
-from harness.link import (G2V, V2G, Channel, ChannelImpairments, ChannelStats, Delivery, InProcessTransport, LinkModel,
-                          MavLinkNetwork, Transport)
+from harness.link import (
+    G2V,
+    V2G,
+    Channel,
+    ChannelImpairments,
+    ChannelStats,
+    Delivery,
+    InProcessTransport,
+    LinkModel,
+    MavLinkNetwork,
+    Transport,
+)
 from harness.link.transport import link_channels
 from harness.scenario.model import Link
 from tests.link.test_link import DT, KEY, ORIGIN, fly, make

@@ -10,8 +10,8 @@ import pytest
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, G2V, V2G, MavLinkNetwork, codec
 from harness.link import mavlink_dialect as mav2
-from harness.link.link_bench import straight_plan
 from harness.link.endpoint import Endpoint
+from harness.link.link_bench import straight_plan
 from harness.scenario.model import Link
 from tests.link.test_link import KEY, ORIGIN, fly, make, tlog_packets
 

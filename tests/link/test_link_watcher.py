@@ -138,8 +138,8 @@ def test_every_request_gets_its_answer_from_each_aircraft(tmp_path):
         assert (ping.time_usec, ping.seq, ping.target_system, ping.target_component) == (777, 9, 245, 190)
         (ts,) = _of(got, "TIMESYNC", sysid)
         assert ts.ts1 == 42 and ts.tc1 > 0
-        (home,) = _of(got, "HOME_POSITION", sysid)
-        assert (home.latitude, home.longitude, home.altitude) == (470000000, 80000000, 400000)
+        homes = _of(got, "HOME_POSITION", sysid)  # streamed at 0.5 Hz and once more as asked for at 1 s
+        assert len(homes) == 3 and {(h.latitude, h.longitude, h.altitude) for h in homes} == {(470000000, 80000000, 400000)}
         (ver,) = _of(got, "AUTOPILOT_VERSION", sysid)
         assert ver.uid == sysid and ver.flight_sw_version == gm.flight_sw_version(harness.__version__)
         for cap in (mav2.MAV_PROTOCOL_CAPABILITY_MAVLINK2, mav2.MAV_PROTOCOL_CAPABILITY_MISSION_INT,
