@@ -295,6 +295,15 @@ class JSBSimAircraft:
         for set_t in self._thr_setters:
             set_t(t)
 
+    def set_gust_ned(self, north_mps: float, east_mps: float, down_mps: float = 0.0) -> None:
+        """A gust (m/s, the air moving towards north, east, down) added to the steady wind and the
+        turbulence, held until the next call (JSBSim's atmosphere/gust-*-fps)."""
+        fdm = self._fdm
+        fdm["atmosphere/gust-north-fps"] = north_mps / FT_M
+        fdm["atmosphere/gust-east-fps"] = east_mps / FT_M
+        fdm["atmosphere/gust-down-fps"] = down_mps / FT_M
+        self._last_vals = None
+
     def reset_clock(self) -> None:
         """Set the simulated time to 0 (s) without touching the state: a lead-in flown before the
         scenario's start ends at t = 0 (aircraft.settle)."""

@@ -169,9 +169,23 @@ class Wind(_Strict):
     down_mps: float = Field(default=0.0, ge=-20, le=20)
 
 
+class Gust(_Strict):
+    """A discrete 1-cosine gust on one aircraft in the JSBSim world (horizontal): from onset_s (s) the
+    air's speed towards from_deg + 180 rises as amplitude/2 (1 - cos(pi tau / length_s)) to amplitude_mps
+    (m/s) over length_s and falls back over length_s again (the CS-25.341 shape, of gradient length
+    length_s times the airspeed); on top of the steady wind and the turbulence, unknown to the autopilot."""
+
+    aircraft: str = Field(min_length=1, max_length=16, pattern=LABEL)
+    onset_s: float = Field(ge=0, le=86400)
+    from_deg: float = Field(default=0.0, ge=0, le=360)  # the direction it blows from, clockwise from north
+    amplitude_mps: float = Field(ge=0, le=60)
+    length_s: float = Field(gt=0, le=600)
+
+
 class Turbulence(_Strict):
     severity: int = Field(default=0, ge=0, le=7)  # MIL-SPEC Dryden severity (0 = off)
     windspeed_20ft_mps: float = Field(default=0.0, ge=0, le=60)
+    gusts: list[Gust] = Field(default=[], max_length=256)  # discrete gusts, what an adversary chooses
 
 
 class LinearDisturbance(_Strict):
@@ -179,14 +193,18 @@ class LinearDisturbance(_Strict):
     `bound_mps2` (m/s^2) for every aircraft when set, else each vehicle's F_w as the planner assumes it.
 
     mode 'sequence' flies `sequence`: per aircraft id, one (x, y) pair per planner step k (from t = 0),
-    each component a fraction in [-1, 1] of the bound; no disturbance past the sequence's end (and for an
-    aircraft not listed). It is what an adversary (``harness falsify``) chooses."""
+    each component a fraction in [-1, 1] of the bound (along sequence_frame's axes); no disturbance past
+    the sequence's end (and for an aircraft not listed). It is what an adversary (``harness falsify``)
+    chooses."""
 
     mode: Literal["random", "worst_case", "none", "sequence"] = "random"
     fraction: float = Field(default=1.0, ge=0, le=100)
     # The world's own bound: a planner that assumes less than the air does can be flown (and searched)
     bound_mps2: float | None = Field(default=None, ge=0, le=100)
     sequence: dict[str, list[tuple[float, float]]] = Field(default={}, max_length=MAX_AIRCRAFT)
+    # the sequence's axes: east and north, or per axis towards the nearest other aircraft (+1: the vertex
+    # worst_case would take)
+    sequence_frame: Literal["enu", "nearest"] = "enu"
 
     @field_validator("sequence")
     @classmethod
@@ -343,6 +361,10 @@ class Scenario(_Strict):
                              f"allowed: {', '.join(self.ordered_ids())}")
         if ld.sequence and ld.mode != "sequence":
             raise ValueError("simulation.linear_disturbance.sequence is flown only with mode: sequence")
+        for i, g in enumerate(self.simulation.turbulence.gusts):
+            if g.aircraft not in self.ordered_ids():
+                raise ValueError(f"simulation.turbulence.gusts.{i}.aircraft: unknown aircraft {g.aircraft!r}; "
+                                 f"allowed: {', '.join(self.ordered_ids())}")
         return self
 
     def ordered_ids(self) -> tuple[str, ...]:

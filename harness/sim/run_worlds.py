@@ -181,7 +181,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
         w = LinearWorld(x0, {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}, limits,
                         sim.linear_disturbance.mode, sim.linear_disturbance.fraction, seeds.linear,
                         sim.fdm_hz, int(round(sim.fdm_hz / sim.truth_hz)), bound_mps2=sim.linear_disturbance.bound_mps2,
-                        sequence=sim.linear_disturbance.sequence)
+                        sequence=sim.linear_disturbance.sequence, sequence_frame=sim.linear_disturbance.sequence_frame)
         setup = planner_setup(scn, limits, seeds.planner, link=False, realtime=False, wind=planner_wind)
     elif world == "jsbsim":
         from harness.worlds.jsbsim_world import build_jsbsim_world

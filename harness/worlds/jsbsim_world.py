@@ -8,6 +8,7 @@ ground station's decoded telemetry when the link is on, else the truth.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -28,6 +29,20 @@ _CHANNELS = ("airspeed_mps", "throttle_norm", "aileron_norm", "elevator_norm", "
 def straight_plan(vid: str, t0: float, pos: np.ndarray, vel: np.ndarray, T_s: float) -> Plan:
     """Constant-velocity plan: what an aircraft flies before its first plan arrives."""
     return Plan(vid, t0, T_s, np.array([pos, pos + vel * T_s]), np.array([vel, vel]), np.zeros((1, 2)))
+
+
+def gust_north_east(gusts: Sequence[Any], t_s: float) -> tuple[float, float]:
+    """The air's velocity (north, east), m/s, of 1-cosine gusts (harness.scenario.model.Gust) at t_s (s):
+    each rises as A/2 (1 - cos(pi tau / T)) to A over T and falls back over T again."""
+    north = east = 0.0
+    for g in gusts:
+        tau = t_s - g.onset_s
+        if 0.0 <= tau <= 2.0 * g.length_s:
+            mag = 0.5 * g.amplitude_mps * (1.0 - math.cos(math.pi * tau / g.length_s))
+            to = math.radians(g.from_deg + 180.0)  # it blows from from_deg, towards the opposite
+            north += mag * math.cos(to)
+            east += mag * math.sin(to)
+    return north, east
 
 
 class _TrackLog:
@@ -53,14 +68,16 @@ class JSBSimWorld:
     """aircraft: id -> JSBSimAircraft (built, trimmed); autopilots: id -> Autopilot; altitude_z_m: ENU z of
     each aircraft's assigned altitude (m); link: a MavLinkNetwork or None; tick_hz: the FDM rate;
     autopilot_ticks, truth_ticks: ticks per autopilot period and per truth sample; T_s: planner step (s);
-    wind_mps: the steady wind (east, north), m/s, reported with the result."""
+    wind_mps: the steady wind (east, north), m/s, reported with the result; gusts: id -> its discrete
+    gusts (harness.scenario.model.Gust), flown at the autopilot rate."""
 
     name = "jsbsim"
 
     def __init__(self, aircraft: Mapping[str, Any], autopilots: Mapping[str, Any], altitude_z_m: Mapping[str, float],
                  link, tick_hz: float, autopilot_ticks: int, truth_ticks: int, T_s: float,
-                 wind_mps: tuple[float, float] = (0.0, 0.0)) -> None:
+                 wind_mps: tuple[float, float] = (0.0, 0.0), gusts: Mapping[str, Sequence[Any]] | None = None) -> None:
         self.ids = tuple(aircraft)
+        self._gusts = {v: tuple(g) for v, g in (gusts or {}).items() if g}
         self.tick_hz = float(tick_hz)
         self._ac = dict(aircraft)
         self._ap = dict(autopilots)
@@ -103,6 +120,8 @@ class JSBSimWorld:
 
     def _autopilot(self, m: int) -> None:
         t = m / self.tick_hz
+        if self._gusts:
+            self._apply_gusts(t)
         link = self._link
         samplers = self._samplers
         for v in self._alive:
@@ -116,6 +135,12 @@ class JSBSimWorld:
             ax, ay = sp.accel_xy(t + ap.preview_s)
             self._ac[v].apply(ap.step_floats(self._states[v], px, py, self._z[v], vx, vy, 0.0, ax, ay))
             self._bank_cmd[v] = ap.bank_cmd_rad
+
+    def _apply_gusts(self, t: float) -> None:
+        """Each gusted aircraft's 1-cosine gusts at t (s), held over the autopilot period."""
+        for v, gs in self._gusts.items():
+            if v in self._alive:
+                self._ac[v].set_gust_ned(*gust_north_east(gs, t), 0.0)
 
     def advance_to(self, n: int, active: Sequence[str]) -> None:
         act = frozenset(active)
@@ -218,5 +243,8 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
                               realtime=realtime or scn.link.realtime, route_watcher=bool(mirror),
                               airframes=airframes)
     altitude = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
+    gusts: dict[str, list] = {}
+    for g in sim.turbulence.gusts:
+        gusts.setdefault(g.aircraft, []).append(g)
     return JSBSimWorld(aircraft, autopilots, altitude, link, fdm_hz, n_ap, n_truth, scn.planner.T_s,
-                       wind_mps=(sim.wind.east_mps, sim.wind.north_mps))
+                       wind_mps=(sim.wind.east_mps, sim.wind.north_mps), gusts=gusts)
