@@ -48,6 +48,9 @@ def _build_parser() -> argparse.ArgumentParser:
     from harness.campaigns import sweep
 
     sweep.add_parser(sub)
+    from harness.falsify import search as falsify
+
+    falsify.add_parser(sub)
     calibrate.add_parser(sub)
     return p
 
@@ -126,6 +129,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return cmd_sweep(args)
 
 
+def _cmd_falsify(args: argparse.Namespace) -> int:
+    from harness.falsify.search import cmd_falsify
+
+    return cmd_falsify(args)
+
+
 def _cmd_calibrate(args: argparse.Namespace) -> int:
     from harness.airframe_calibration import cmd_calibrate
 
@@ -136,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     from harness.scenario.model import ScenarioError
 
     args = _build_parser().parse_args(argv)
-    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep,
+    handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep, "falsify": _cmd_falsify,
                "calibrate": _cmd_calibrate}[args.cmd]
     try:
         return handler(args)
