@@ -16,6 +16,7 @@ import dataclasses
 import math
 import os
 import sys
+from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any
 
@@ -109,7 +110,7 @@ def scan(profile: Profile, speeds: np.ndarray | None = None, **kw: Any) -> dict[
     return out
 
 
-def band_for(scan_result: dict[str, Any], profile: Profile, f_mps2: float, headroom: float) -> tuple[float, float] | None:
+def band_for(scan_result: Mapping[str, Any], profile: Profile, f_mps2: float, headroom: float) -> tuple[float, float] | None:
     """The widest contiguous speed band (v_min, v_max; m/s) around cruise, inside the profile's own band,
     where the along-track authority is at least f_mps2 / headroom (the rest is left to the autopilot's
     corrections) and the speed keeps the stall margin at the bank limit; None when cruise itself has too

@@ -375,11 +375,11 @@ def resolve_planner(name: str, trusted_modules: tuple[str, ...] | None = None) -
             path = name
     mod_name, cls_name = path.split(":", 1)
     try:
-        mod = importlib.import_module(mod_name)
+        module = importlib.import_module(mod_name)
     except ImportError as exc:
         raise UnknownPlannerError(f"planner {name!r}: cannot import module {mod_name!r} ({exc})") from exc
     try:
-        cls = getattr(mod, cls_name)
+        cls = getattr(module, cls_name)
     except AttributeError as exc:
         raise UnknownPlannerError(f"planner {name!r}: module {mod_name!r} has no {cls_name!r}") from exc
     if not callable(getattr(cls, "step", None)):

@@ -89,7 +89,7 @@ def arrival_metrics(world: WorldResult, tol_s: float = 0.5, limit_tol_mps: float
             conv_t = t_steps[k]
             break
 
-    dt_steps = np.diff(t_steps, append=t_steps[-1] + (t_steps[-1] - t_steps[-2] if len(t_steps) > 1 else 0.0)) if t_steps else []
+    dt_steps: np.ndarray | list[float] = np.diff(t_steps, append=t_steps[-1] + (t_steps[-1] - t_steps[-2] if len(t_steps) > 1 else 0.0)) if t_steps else []
     cmd_limit = {v: 0.0 for v in vehicles}
     for st, dt in zip(world.steps, dt_steps):
         for v, at in st.info.get("at_speed_limit", {}).items():

@@ -12,6 +12,7 @@ import concurrent.futures as cf
 import multiprocessing
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 from harness.campaigns.spec import CampaignError
 from harness.campaigns.worker import one_line
@@ -30,7 +31,7 @@ class Backend:
     window: int
     description: str
     restart: Callable[[], cf.Executor] | None = None
-    _close: list[Callable[[], None]] = field(default_factory=list)
+    _close: list[Callable[[], Any]] = field(default_factory=list)
 
     def close(self, cancel: bool = False) -> None:
         try:
@@ -75,7 +76,7 @@ def dask_backend(address: str, connect_timeout_s: float = 20.0) -> Backend:
     check_backend_args(1, address)
     import distributed
 
-    closers: list[Callable[[], None]] = []
+    closers: list[Callable[[], Any]] = []
     if address.startswith("local:"):
         n = int(address.removeprefix("local:"))
         cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,

@@ -222,7 +222,7 @@ def expand(c: Campaign) -> list[RunSpec]:
     """Every run of the campaign, in order: axis points outer, seeds inner."""
     if isinstance(c.seeds, int):
         width = len(str(c.seeds - 1))
-        reps = [(f"rep={i:0{width}d}", None) for i in range(c.seeds)]
+        reps: list[tuple[str, int | None]] = [(f"rep={i:0{width}d}", None) for i in range(c.seeds)]
     else:
         reps = [(f"seed={s}", s) for s in c.seeds]
     fixed = [(k, v) for k, v in c.set.items()]

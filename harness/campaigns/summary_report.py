@@ -139,7 +139,7 @@ def separation_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
     keyed = [json.dumps(g["axes"], sort_keys=True) for g in groups]
     for i, w in enumerate(worlds):
         ax = grid[i][0]
-        data = [[] for _ in groups]
+        data: list[list[float]] = [[] for _ in groups]
         for r in records:
             ws = r.get("worlds", {}).get(w)
             if r.get("failure") or ws is None or ws["min_separation_m"] is None:
@@ -206,7 +206,7 @@ def scatter_figure(summary: dict, records: Sequence[dict]) -> bytes | None:
         # a sampled axis: its value as a colour scale, not one legend entry per run
         sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, c=[p[2]["axes"][first] for p in pts],
                         cmap=cmap)
-        fig.colorbar(sc, ax=ax, label=first.rsplit(".", 1)[-1])
+        fig.colorbar(sc, ax=ax, label=str(first).rsplit(".", 1)[-1])
         values = []
     else:
         values = sorted({json.dumps(p[2]["axes"][first]) for p in pts}) if first else ["all"]

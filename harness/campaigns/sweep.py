@@ -113,21 +113,21 @@ def drive(backend: Backend, tasks: list[Task | TaskGroup], on_record: Callable[[
         if not broken:
             continue
         if backend.restart is None:
-            for t, exc in broken:
+            for t, err in broken:
                 if isinstance(t, TaskGroup):  # which of its runs killed the worker: fly them one by one
                     queue.extendleft(reversed(t.tasks))
                 else:
-                    dead(t, exc)
+                    dead(t, err)
             continue
         # the pool is gone, and with it every run it held
-        lost = [(r, exc) for u, exc in broken for r in runs_of(u)]
+        lost = [(r, err) for u, err in broken for r in runs_of(u)]
         lost += [(r, broken[0][1]) for u in inflight.values() for r in runs_of(u)]
         inflight.clear()
         if len(lost) == 1:  # it was flying alone: its own death
-            t, exc = lost[0]
+            t, err = lost[0]
             deaths[t.run.key] += 1
             if deaths[t.run.key] >= 2:
-                dead(t, exc)
+                dead(t, err)
             else:
                 solo.add(t.run.key)
                 queue.appendleft(t)

@@ -98,7 +98,7 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
 def truth_csv(world: WorldResult) -> str:
     """t_s,aircraft,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps in the planner's local ENU frame, active samples only,
     in time order (aircraft by id within a time)."""
-    rows = []
+    rows: list[tuple[Any, ...]] = []
     for vid, tr in world.tracks.items():
         act = np.flatnonzero(tr.active)
         field = _csv_field(vid)

@@ -99,10 +99,10 @@ def lengthen(
             return out
         break
     if len(base.pts) and not circles_on_route(base, circles):
-        out = dogleg(p, u, goal, base.length_m + extra_m, R, circles, R_first=R_start)
-        if out is not None:
-            out.extra_m = out.length_m - base.length_m
-            return out
+        leg = dogleg(p, u, goal, base.length_m + extra_m, R, circles, R_first=R_start)
+        if leg is not None:
+            leg.extra_m = leg.length_m - base.length_m
+            return leg
     return None
 
 

@@ -75,10 +75,8 @@ class Path:
     def project(self, p: np.ndarray, s_hint: float, back_m: float, ahead_m: float) -> tuple[float, float]:
         """Arc length of the nearest point to p within [s_hint - back_m, s_hint + ahead_m]; and the
         distance to it (m). The window keeps a loiter orbit from short-cutting to its crossing point."""
-        lo = np.searchsorted(self.cum, s_hint - back_m, side="right") - 1
-        hi = np.searchsorted(self.cum, s_hint + ahead_m, side="left")
-        lo = int(max(lo, 0))
-        hi = int(min(max(hi, lo + 1), len(self.cum) - 1))
+        lo = max(int(np.searchsorted(self.cum, s_hint - back_m, side="right")) - 1, 0)
+        hi = min(max(int(np.searchsorted(self.cum, s_hint + ahead_m, side="left")), lo + 1), len(self.cum) - 1)
         a = self.pts[lo:hi]
         b = self.pts[lo + 1 : hi + 1]
         ab = b - a

@@ -41,7 +41,7 @@ def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:
             c = bd.row_bin.get(int(r))
             if c is not None:
                 x[c] = 0.0
-        viol = {}
+        viol: dict[str, float] = {}
         if bd.soft:
             for r in bad:
                 c = bd.row_bin.get(int(r))

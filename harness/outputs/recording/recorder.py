@@ -112,11 +112,11 @@ def _palette(i: int, world: str) -> list[int]:
     return [int(255 * r), int(255 * g), int(255 * b)]
 
 
-def _time(t_s: np.ndarray) -> list[rr.TimeColumn]:
+def _time(t_s: np.ndarray | Sequence[float]) -> list[rr.TimeColumn]:
     return [rr.TimeColumn(TIMELINE, duration=np.asarray(t_s, dtype=float))]
 
 
-def _scalars(rec: rr.RecordingStream, path: str, t_s: np.ndarray, y: np.ndarray,
+def _scalars(rec: rr.RecordingStream, path: str, t_s: np.ndarray | Sequence[float], y: np.ndarray | Sequence[float],
              name: str, color: list[int] | None = None, width: float | None = None) -> None:
     y = np.asarray(y, dtype=float)
     if y.size == 0:
@@ -413,7 +413,7 @@ def write_recording(result: RunResult, path: Path, limits: Mapping[str, VehicleL
         # Wall-clock log_time would only add noise: everything here is on sim_time or static.
         rec.set_log_time_enabled(False)
         bp = blueprint(ids_all, worlds=[w for w in WORLDS if w in result.worlds] + [w for w in result.worlds if w not in WORLDS],
-                       grid_spacing_m=L, scene_center_m=None if box is None else box[0],
+                       grid_spacing_m=L, scene_center_m=None if box is None else tuple(float(c) for c in box[0]),
                        scene_size_m=None if box is None else box[1])
         rec.save(tmp)
         # Active as well as default: a layout the user kept from another run (other aircraft ids)
