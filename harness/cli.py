@@ -1,6 +1,6 @@
 """The `harness` command: parses, loads and calls; the work is in harness.sim.run_worlds, harness.outputs.report and friends.
 
-Exit codes: 0 success, 2 bad input (scenario, profile, arguments), 1 a run that could not complete.
+Exit codes: see EXIT_CODES (``harness run`` gives the verdict as its status: CI can gate on it).
 """
 from __future__ import annotations
 
@@ -8,6 +8,21 @@ import argparse
 import os
 import sys
 from pathlib import Path
+
+# harness run's statuses (the other commands: 0, 1, 2, 130). A verdict's status is the worst world's.
+EXIT_HELD = 0  # separation held in every world flown, every audited assumption holding
+EXIT_LOST = 3  # separation was lost in a world (whether or not an assumption broke, or the planner claims it)
+EXIT_ASSUMPTION_BROKE = 4  # separation held in every world, but an assumption of the guarantee broke
+EXIT_DIVERGED = 5  # an aircraft's state could not be trusted (NaN, stall, ground contact, upset)
+EXIT_CODES = """exit status of harness run:
+  0    separation held in every world flown, every audited assumption holding
+  3    separation was lost in a world (lost_assumption_broke, lost_assumptions_held, lost_no_guarantee)
+  4    separation held, but an assumption of the guarantee broke (held_although_assumption_broke)
+  5    an aircraft diverged (its state could not be trusted), separation not lost
+  2    bad input (scenario, profile, planner, arguments): one line, nothing written
+  1    a run that could not complete (internal error)
+  130  interrupted (Ctrl-C): the partial run is kept, marked PARTIAL
+--exit-zero turns 3, 4 and 5 into 0 (the verdict is still printed and in report.json)."""
 
 
 def _version() -> str:
@@ -22,7 +37,8 @@ def _build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="harness", description="Fly linear-model planners around JSBSim 6-DOF aircraft.")
     p.add_argument("--version", action="version", version=f"harness {_version()}")
     sub = p.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run a scenario: linear twin + JSBSim, report, recording, tlog")
+    r = sub.add_parser("run", help="run a scenario: linear twin + JSBSim, report, recording, tlog",
+                       epilog=EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("scenario")
     r.add_argument("--out", default=None, help="run directory, new or empty (default: <outputs.dir>/<name>-<time>-<id>)")
     r.add_argument("--world", choices=list(WORLD_CHOICES), default="both")
@@ -38,6 +54,8 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--allow-infeasible-start", action="store_true",
                    help="fly even when the first planning problem has no feasible plan (the report says the "
                         "guarantee never began)")
+    r.add_argument("--exit-zero", action="store_true",
+                   help="exit 0 whatever the verdict (default: 3 lost, 4 an assumption broke, 5 diverged)")
     c = sub.add_parser("compare", help="linear vs 6-DOF separation of a run, or two runs side by side")
     c.add_argument("runs", nargs="+", metavar="RUN")
     c.add_argument("--world", choices=list(WORLDS), default=None,
@@ -84,7 +102,19 @@ def cmd_run(args) -> int:
         print(f"harness run: interrupted; the partial run is in {run_dir} (marked PARTIAL)", file=sys.stderr)
         return 130
     _summary(rep, run_dir)
-    return 0
+    return 0 if args.exit_zero else verdict_status(rep)
+
+
+def verdict_status(rep: dict) -> int:
+    """harness run's exit status for a report (see EXIT_CODES): the worst of its worlds' verdicts."""
+    verdicts = [w["verdict"] for w in rep["worlds"].values()]
+    if any(v.startswith("lost") for v in verdicts):
+        return EXIT_LOST
+    if "diverged" in verdicts:
+        return EXIT_DIVERGED
+    if any(v != "held" for v in verdicts):
+        return EXIT_ASSUMPTION_BROKE
+    return EXIT_HELD
 
 
 def _summary(rep: dict, run_dir: Path) -> None:

@@ -97,7 +97,7 @@ def _full(scenario: str, extra: list[str]) -> dict | None:
     """``harness run SCENARIO`` (plus ``extra``) in a subprocess, timed on its second run (the first writes
     the bytecode cache): sim_s_jsbsim, wall_s, x_real_time and report.json's timing; None if it failed."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    cmd = [sys.executable, "-m", "harness.cli", "run", str(Path(scenario).resolve()), "--quiet", "--overwrite",
+    cmd = [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(Path(scenario).resolve()), "--quiet", "--overwrite",
            *extra, "--out"]
     with tempfile.TemporaryDirectory() as d:
         for _ in range(2):

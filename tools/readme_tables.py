@@ -24,7 +24,7 @@ BEGIN, END = "<!-- scenarios:begin -->", "<!-- scenarios:end -->"
 
 def run(path: Path, out: Path) -> dict:
     t0 = time.perf_counter()
-    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(path), "--quiet", "--out", str(out)],
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(path), "--quiet", "--out", str(out)],
                        capture_output=True, text=True, cwd=ROOT)
     wall = time.perf_counter() - t0
     if p.returncode != 0:

@@ -78,7 +78,7 @@ def test_mavsdk_reads_and_sets_what_a_ground_station_needs_on_a_realtime_cross5(
     try:
         assert int(m.add_any_connection(f"udpin://127.0.0.1:{port}")) == 0
         run = subprocess.Popen(
-            [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"), "--world", "jsbsim",
+            [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/cross5.yaml"), "--world", "jsbsim",
              "--realtime", "--mavlink", f"udpout:127.0.0.1:{port}", "--quiet", "--out", str(tmp_path / "run"),
              "--set", "simulation.duration_s=40", "--set", "link.watcher.control=true",
              "--set", "outputs.recording=false", "--set", "outputs.plots=false"],

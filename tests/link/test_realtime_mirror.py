@@ -38,7 +38,7 @@ def test_mavproxy_never_sees_the_link_down_during_a_realtime_cross5(tmp_path):
     reader.start()
     try:
         time.sleep(3.0)
-        run = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"),
+        run = subprocess.run([sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/cross5.yaml"),
                               "--world", "jsbsim", "--realtime", "--mavlink", f"udpout:127.0.0.1:{port}", "--quiet",
                               "--out", str(tmp_path / "run"), "--set", "simulation.duration_s=15",
                               "--set", "outputs.recording=false", "--set", "outputs.plots=false"],

@@ -28,7 +28,7 @@ def _mavlogdump():
 
 
 def _run(out: Path, *sets: str, world: str | None = None) -> Path:
-    cmd = [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), "--out", str(out), "--quiet",
+    cmd = [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/headon2.yaml"), "--out", str(out), "--quiet",
            "--set", f"simulation.duration_s={DURATION_S:g}", "--set", "outputs.plots=false"]
     for s in sets:
         cmd += ["--set", s]
@@ -174,7 +174,7 @@ def test_display_streams_off_leave_the_flight_unchanged(clean_run, tmp_path):
 def arrival_run(tmp_path_factory):
     """arrival4 in JSBSim with its consensus carried over a delayed link (0.2 s per hop)."""
     out = tmp_path_factory.mktemp("arrival") / "run"
-    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/arrival4.yaml"), "--out", str(out),
+    p = subprocess.run([sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/arrival4.yaml"), "--out", str(out),
                         "--quiet", "--world", "jsbsim", "--set", "link.impairments.latency_s=0.2", "--set", "outputs.plots=false",
                         "--set", "outputs.recording=false"],
                        capture_output=True, text=True, cwd=ROOT)

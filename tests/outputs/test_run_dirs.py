@@ -16,7 +16,7 @@ FAST = ["--world", "linear", "--quiet", "--trust-planner", "tests.user_planners"
 
 
 def _run(*args, cwd=ROOT):
-    return subprocess.run([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), *args],
+    return subprocess.run([sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/headon2.yaml"), *args],
                           capture_output=True, text=True, cwd=cwd)
 
 

@@ -15,7 +15,7 @@ OVERRIDES = ["planner.name=tests.user_planners:GoStraight", "simulation.duration
 
 
 def _run(seed: int, out: Path) -> dict:
-    args = [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/headon2.yaml"), "--quiet", "--out", str(out),
+    args = [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/headon2.yaml"), "--quiet", "--out", str(out),
             "--trust-planner", "tests.user_planners"]
     for o in OVERRIDES + [f"seed={seed}"]:
         args += ["--set", o]
@@ -48,7 +48,7 @@ def test_same_report_under_a_cpu_hog_with_budgets_that_bind(tmp_path):
 
     def run(out: Path) -> dict:
         # one branch-and-bound node per solve, optimal arrival asked for: the budget stops solves early
-        args = [sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/paper4.yaml"), "--quiet", "--out", str(out),
+        args = [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/paper4.yaml"), "--quiet", "--out", str(out),
                 "--world", "linear", "--set", "simulation.duration_s=40", "--set", "planner.options.strategy=full",
                 "--set", "planner.mip_rel_gap=0", "--set", "planner.options.mip_max_nodes=1",
                 "--set", "planner.options.init_mip_max_nodes=1", "--set", "planner.options.mip_abs_gap=0.99",

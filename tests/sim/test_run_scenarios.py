@@ -62,7 +62,7 @@ def _consistent(w: dict, L: float, claims: bool) -> None:
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
 def test_scenario_runs_shortened(path, tmp_path):
     out = tmp_path / "run"
-    p = _harness("run", str(path), "--out", str(out), "--quiet", "--set", f"simulation.duration_s={SHORT_S}",
+    p = _harness("run", "--exit-zero", str(path), "--out", str(out), "--quiet", "--set", f"simulation.duration_s={SHORT_S}",
                  "--set", "outputs.recording=false", "--set", "outputs.plots=false", cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     rep = json.loads((out / "report.json").read_text())
