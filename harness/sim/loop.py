@@ -13,14 +13,14 @@ arrived aircraft leave.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from harness.sim.results import Event, PlannerStep, WorldResult
 from harness.worlds.protocol import World
-from planners.contract import PlannerInput
+from planners.contract import PlannerInput, PlannerOutput
 from planners.output_check import check_output
 
 # Tolerance (s) for "is due by now": times come from one integer tick clock, so only rounding remains.
@@ -81,120 +81,165 @@ def run_world(world: World, planner, tl: Timeline, progress: Callable[[float], N
             pool.shutdown()
 
 
+@dataclass
+class _Flight:
+    """What the loop keeps between planner steps: who is in the problem, the goals, and what happened."""
+
+    goals: dict[str, np.ndarray]
+    pending: dict[str, list[tuple[float, np.ndarray]]]  # goal changes still to come, by time (s)
+    member: dict[str, tuple[float, float | None]]  # (join_s, drop_out_s or None)
+    waiting: list[str]  # flying, not yet in the problem
+    active: list[str]
+    gone: set[str] = field(default_factory=set)
+    steps: list[PlannerStep] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    arrivals: dict[str, float | None] = field(default_factory=dict)
+    diverged: dict[str, str] = field(default_factory=dict)
+
+    @classmethod
+    def start(cls, tl: Timeline) -> _Flight:
+        member = {v: tl.membership.get(v, (0.0, None)) for v in tl.ids}
+        waiting = [v for v in tl.ids if member[v][0] > _DUE_S]
+        return cls(goals={v: np.asarray(g, float).copy() for v, g in tl.goals.items()},
+                   pending={v: sorted(((float(t), np.asarray(g, float)) for t, g in tl.goal_changes.get(v, ())),
+                                      key=lambda e: e[0]) for v in tl.ids},
+                   member=member, waiting=waiting, active=[v for v in tl.ids if v not in waiting],
+                   arrivals={v: None for v in tl.ids})
+
+    @property
+    def flying(self) -> bool:
+        return bool(self.active or self.waiting)
+
+    def leave(self, world: World, v: str) -> None:
+        for group in (self.active, self.waiting):
+            if v in group:
+                group.remove(v)
+        if v not in self.gone:
+            self.gone.add(v)
+            world.remove(v)
+
+
 def _run(world: World, planner, tl: Timeline, progress, pool) -> WorldResult:
     hz = world.tick_hz
-    goals = {v: np.asarray(g, float).copy() for v, g in tl.goals.items()}
-    pending = {v: sorted(((float(t), np.asarray(g, float)) for t, g in tl.goal_changes.get(v, ())),
-                         key=lambda e: e[0]) for v in tl.ids}
-    member = {v: tl.membership.get(v, (0.0, None)) for v in tl.ids}
-    waiting = [v for v in tl.ids if member[v][0] > _DUE_S]  # flying, not yet in the problem
-    active = [v for v in tl.ids if v not in waiting]
-    gone: set[str] = set()
-    steps: list[PlannerStep] = []
-    events: list[Event] = []
-    arrivals: dict[str, float | None] = {v: None for v in tl.ids}
-    diverged: dict[str, str] = {}
+    f = _Flight.start(tl)
     k = 0
     n = 0
     end = 0
-
-    def leave(v: str) -> None:
-        for group in (active, waiting):
-            if v in group:
-                group.remove(v)
-        if v not in gone:
-            gone.add(v)
-            world.remove(v)
-
-    while n <= tl.end_tick and (active or waiting):
+    while n <= tl.end_tick and f.flying:
         t = n / hz
-        world.advance_to(n, tuple(active))
+        world.advance_to(n, tuple(f.active))
         end = n  # the last tick simulated
-        for v, why in world.diverged().items():
-            if v in gone:
-                continue
-            diverged[v] = why
-            events.append(Event(t, "divergence", v, f"{v} diverged: {why}"))
-            leave(v)
-        if not (active or waiting):
+        _leave_diverged(world, f, t)
+        if f.flying:
+            _apply_goal_changes(tl, f, t)
+            _apply_membership(world, f, t)
+        if not f.flying:
             break
-        for v in tl.ids:
-            while pending[v] and pending[v][0][0] <= t + _DUE_S:
-                _, g = pending[v].pop(0)
-                goals[v] = g.copy()
-                events.append(Event(t, "goal_change", v, f"goal of {v} moved to ({g[0]:.0f}, {g[1]:.0f}) m"))
-        for v, (join_s, drop_s) in member.items():
-            if v in waiting and t >= join_s - _DUE_S:
-                waiting.remove(v)
-                active.append(v)
-                events.append(Event(t, "join", v, f"{v} joined the problem"))
-            if v in active and drop_s is not None and t >= drop_s - _DUE_S:
-                events.append(Event(t, "drop_out", v, f"{v} dropped out of the problem"))
-                leave(v)
-        if not (active or waiting):
-            break
-        active = [v for v in tl.ids if v in active]  # keep scenario order whatever joined when
-        truth = world.truth()
-        meas = world.measure(t, tuple(active))
-        for v in meas.stale:
-            events.append(Event(t, "stale_state", v, f"{v}: newest state older than the staleness limit"))
-        for v in meas.predicted:
-            events.append(Event(t, "predicted_plan", v, f"{v}: planner used an older plan's continuation"))
-        missing = [v for v in active if v not in meas.states]
-        if n == tl.end_tick:
-            # the run ends here: no plan made now would be flown; the truth closes the audit of the last step
-            steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, active=tuple(active), final=True))
-        elif missing:
-            events.append(Event(t, "step_skipped", None,
-                                f"planner step {k} skipped: no state yet from {', '.join(missing)}"))
-            steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, skipped=True,
-                                     active=tuple(active), stale=tuple(meas.stale), predicted=tuple(meas.predicted)))
-        else:
-            inp = PlannerInput(t_s=t, step=k, states=meas.states, goals=dict(goals), plans=meas.plans,
-                               active=tuple(active), messages=meas.messages, routes=tl.routes)
-            t_cmd = t
-            if pool is None:
-                out = planner.step(inp)
-            else:
-                out, n_ready = _solve_beside(pool, world, planner, inp, n, tl, active)
-                t_cmd, end = n_ready / hz, n_ready
-                n = max(n, ((n_ready + tl.plan_ticks - 1) // tl.plan_ticks - 1) * tl.plan_ticks)
-            check_output(_label(planner), inp, out)
-            if k == 0 and progress is not None and hasattr(progress, "note"):
-                progress.note("")
-            for st in out.stats:
-                if st.timed_out:
-                    events.append(Event(t, "timeout", st.vehicle, f"{st.vehicle}: sub-problem stopped on its solve budget"))
-                if st.fallback:
-                    events.append(Event(t, "fallback", st.vehicle, f"{st.vehicle} flew its candidate ({st.status})"))
-                if st.infeasible:
-                    events.append(Event(t, "infeasible", st.vehicle, f"{st.vehicle}: no feasible plan ({st.status})"))
-                if st.candidate_feasible is False:
-                    events.append(Event(t, "candidate_infeasible", st.vehicle, f"{st.vehicle}: its candidate failed the checks"))
-            for v in active:
-                if v not in out.plans and v not in out.arrived:
-                    events.append(Event(t, "no_plan", v, f"planner returned no plan for active {v}"))
-            steps.append(PlannerStep(k, t, {v: s.as_vector() for v, s in meas.states.items()}, dict(out.plans),
-                                     list(out.stats), dict(out.info), truth=truth, active=tuple(active),
-                                     stale=tuple(meas.stale), predicted=tuple(meas.predicted),
-                                     arrived=tuple(out.arrived)))
-            world.command(t_cmd, out, tuple(v for v in active if v not in out.arrived))
-            for v in out.arrived:
-                if v in active:
-                    arrivals[v] = t
-                    events.append(Event(t, "arrival", v, f"{v} reached its goal and left the problem"))
-                    leave(v)
+        f.active = [v for v in tl.ids if v in f.active]  # keep scenario order whatever joined when
+        n, end = _planner_step(world, planner, tl, f, k, n, end, pool, progress)
         k += 1
         if progress is not None:
             progress(t)
         n += tl.plan_ticks
-    if active or waiting:
+    if f.flying:
         # the duration ran out between planner steps: fly the last part with the plans in hand
         end = tl.end_tick
-        world.advance_to(end, tuple(active))
+        world.advance_to(end, tuple(f.active))
     out = world.finish()
     return WorldResult(
-        world=world.name, tracks=out.tracks, steps=steps, events=sorted(events, key=lambda e: e.t_s),
-        arrivals_s=arrivals, diverged=diverged, link=out.link, segments=out.segments,
-        info={**out.info, "sim_time_s": end / hz, "unfinished": list(active) + list(waiting)},
+        world=world.name, tracks=out.tracks, steps=f.steps, events=sorted(f.events, key=lambda e: e.t_s),
+        arrivals_s=f.arrivals, diverged=f.diverged, link=out.link, segments=out.segments,
+        info={**out.info, "sim_time_s": end / hz, "unfinished": list(f.active) + list(f.waiting)},
     )
+
+
+def _leave_diverged(world: World, f: _Flight, t: float) -> None:
+    for v, why in world.diverged().items():
+        if v in f.gone:
+            continue
+        f.diverged[v] = why
+        f.events.append(Event(t, "divergence", v, f"{v} diverged: {why}"))
+        f.leave(world, v)
+
+
+def _apply_goal_changes(tl: Timeline, f: _Flight, t: float) -> None:
+    for v in tl.ids:
+        while f.pending[v] and f.pending[v][0][0] <= t + _DUE_S:
+            _, g = f.pending[v].pop(0)
+            f.goals[v] = g.copy()
+            f.events.append(Event(t, "goal_change", v, f"goal of {v} moved to ({g[0]:.0f}, {g[1]:.0f}) m"))
+
+
+def _apply_membership(world: World, f: _Flight, t: float) -> None:
+    for v, (join_s, drop_s) in f.member.items():
+        if v in f.waiting and t >= join_s - _DUE_S:
+            f.waiting.remove(v)
+            f.active.append(v)
+            f.events.append(Event(t, "join", v, f"{v} joined the problem"))
+        if v in f.active and drop_s is not None and t >= drop_s - _DUE_S:
+            f.events.append(Event(t, "drop_out", v, f"{v} dropped out of the problem"))
+            f.leave(world, v)
+
+
+def _planner_step(world: World, planner, tl: Timeline, f: _Flight, k: int, n: int, end: int, pool,
+                  progress) -> tuple[int, int]:
+    """Measure, plan (or record the final tick / a skipped step), command and let arrivals leave; returns the
+    tick counter and the last tick simulated (both move on under --realtime while the planner solves)."""
+    t = n / world.tick_hz
+    truth = world.truth()
+    meas = world.measure(t, tuple(f.active))
+    for v in meas.stale:
+        f.events.append(Event(t, "stale_state", v, f"{v}: newest state older than the staleness limit"))
+    for v in meas.predicted:
+        f.events.append(Event(t, "predicted_plan", v, f"{v}: planner used an older plan's continuation"))
+    missing = [v for v in f.active if v not in meas.states]
+    if n == tl.end_tick:
+        # the run ends here: no plan made now would be flown; the truth closes the audit of the last step
+        f.steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, active=tuple(f.active), final=True))
+        return n, end
+    if missing:
+        f.events.append(Event(t, "step_skipped", None, f"planner step {k} skipped: no state yet from {', '.join(missing)}"))
+        f.steps.append(PlannerStep(k, t, {}, {}, [], {}, truth=truth, skipped=True, active=tuple(f.active),
+                                   stale=tuple(meas.stale), predicted=tuple(meas.predicted)))
+        return n, end
+    inp = PlannerInput(t_s=t, step=k, states=meas.states, goals=dict(f.goals), plans=meas.plans,
+                       active=tuple(f.active), messages=meas.messages, routes=tl.routes)
+    t_cmd = t
+    if pool is None:
+        out = planner.step(inp)
+    else:
+        out, n_ready = _solve_beside(pool, world, planner, inp, n, tl, f.active)
+        t_cmd, end = n_ready / world.tick_hz, n_ready
+        n = max(n, ((n_ready + tl.plan_ticks - 1) // tl.plan_ticks - 1) * tl.plan_ticks)
+    check_output(_label(planner), inp, out)
+    if k == 0 and progress is not None and hasattr(progress, "note"):
+        progress.note("")
+    f.events.extend(_solve_events(out, t))
+    for v in f.active:
+        if v not in out.plans and v not in out.arrived:
+            f.events.append(Event(t, "no_plan", v, f"planner returned no plan for active {v}"))
+    f.steps.append(PlannerStep(k, t, {v: s.as_vector() for v, s in meas.states.items()}, dict(out.plans),
+                               list(out.stats), dict(out.info), truth=truth, active=tuple(f.active),
+                               stale=tuple(meas.stale), predicted=tuple(meas.predicted), arrived=tuple(out.arrived)))
+    world.command(t_cmd, out, tuple(v for v in f.active if v not in out.arrived))
+    for v in out.arrived:
+        if v in f.active:
+            f.arrivals[v] = t
+            f.events.append(Event(t, "arrival", v, f"{v} reached its goal and left the problem"))
+            f.leave(world, v)
+    return n, end
+
+
+def _solve_events(out: PlannerOutput, t: float) -> list[Event]:
+    """The events a planner step's solve statistics report (time-outs, fallbacks, infeasible problems)."""
+    ev = []
+    for st in out.stats:
+        if st.timed_out:
+            ev.append(Event(t, "timeout", st.vehicle, f"{st.vehicle}: sub-problem stopped on its solve budget"))
+        if st.fallback:
+            ev.append(Event(t, "fallback", st.vehicle, f"{st.vehicle} flew its candidate ({st.status})"))
+        if st.infeasible:
+            ev.append(Event(t, "infeasible", st.vehicle, f"{st.vehicle}: no feasible plan ({st.status})"))
+        if st.candidate_feasible is False:
+            ev.append(Event(t, "candidate_infeasible", st.vehicle, f"{st.vehicle}: its candidate failed the checks"))
+    return ev
