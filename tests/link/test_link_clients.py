@@ -19,8 +19,11 @@ import numpy as np
 import pymap3d
 import pytest
 
+from aircraft.autopilot import DEFAULT_GAINS
+from aircraft.profile import load_profile
 from aircraft.state import AircraftState
 from harness.link import DEFAULT_GCS_SYSTEM_ID, MavLinkNetwork, codec
+from harness.link.gcs_params import Airframe
 from harness.link.link_bench import straight_plan, straight_states
 from harness.scenario.model import Link, Origin
 
@@ -208,10 +211,13 @@ def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
         assert net.stats()["mirror"]["datagrams"] > 0
         for sysid in range(1, len(ids) + 1):
             assert _wait_for(out_path, f"Detected vehicle {sysid}:1", 15.0), out_path.read_text()
-        assert _wait_for(out_path, "GUIDED", 10.0), out_path.read_text()  # the mode after the plan arrived
-        # The mirror reads what MAVProxy sends back (its own heartbeat), and routes none of it by default.
-        assert net.stats()["mirror"]["from_watcher"].get("HEARTBEAT", 0) >= 1
-        assert net.stats()["mirror"]["routed_to_aircraft"] == 0
+        assert _wait_for(out_path, "AUTO", 10.0), out_path.read_text()  # the mode after the plan arrived
+        # The mirror reads what MAVProxy sends back (its own heartbeat) and routes it to the watcher ports,
+        # which reject it: the link is signed and MAVProxy has no key.
+        s = net.stats()
+        assert s["mirror"]["from_watcher"].get("HEARTBEAT", 0) >= 1 and s["mirror"]["routed_to_aircraft"] >= 1
+        assert s["watcher"]["aircraft"]["A1"]["rx"]["rejected_unsigned"] >= 1
+        assert s["watcher"]["aircraft"]["A1"]["received"] == {}
     finally:
         _stop(proc)
     # MAVProxy's own tlog has every vehicle's heartbeat and position.
@@ -225,23 +231,27 @@ def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
 
 @needs_mavproxy
 @pytest.mark.slow
-def test_mavproxy_as_the_configured_gcs_sets_the_stream_rates(tmp_path):
-    """MAVProxy requests its streamrate (4 Hz) with REQUEST_DATA_STREAM 15 s after it detects a vehicle;
-    started as the configured GCS (--source-system 245) on a routed mirror, the aircraft obey it."""
+def test_mavproxy_downloads_the_parameters_and_with_control_sets_the_stream_rates(tmp_path):
+    """MAVProxy (its param module on) downloads each aircraft's parameters and requests its streamrate
+    (4 Hz, REQUEST_DATA_STREAM) after it detects a vehicle; with link.watcher.control the aircraft obey
+    it on their main channel too, and each change is logged."""
     ids = ["A1", "A2"]
     port = _free_udp_port()
-    proc, out_path = _start_mavproxy(tmp_path, port, f"--source-system={DEFAULT_GCS_SYSTEM_ID}")
+    proc, out_path = _start_mavproxy(tmp_path, port, "--default-modules=param")
     try:
         assert _wait_for(out_path, "Waiting for heartbeat", 30.0), out_path.read_text()
-        net = MavLinkNetwork(Link(gcs_system_id=DEFAULT_GCS_SYSTEM_ID), ids, ORIGIN, np.random.default_rng(0), None,
-                             mirror=f"udpout:127.0.0.1:{port}", realtime=True, route_watcher=True)
+        prof = load_profile("c172p")
+        net = MavLinkNetwork(Link(watcher={"control": True}), ids, ORIGIN, np.random.default_rng(0), None,
+                             mirror=f"udpout:127.0.0.1:{port}", realtime=True,
+                             airframes={a: Airframe(prof, DEFAULT_GAINS, 1000.0) for a in ids})
         times = np.arange(0, 19 * 40 + 1) * 0.025  # 19 s, paced to the wall clock
         states = [straight_states(ORIGIN, i, times) for i in range(len(ids))]
         for k, t in enumerate(times):
             for i, a in enumerate(ids):
                 net.vehicle_tick(float(t), a, states[i][k])
             net.advance(float(t))
-            if all(net.vehicle_rates(a)["global_position_int_hz"] == 4.0 for a in ids):
+            if all(net.vehicle_rates(a)["global_position_int_hz"] == 4.0 for a in ids) and \
+                    net._vehicles[0].port.answered.get("PARAM_VALUE", 0) >= 45:
                 break
         net.close()
         s = net.stats()
@@ -250,7 +260,14 @@ def test_mavproxy_as_the_configured_gcs_sets_the_stream_rates(tmp_path):
             r = net.vehicle_rates(a)
             assert (r["sys_status_hz"], r["global_position_int_hz"], r["attitude_hz"], r["vfr_hud_hz"]) == (4.0,) * 4
             assert r["heartbeat_hz"] == 1.0  # in no stream group, as on ArduPilot
-            assert s["streams"][a]["requests"] >= 1
+            port_ = s["watcher"]["aircraft"][a]
+            assert port_["rates"]["gps_raw_int_hz"] == 4.0  # the watcher port's EXTENDED_STATUS group too
+            assert [c["what"] for c in port_["changes"]] == ["REQUEST_DATA_STREAM:MAV_DATA_STREAM_ALL"]
+        # MAVProxy's param module downloads the parameters of its target system (1): the whole set
+        assert s["watcher"]["aircraft"]["A1"]["answered"]["PARAM_VALUE"] >= 45
+        assert not s["watcher"]["reproducible"]
         assert s["ground_to_vehicle"]["total"]["rejected_sysid"] == 0
+        assert _wait_for(out_path, "Received 45 parameters", 10.0), out_path.read_text()
     finally:
         _stop(proc)
+    assert "SYSID_THISMAV" in (tmp_path / "mav.parm").read_text()
