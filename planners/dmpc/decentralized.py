@@ -30,10 +30,23 @@ import time
 import numpy as np
 
 from planners.contract import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup
-from planners.dmpc.plumbing import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, intake,
-                             pair_bounds, plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance,
-                             traj_to_plan)
 from planners.dmpc.candidate import candidate_from
+from planners.dmpc.plumbing import (
+    MilpOptions,
+    Other,
+    build_models,
+    check_all,
+    check_reachable,
+    check_tolerance,
+    intake,
+    pair_bounds,
+    plan_age,
+    plan_grid,
+    plan_remaining,
+    plan_to_traj,
+    plan_tolerance,
+    traj_to_plan,
+)
 from planners.dmpc.routes.route_planner import flies_routes, route_step, start_on_routes, wants_routes
 from planners.dmpc.start_diagnosis import start_info
 from planners.dmpc.subproblem import solve_single

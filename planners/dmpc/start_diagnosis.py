@@ -67,7 +67,7 @@ def speed_band(vm: VehicleModel) -> tuple[float, float]:
     return max(lo, 0.0), vm.limits.v_max_mps - c1 + reach
 
 
-def _pair_rows(bd: Build, vp, vq, Lb: np.ndarray) -> None:
+def pair_rows8(bd: Build, vp, vq, Lb: np.ndarray) -> None:
     """Eight-face sampled avoidance between two vehicles' variables over every interval both fly."""
     m = bd.milp
     n = min(vp.H, vq.H) + 1
@@ -111,7 +111,7 @@ def escape_status(planner, names: list[str], x: dict, goals: dict) -> str:
     for i in range(len(vvs)):
         for k in range(i + 1, len(vvs)):
             Lb = pair_bounds(setup, models[names[i]], models[names[k]], 0, setup.horizon + 1)
-            _pair_rows(bd, vvs[i], vvs[k], Lb)
+            pair_rows8(bd, vvs[i], vvs[k], Lb)
     res = bd.milp.solve(Budget(max_nodes=_NODES), 1.0, seed=setup.seed, highs_options=opts.highs_options)
     if res.x is not None:
         return "feasible"

@@ -26,16 +26,30 @@ import numpy as np
 
 from planners.contract import Plan, PlannerInput, PlannerOutput
 from planners.dmpc.candidate import candidate_from
-from planners.dmpc.plumbing import (Other, check_reachable, init_budget, intake, online_budget, pair_bounds, pair_separation,
-                             plan_age, plan_grid, plan_remaining, plan_to_traj, plan_tolerance, traj_to_plan)
-from planners.model.linear_model import simulate
-from planners.milp.backoff import MilpBackoff
+from planners.dmpc.plumbing import (
+    Other,
+    check_reachable,
+    init_budget,
+    intake,
+    online_budget,
+    pair_bounds,
+    pair_separation,
+    plan_age,
+    plan_grid,
+    plan_remaining,
+    plan_to_traj,
+    plan_tolerance,
+    traj_to_plan,
+)
 from planners.dmpc.problem import Traj, VehicleModel
+from planners.dmpc.routes.joint_start import JOINT_MAX, joint_start
 from planners.dmpc.routes.lanes import Route
-from planners.dmpc.routes.route_subproblem import Choice, RouteOther, lane_of
 from planners.dmpc.routes.route_solve import solve_route
+from planners.dmpc.routes.route_subproblem import Choice, RouteOther, lane_of
 from planners.dmpc.start_diagnosis import start_info
 from planners.dmpc.terminal_sets import ray_of, reciprocal_width
+from planners.milp.backoff import MilpBackoff
+from planners.model.linear_model import simulate
 
 # Weight of sum |u| (relative to one step) in route sub-problems when options.input_weight is 0: keeps a
 # vehicle that the ordering holds back from flying wiggles its cost-to-go does not see.
@@ -109,6 +123,53 @@ def _can_hold(planner, active: list) -> bool:
     not on its route yet."""
     rs = planner._route
     return any(flies_routes(planner.models[v]) and v not in rs.on_route for v in active)
+
+
+def _joint_then_rounds(planner, rs: RouteState, inp: PlannerInput, active: list, x: dict, goals: dict, budget,
+                       gap: float, w_in: float, new: dict, stats: list) -> tuple[dict, list, int]:
+    """The joint start (planners/dmpc/routes/joint_start.py) after the rounds failed: its plans when every
+    one passes its own sub-problem's checks, else rounds seeded with them; (plans, stats, rounds flown).
+    ``new``, ``stats``: the failed rounds' last, returned when nothing better is found."""
+    setup = planner.setup
+
+    def lanes_of(p):
+        if p not in rs.offset:
+            rs.offset[p] = offset_step(setup, planner.models[p])
+        route = rs.routes[p]
+        return route.options(rs.leg[p], rs.offset[p], N_OFFSETS), route.lanes[rs.leg[p]], p in rs.on_route
+
+    def others_of(p, plans):
+        return _others(planner, p, inp.t_s, plans, {}, active, goals)
+
+    legs = dict(rs.leg)
+    stuck = [st.vehicle for st in stats if st.infeasible]
+    # the stuck vehicles jointly against the others' plans of the last round first (a small MILP), then
+    # the whole team
+    clusters = [stuck] + ([list(active)] if len(stuck) < len(active) else [])
+    plans = None
+    for cl in clusters:
+        rs.leg.update(legs)
+        fixed = {q: new[q] for q in active if q not in cl}
+        got = joint_start(planner, rs, inp, active, cl, fixed, x, goals, lanes_of, others_of, budget, w_in)
+        if got is None:
+            continue
+        plans, jstats, valid = got
+        if valid:
+            by = {st.vehicle: st for st in stats}
+            return {q: (plans.get(q) or new[q]) for q in active}, [
+                next((j for j in jstats if j.vehicle == q), by.get(q)) for q in active], 0
+        plans = {**fixed, **plans}
+    if plans is None:
+        return new, stats, 0
+    rs.leg.update(legs)
+    heard, n = plans, 0
+    for _ in range(INIT_ROUNDS):
+        new, stats = _round(planner, rs, inp, active, x, goals, heard, True, budget, gap, w_in)
+        n += 1
+        if not any(st.infeasible for st in stats):
+            break
+        heard = new
+    return new, stats, n
 
 
 def start_on_routes(planner, inp: PlannerInput) -> PlannerOutput:
@@ -328,6 +389,11 @@ def route_step(planner, inp: PlannerInput) -> PlannerOutput:
             heard = new
         if not any(st.infeasible for st in stats):
             break
+    if first and any(st.infeasible for st in stats) and len(active) <= JOINT_MAX:
+        rs.leg.update(legs)
+        new, stats, n_more = _joint_then_rounds(planner, rs, inp, active, x, goals, budget, gap, w_in, new, stats)
+        n_rounds += n_more
+        info["init_joint"] = True
     if first:
         info["init_rounds"] = n_rounds
         if rs.hold_all:

@@ -96,13 +96,13 @@ def cost_scale(vm: VehicleModel) -> float:
 
 def build(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_plan: float, G_arrive: float, H: int,
           lanes: tuple[Lane, ...], allow_arrival: bool, others: list[RouteOther], setup, input_weight: float,
-          tol: float, t_s: float, ref: Lane, scheds: list[Schedule] | None = None
+          tol: float, t_s: float, ref: Lane, scheds: list[Schedule] | None = None, bd: Build | None = None
           ) -> tuple[Build, VehVars, Terminal]:
     """The route sub-problem at time t_s (s) over H steps: lane options ``lanes``, arrival at the goal
     box (G_plan, m) if ``allow_arrival``; orderings against the others' rays (leaving judged on G_arrive;
     ``scheds``: those of :func:`orderings` when already computed); lateral travel charged across the leg
-    ``ref``."""
-    bd = Build(tol=tol)
+    ``ref``. ``bd``: add the vehicle to this model (a joint problem of several) instead of a new one."""
+    bd = Build(tol=tol) if bd is None else bd
     vv = add_vehicle(bd, vm, x0, goal, G_plan, H, jmax=H if allow_arrival else 0, input_weight=input_weight,
                      open_terminal=True)
     m = bd.milp
