@@ -411,11 +411,25 @@ def apply_overrides(data: dict, overrides: list[str], source: str = "--set") -> 
     return out
 
 
+MAX_ERRORS_SHOWN = 3  # on the one line of a bad scenario; the rest are counted
+
+
 def _format_error(path: str, err: ValidationError) -> str:
-    e = err.errors()[0]
+    errors = err.errors()
+    shown = "; ".join(_error_text(e) for e in errors[:MAX_ERRORS_SHOWN])
+    extra = f" (and {len(errors) - MAX_ERRORS_SHOWN} more)" if len(errors) > MAX_ERRORS_SHOWN else ""
+    return f"{path}: {shown}{extra}"
+
+
+def _error_text(e: Any) -> str:
+    """One pydantic error as 'key.path: what is wrong; allowed: ...'."""
     loc = ".".join(str(p) for p in e["loc"])
     msg = e["msg"]
-    if e["type"] == "extra_forbidden":
+    if e["type"] == "missing" and len(e["loc"]) == 3 and e["loc"][0] == "aircraft" and e["loc"][2] == "goal":
+        msg = "missing: give goal: {x_m: ..., y_m: ...}, or a route (its last waypoint is the goal)"
+    elif e["type"] == "missing":
+        msg = "missing (required)"
+    elif e["type"] == "extra_forbidden":
         parent_model = _model_at(Scenario, list(e["loc"][:-1]))
         allowed = ", ".join(parent_model.model_fields) if parent_model else "?"
         msg = f"unknown key; allowed: {allowed}"
@@ -425,8 +439,7 @@ def _format_error(path: str, err: ValidationError) -> str:
         msg = f"bad value {e.get('input')!r}; allowed: letters, digits and _ . + - (a label, not a path)"
     elif e["type"] == "value_error":
         msg = msg.removeprefix("Value error, ")
-    extra = f" (and {len(err.errors()) - 1} more)" if len(err.errors()) > 1 else ""
-    return f"{path}: {loc + ': ' if loc else ''}{msg}{extra}"
+    return f"{loc + ': ' if loc else ''}{msg}"
 
 
 def _model_at(model: type[BaseModel], loc: list) -> type[BaseModel] | None:
