@@ -115,8 +115,8 @@ def heartbeat(mav: mav2.MAVLink, armed: bool, mode: str) -> mav2.MAVLink_message
 def sys_status(mav: mav2.MAVLink, drop_rate_comm: int, errors_comm: int) -> mav2.MAVLink_message:
     """drop_rate_comm: uplink packets lost as the vehicle infers them (per 10 000); errors_comm: CRC
     and signature failures. The airframes have no battery model: voltage, current and charge "not sent"
-    (UINT16_MAX, -1, -1), as common.xml says, and no battery sensor (QGroundControl and MAVProxy show
-    none; MAVSDK 4.1 reads the UINT16_MAX as 65.535 V)."""
+    (UINT16_MAX, -1, -1), as common.xml says, and no battery sensor (MAVSDK 4.1 reads the UINT16_MAX as
+    65.535 V)."""
     return mav.sys_status_encode(
         _SENSORS, _SENSORS, _SENSORS, 0, 0xFFFF, -1, -1, min(drop_rate_comm, 10000),
         min(errors_comm, 0xFFFF), 0, 0, 0, 0,
