@@ -112,6 +112,7 @@ def escape_status(planner, names: list[str], x: dict, goals: dict) -> str:
         for k in range(i + 1, len(vvs)):
             Lb = pair_bounds(setup, models[names[i]], models[names[k]], 0, setup.horizon + 1)
             pair_rows8(bd, vvs[i], vvs[k], Lb)
+    bd.milp.cost = [0.0] * len(bd.milp.cost)  # feasibility only: the first incumbent answers
     res = bd.milp.solve(Budget(max_nodes=_NODES), 1.0, seed=setup.seed, highs_options=opts.highs_options)
     if res.x is not None:
         return "feasible"
