@@ -130,6 +130,7 @@ class DMPCPlanner:
             if plans is None:
                 out = start_on_routes(self, inp)
                 out.stats[:0] = stats
+                out.arrived = tuple(arrived) + tuple(v for v in out.arrived if v not in arrived)
                 return out
             self.init_method = method
             self._plans = dict(plans)
