@@ -153,7 +153,7 @@ def _speed_message(vm: VehicleModel, p: str, s: float) -> StartDiagnosis | None:
     fix = f"start {p} at a speed within {lo:.1f}-{hi:.1f} m/s"
     return StartDiagnosis((p,), "speed band", True, fix,
                           f"{p} starts at {s:.1f} m/s, outside the speed band after the robust margins "
-                          f"({vm.limits.v_min_mps:g} + {c1:.2f} to {vm.limits.v_max_mps:g} - {c1:.2f} m/s at step 1, "
+                          f"({vm.limits.v_min_mps:.1f} + {c1:.2f} to {vm.limits.v_max_mps:.1f} - {c1:.2f} m/s at step 1, "
                           f"reachable from {lo:.1f}-{hi:.1f} m/s with the force F = {vm.limits.f_max_mps2:g} m/s^2 "
                           f"in one step of {vm.T_s:g} s): {fix}.")
 
