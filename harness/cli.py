@@ -80,6 +80,10 @@ def cmd_run(args) -> int:
     from harness.scenario.model import load
     from harness.worlds import worlds_for
 
+    if args.trust_planner and os.getcwd() not in sys.path:
+        # A module the user trusts is looked for where they are, as `python -m` would (the installed
+        # `harness` script's path holds only its own directory); a spawned linear twin inherits sys.path.
+        sys.path.insert(0, os.getcwd())
     scn = load(args.scenario, args.set, tuple(args.trust_planner))
     preflight(scn, args.scenario, args.mavlink)  # nothing runs or is written before the input is known good
     if args.dry_run:
