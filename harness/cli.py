@@ -178,7 +178,11 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     from harness.scenario.model import ScenarioError
 
-    args = _build_parser().parse_args(argv)
+    parser = _build_parser()
+    if not (sys.argv[1:] if argv is None else argv):
+        parser.print_help()  # `harness` alone: what it can do, not "arguments are required"
+        return 2
+    args = parser.parse_args(argv)
     handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep, "falsify": _cmd_falsify,
                "calibrate": _cmd_calibrate}[args.cmd]
     try:
