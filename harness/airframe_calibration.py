@@ -11,8 +11,9 @@
    does, and measures w_k per step exactly as the disturbance audit does.
 4. Recommends v_min, v_max, F and F_w (the quantile of ||w||_inf used is printed) and shows the robust
    force margin 3 sqrt(2) F_w against F.
-5. Writes the result into ``<profile>.calibration.yaml`` next to the profile (one entry per set of
-   conditions, so calibrations in several turbulence severities sit side by side).
+5. Writes the result into ``<profile>.calibration.yaml`` in the current directory, or ``--out FILE`` (one
+   entry per set of conditions, so calibrations in several turbulence severities sit side by side), never
+   into the profile's own directory (a tracked file, or an installed package's), and prints how to use it.
 
 Deterministic per seed: the file holds no wall-clock time. Exit codes: 0 done, 2 bad input.
 """
@@ -55,14 +56,14 @@ def _arguments(c: argparse.ArgumentParser) -> None:
                    help="replan from the measured state each step (the DMPC's way, default) or track one plan")
     c.add_argument("--random-steps", type=int, default=60, help="steps of random plans at the force bound (default 60)")
     c.add_argument("--max-steps", type=int, default=None, help="fly only the first N steps (a quick check)")
-    c.add_argument("--out", default=None, help=f"calibration file (default: next to the profile, <name>{CALIBRATION_SUFFIX})")
+    c.add_argument("--out", default=None,
+                   help=f"calibration file (default: <profile>{CALIBRATION_SUFFIX} in the current directory)")
     c.add_argument("--no-write", action="store_true", help="print only")
 
 
 def default_path(profile_source: str) -> Path:
-    """<profile file without .yaml>.calibration.yaml, beside the profile."""
-    src = Path(profile_source)
-    return src.with_name(src.stem + CALIBRATION_SUFFIX)
+    """<profile file without .yaml>.calibration.yaml in the current directory."""
+    return Path(Path(profile_source).stem + CALIBRATION_SUFFIX)
 
 
 def condition_key(a: argparse.Namespace) -> str:
@@ -177,7 +178,25 @@ def summary_lines(entry: dict[str, Any]) -> list[str]:
                  + (f"; tightest planner turn at v_min {rec['tightest_turn_radius_m']:.0f} m" if rec["holds"] else ""))
     lines.append(f"  profile now: v {pr['v_min_mps']:g}..{pr['v_max_mps']:g} m/s, F {pr['f_max_mps2']:g}, "
                  f"F_w {pr['f_w_mps2']:g} m/s^2")
+    band = fl["v_band_mps"]
+    if (band[0], band[1]) != (pr["v_min_mps"], pr["v_max_mps"]):
+        lines.append(f"  (flown in {band[0]:g}..{band[1]:g} m/s, not the profile's band: to compare with its F_w, "
+                     f"pass --v-band {pr['v_min_mps']:g} {pr['v_max_mps']:g})")
     return lines
+
+
+def next_steps(entry: dict[str, Any], path: Path, profile_source: str) -> list[str]:
+    """What to do with the result, as the command prints it after writing it."""
+    rec, name = entry["recommended"], entry["profile"]["name"]
+    first = (f"  next: to fly with F_w = {rec['f_w_mps2']:g} in one run: harness run SCENARIO --set "
+             f"planner.disturbance_bound_mps2={rec['f_w_mps2']:g}" if rec["holds"] else
+             f"  next: no robust plan exists with F_w = {rec['f_w_mps2']:g} for this airframe in these conditions")
+    return [
+        first,
+        f"        to adopt it: copy {profile_source} to my_{name}.yaml, set the values you adopt (v_min_mps, v_max_mps, "
+        f"f_max_mps2, f_w_mps2) with their rationale, and name it in a scenario: profile: ./my_{name}.yaml",
+        f"        (the measurement behind each figure is in {path}, with the command that made it)",
+    ]
 
 
 def write_entry(path: Path, key: str, entry: dict[str, Any]) -> None:
@@ -215,6 +234,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         path = Path(args.out) if args.out else default_path(prof.source)
         write_entry(path, condition_key(args), entry)
         print(f"  wrote {path} [{condition_key(args)}]")
+        for line in next_steps(entry, path, prof.source):
+            print(line)
     return 0
 
 

@@ -24,10 +24,16 @@ def profile_copy(tmp_path):
     return dst
 
 
-def test_writes_one_entry_per_condition_next_to_the_profile_and_is_deterministic(profile_copy, capsys):
+def test_writes_one_entry_per_condition_in_the_current_directory_and_is_deterministic(profile_copy, tmp_path,
+                                                                                      monkeypatch, capsys):
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)  # not beside the profile: that file may be tracked, or in site-packages
     assert cal.main([str(profile_copy), *QUICK]) == 0
     out = capsys.readouterr().out
-    path = profile_copy.with_name("c172p.calibration.yaml")
+    path = work / "c172p.calibration.yaml"
+    assert not profile_copy.with_name("c172p.calibration.yaml").exists()
+    assert "next: to fly with F_w" in out and "planner.disturbance_bound_mps2=" in out and "profile: ./my_c172p.yaml" in out
     first = path.read_text()
     data = yaml.safe_load(first)["calibrations"]
     (key,) = data
@@ -48,9 +54,10 @@ def test_writes_one_entry_per_condition_next_to_the_profile_and_is_deterministic
     assert set(both) == {key, next(k for k in both if "sev2" in k)} and both[key] == entry
 
 
-def test_no_write_and_out(profile_copy, tmp_path, capsys):
+def test_no_write_and_out(profile_copy, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
     assert cal.main([str(profile_copy), *QUICK, "--no-write"]) == 0
-    assert not profile_copy.with_name("c172p.calibration.yaml").exists()
+    assert not (tmp_path / "c172p.calibration.yaml").exists()
     out = tmp_path / "elsewhere.yaml"
     assert cal.main([str(profile_copy), *QUICK, "--out", str(out)]) == 0
     assert "calibrations" in yaml.safe_load(out.read_text())
