@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import importlib
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol, cast, runtime_checkable
 
 import numpy as np
 
@@ -384,7 +384,7 @@ def resolve_planner(name: str, trusted_modules: tuple[str, ...] | None = None) -
         raise UnknownPlannerError(f"planner {name!r}: module {mod_name!r} has no {cls_name!r}") from exc
     if not callable(getattr(cls, "step", None)):
         raise UnknownPlannerError(f"planner {name!r}: {path} has no step(inp) method")
-    return cls
+    return cast(type, cls)
 
 
 def capabilities_of(cls: type) -> Capabilities:
@@ -409,10 +409,10 @@ def validate_options(cls: type, options: Mapping[str, Any], vehicles: tuple[str,
         validated = model.model_validate(dict(options), context={"vehicles": tuple(vehicles)} if vehicles else None)
     except ValidationError as exc:
         raise ValueError(options_error(model, exc)) from None
-    return validated.model_dump()
+    return dict(validated.model_dump())
 
 
-def _fields_at(model, loc) -> tuple[str, ...]:
+def _fields_at(model: Any, loc: Sequence[Any]) -> tuple[str, ...]:
     """Field names of the (nested) model at a validation error's location, for 'allowed: ...'."""
     import typing
 
@@ -431,7 +431,7 @@ def _fields_at(model, loc) -> tuple[str, ...]:
     return tuple(model.model_fields)
 
 
-def options_error(model, exc) -> str:
+def options_error(model: Any, exc: Any) -> str:
     """One line for a pydantic ValidationError of an Options model: 'options.<key path>: <what is wrong>'
     (for an unknown key, the allowed ones at that level)."""
     e = exc.errors()[0]

@@ -35,7 +35,7 @@ def _mean_arrival(arrivals: Mapping[str, Any]) -> float | None:
     return sum(ts) / len(ts) if ts else None
 
 
-def counterfactual(scn, profiles: Mapping[str, Any], limits: Mapping[str, VehicleLimits], jsbsim: Mapping[str, Any],
+def counterfactual(scn: Any, profiles: Mapping[str, Any], limits: Mapping[str, VehicleLimits], jsbsim: Mapping[str, Any],
                    linear: Mapping[str, Any] | None) -> dict[str, Any]:
     """The counterfactual section of the JSBSim world (jsbsim, linear: the worlds' report dicts)."""
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from itertools import combinations
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ def _propagate(row: np.ndarray, t: float) -> np.ndarray:
                      row[4] + row[6] * tau, row[5] + row[7] * tau])
 
 
-def exact_min_separation(result: WorldResult, setup=None) -> dict[tuple[str, str], tuple[float, float]]:
+def exact_min_separation(result: WorldResult, setup: Any = None) -> dict[tuple[str, str], tuple[float, float]]:
     """Exact continuous-time minimum inf-norm separation (m) and its time (s) per pair, over the time both
     were in the problem, from the ZOH segments of a linear-world result. Pairs never in the problem
     together get (inf, nan). ``setup`` is accepted for older callers and not needed."""

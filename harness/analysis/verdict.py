@@ -13,7 +13,7 @@ without a feasible plan is named on its own: the guarantee never began.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -52,7 +52,7 @@ def _t(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.1f} s"
 
 
-def _first_stat(world: WorldResult, pred) -> tuple[int, float | None, str | None]:
+def _first_stat(world: WorldResult, pred: Callable[[Any], bool]) -> tuple[int, float | None, str | None]:
     hits = [(st.t_s, s.vehicle) for st in world.steps for s in st.stats if pred(s)]
     return len(hits), (hits[0][0] if hits else None), (hits[0][1] if hits else None)
 
@@ -72,7 +72,7 @@ def _start(world: WorldResult) -> BrokenAssumption | None:
     one (PlannerOutput.info['start']['message'])."""
     first = next((st for st in world.steps if not st.skipped and not st.final), None)  # the first planner call
     stuck = [] if first is None else list(dict.fromkeys(s.vehicle for s in first.stats if s.infeasible))
-    if not stuck:
+    if first is None or not stuck:
         return None
     why = (first.info.get("start") or {}).get("message") if isinstance(first.info, Mapping) else None
     return BrokenAssumption("a feasible start", len(stuck), first.t_s, stuck[0], "start-up",

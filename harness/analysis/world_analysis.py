@@ -133,7 +133,8 @@ def _vertically_separated(world: WorldResult, a: str, b: str, s: Mapping[str, np
     return ok
 
 
-def _pairs(world: WorldResult, series, ctx: AnalysisContext, exact: Mapping | None, bounds: Mapping | None):
+def _pairs(world: WorldResult, series: Mapping[tuple[str, str], Any], ctx: AnalysisContext, exact: Mapping[Any, Any] | None,
+           bounds: Mapping[Any, Any] | None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     rows, losses = [], []
     for (a, b), s in series.items():
         act = s["active"]
@@ -170,7 +171,7 @@ def _pairs(world: WorldResult, series, ctx: AnalysisContext, exact: Mapping | No
     return rows, losses
 
 
-def separation_events(series, L_m: float) -> list[dict[str, Any]]:
+def separation_events(series: Mapping[tuple[str, str], Any], L_m: float) -> list[dict[str, Any]]:
     """Times at which a pair's sampled separation fell below L and came back (for the event log)."""
     ev = []
     for (a, b), s in series.items():
@@ -319,7 +320,7 @@ def analyse(world: WorldResult, ctx: AnalysisContext) -> WorldAnalysis:
     )
 
 
-def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
+def context_for(scn: Any, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
     """The analysis context of a scenario: its L, H, T_s, assigned altitudes and the planner's claims."""
 
     caps = capabilities_of(scn.planner.planner_class())
@@ -331,13 +332,13 @@ def context_for(scn, limits: Mapping[str, VehicleLimits]) -> AnalysisContext:
         start_speed_mps={a.id: float(a.speed_mps if a.speed_mps is not None else limits_cruise(a, scn)) for a in scn.aircraft})
 
 
-def limits_cruise(a, scn) -> float:
+def limits_cruise(a: Any, scn: Any) -> float:
     """An aircraft's start speed when the scenario leaves it to the profile (its cruise speed, m/s)."""
 
     return load_profile(a.profile).cruise_mps
 
 
-def analyse_run(result, limits: Mapping[str, VehicleLimits]) -> dict[str, WorldAnalysis]:
+def analyse_run(result: Any, limits: Mapping[str, VehicleLimits]) -> dict[str, WorldAnalysis]:
     """The analysis of every world of a RunResult."""
     ctx = context_for(result.scenario, limits)
     return {name: analyse(w, ctx) for name, w in result.worlds.items()}

@@ -29,6 +29,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import highspy
 import numpy as np
@@ -54,7 +55,7 @@ class Budget:
     lp_iterations: int | None = None
     time_limit_s: float | None = None
 
-    def with_time(self, time_limit_s: float | None) -> "Budget":
+    def with_time(self, time_limit_s: float | None) -> Budget:
         return Budget(self.max_nodes, self.max_leaves, self.lp_iterations, time_limit_s)
 
 
@@ -99,7 +100,7 @@ class Milp:
     _rlo: list = field(default_factory=list)
     _rhi: list = field(default_factory=list)
     n_rows: int = 0
-    _csc: object | None = field(default=None, repr=False)  # matrix() until the next row/column
+    _csc: Any = field(default=None, repr=False)  # matrix() until the next row/column
     _csr: tuple | None = field(default=None, repr=False)  # _rowwise() until the next row/column
 
     @property
@@ -187,7 +188,7 @@ class Milp:
         _, c, v, r = csr
         return np.bincount(r, weights=v * np.asarray(x, float)[c], minlength=self.n_rows)
 
-    def _pass(self, h: "highspy.Highs", cost: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+    def _pass(self, h: highspy.Highs, cost: np.ndarray, lb: np.ndarray, ub: np.ndarray,
               integrality: np.ndarray) -> None:
         """Hand the model to HiGHS: row by row, or column-wise through scipy when entries repeat."""
         lo, hi = self.row_bounds()
@@ -331,7 +332,7 @@ class LpSession:
 _START_ASSESSMENT = "Assessing feasibility of MIP solution"
 
 
-def _listen_for_start_verdict(h: "highspy.Highs", verdicts: list[str]) -> None:
+def _listen_for_start_verdict(h: highspy.Highs, verdicts: list[str]) -> None:
     """Route HiGHS's log to a callback (never to the console) and record its verdict on the MIP start:
     'feasible' or 'infeasible' appended to ``verdicts``."""
     h.setOptionValue("log_to_console", False)
@@ -368,7 +369,7 @@ def _ctrl_c_held():
             signal.raise_signal(signal.SIGINT)  # now under the previous handler (KeyboardInterrupt by default)
 
 
-def _quiet_highs() -> "highspy.Highs":
+def _quiet_highs() -> highspy.Highs:
     """A silent Highs instance. HiGHS prints its copyright banner from C++ to fd 1 when the first
     instance of a process is built, before output_flag can be set: keep it out of the user's terminal
     (and out of piped reports) by pointing fd 1 at /dev/null for the construction only."""
