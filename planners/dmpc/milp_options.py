@@ -28,9 +28,7 @@ class MilpOptions(BaseModel):
     init_passes: passes of the sequential initialisation at most (>= 1): when a pass leaves a vehicle
       with no feasible plan, the next one puts the vehicles stuck so far first and re-seeds HiGHS (1 =
       one greedy pass, as the paper's initialisation). Each pass is fixed by the seed, so more passes
-      change only runs that the earlier ones left stuck. 20: for cross5 designed for light turbulence
-      (F_w 0.09, 40 steps, in its wind) the first pass finds a start for 5 of 20 seeds and others need
-      up to 16 passes; a stuck pass costs 1-3 s there (it stops at the first vehicle with no plan).
+      change only runs that the earlier ones left stuck (docs/decisions.md: why 20).
     init_goal_sectors: each sequential initialising solve first fixes the minimum-speed sector of every
       step to the one facing the vehicle's goal (where that sector is reachable), a restriction of the
       sub-problem, so any plan it finds is one of the sub-problem's; only when the restriction has none is
@@ -38,14 +36,12 @@ class MilpOptions(BaseModel):
       HiGHS spends its time there finding a first incumbent. Those plans can leave a later vehicle with
       none where the whole sub-problems would not: a pass in the goal sectors that leaves a vehicle
       stuck is followed by the initialisation without them, init_passes and all (so a start that one
-      finds is still found). No effect without a minimum speed. Off by default, a scenario's choice, by
-      measurement: cross5 (five aircraft converging, each nearly straight at its goal) initialises in
-      0.30 s instead of 1.24 s in its JSBSim world, and its 200-run turbulence campaign takes 0.45x the
-      HiGHS work; paper4 runs 1.6x longer with it (two of its four aircraft have no plan in their goal
-      sectors, and the whole sub-problem after the others' goal-sector plans is harder).
+      finds is still found). No effect without a minimum speed. Off by default, a scenario's choice: it
+      pays where each aircraft flies nearly straight at its goal and costs where some have no plan in
+      their goal sectors (docs/decisions.md has the measurements).
     init_mip_rel_gap: relative MIP gap of the initialising solve(s).
-    init_mip_max_nodes: branch-and-bound node budget of each initialising solve (it replaces the
-      former wall-clock init_time_limit_s as the bound on the initialisation).
+    init_mip_max_nodes: branch-and-bound node budget of each initialising solve: a work bound, so the
+      initialisation is the same on a quiet or a loaded machine.
     init_time_limit_s: wall-clock limit of each initialising solve (s) in a run with a wall-clock limit
       (setup.time_limit_s set); None = setup.time_limit_s. Without a wall-clock limit it is ignored.
     mip_max_nodes, mip_max_leaves: branch-and-bound budget (nodes, open leaves) of every on-line MILP

@@ -270,7 +270,7 @@ def solve_single(vm: VehicleModel, x0: np.ndarray, goal: np.ndarray, G_tol: floa
                        mip_gap=hard.mip_gap if not fb else float("nan"),
                        fallback=fb, candidate_feasible=(cand_ok_given if cand_given else None),
                        infeasible=infeasible, timed_out=hard.timed_out or soft_timed_out, work=work, extra=extra)
-    stats.extra["timed_out"] = stats.timed_out  # (kept for readers of the former extra key)
+    stats.extra["timed_out"] = stats.timed_out  # report.json's per-solve extras carry it too
     return tr, stats
 
 

@@ -240,7 +240,7 @@ class Milp:
         h.setOptionValue("random_seed", int(seed) % 2147483647)
         if start is not None:
             # With the candidate as incumbent the primal heuristics (sub-MIPs above all) cost far more
-            # than they find: measured 0.27 s instead of 1.4 s on a 7-vehicle sub-problem.
+            # than they find on these sub-problems (the measurement: docs/decisions.md).
             for k in NO_HEURISTICS:
                 h.setOptionValue(k, False)
             h.setOptionValue("mip_heuristic_effort", 0.0)
