@@ -43,14 +43,14 @@ def atomic_write(path: Path, data: bytes | str) -> None:
         raise
 
 
-def _clean(x: Any) -> Any:
+def json_ready(x: Any) -> Any:
     """JSON-safe: numpy to Python, non-finite floats to None."""
     if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
+        return {str(k): json_ready(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
+        return [json_ready(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _clean(x.tolist())
+        return json_ready(x.tolist())
     if isinstance(x, (np.floating, float)):
         f = float(x)
         return f if math.isfinite(f) else None
@@ -92,7 +92,7 @@ def build_report(result: RunResult, analyses: Mapping[str, WorldAnalysis], limit
                            "options": dict(caps.baseline or {}),
                            "worlds": {name: {"arrival": an.arrival, "min_separation_m": an.min_separation_m,
                                              "verdict": an.verdict.verdict} for name, an in baselines.items()}}
-    return _clean(rep)
+    return json_ready(rep)
 
 
 def truth_csv(world: WorldResult) -> str:

@@ -23,6 +23,7 @@ from harness.analysis.world_analysis import analyse_run, context_for
 from harness.outputs import plots
 from harness.outputs import report as rpt
 from harness.outputs.report import atomic_write
+from harness.outputs.report_schema import check_report
 from harness.scenario.model import Scenario, ScenarioError, dump
 from harness.sim.results import RunResult
 from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
@@ -103,7 +104,9 @@ def fly_into(scn: Scenario, run_dir: Path, *, worlds: tuple[str, ...] = WORLDS,
     rep["timing"] = {"wall_time_s": time.perf_counter() - t0, "phases_s": phases,
                      "per_world": {n: solve_timing(w) for n, w in result.worlds.items()}, "recording": rec}
     rpt.atomic_write(run_dir / "report.md", rpt.markdown(rep, plots))
-    rpt.atomic_write(run_dir / "report.json", json.dumps(rpt._clean(rep), indent=1))
+    content = rpt.json_ready(rep)
+    check_report(content)  # the keys every reader relies on, typed (harness/outputs/report_schema.py)
+    rpt.atomic_write(run_dir / "report.json", json.dumps(content, indent=1))
     (run_dir / PARTIAL).unlink()
     return rep, result, analyses
 
@@ -121,7 +124,7 @@ def report_for(result, analyses, limits, phases: dict[str, float] | None = None)
     if "jsbsim" in rep["worlds"] and scn.analysis.counterfactual and context_for(scn, limits).claims_separation:
         from harness.analysis.counterfactual import counterfactual
 
-        rep["worlds"]["jsbsim"]["counterfactual"] = rpt._clean(counterfactual(
+        rep["worlds"]["jsbsim"]["counterfactual"] = rpt.json_ready(counterfactual(
             scn, load_profiles(scn), limits, rep["worlds"]["jsbsim"], rep["worlds"].get("linear")))
     if phases is not None:
         phases["analysis"] = phases.get("analysis", 0.0) + (t1 - t)

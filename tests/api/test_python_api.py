@@ -64,10 +64,10 @@ def test_the_api_report_is_the_command_line_report(tmp_path):
     mem = harness.run(HEADON, worlds="linear", overrides=["simulation.duration_s=40"])
     on_disk = json.loads((out / "report.json").read_text())
     on_disk.pop("timing")
-    from harness.outputs.report import _clean
+    from harness.outputs.report import json_ready
 
-    assert _clean(res.report)["worlds"] == on_disk["worlds"]
-    assert _clean(mem.report)["worlds"] == on_disk["worlds"]
+    assert json_ready(res.report)["worlds"] == on_disk["worlds"]
+    assert json_ready(mem.report)["worlds"] == on_disk["worlds"]
     assert mem.report["worlds"]["linear"]["min_separation_m"] == on_disk["worlds"]["linear"]["min_separation_m"]
     assert mem["linear"].events["kind"].tolist() == [e["kind"] for e in on_disk["worlds"]["linear"]["events"]]
 
