@@ -1,9 +1,9 @@
-"""Regenerate the README's scenario table from real runs: every scenario in scenarios/ (or those named)
+"""Regenerate the docs' scenario table (docs/results.md) from real runs: every scenario in scenarios/ (or those named)
 flown with `harness run`, its verdicts, minima, arrivals, disturbance ratios and wall time, written to
-tools/results/scenarios.json and .md, and (with --write-readme) between the README's
+tools/results/scenarios.json and .md, and (with --write-docs) between docs/results.md's
 `<!-- scenarios:begin -->` / `<!-- scenarios:end -->` markers.
 
-    python tools/readme_tables.py [scenarios/x.yaml ...] [--write-readme]
+    python tools/readme_tables.py [scenarios/x.yaml ...] [--write-docs]
 
 Wall times are whole-process (this machine, at the time of the run): the table says so.
 """
@@ -66,7 +66,8 @@ def markdown(rows: list[dict]) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenarios", nargs="*", type=Path)
-    ap.add_argument("--write-readme", action="store_true")
+    ap.add_argument("--write-docs", "--write-readme", dest="write_docs", action="store_true",
+                    help="write the table into docs/results.md between its markers")
     args = ap.parse_args(argv)
     paths = args.scenarios or sorted((ROOT / "scenarios").glob("*.yaml"))
     rows = []
@@ -80,11 +81,11 @@ def main(argv=None) -> int:
     md = markdown(rows)
     (res / "scenarios.md").write_text(md)
     print(md)
-    if args.write_readme:
-        readme = ROOT / "README.md"
+    if args.write_docs:
+        readme = ROOT / "docs" / "results.md"
         text = readme.read_text()
         if BEGIN not in text or END not in text:
-            print(f"README.md has no {BEGIN} ... {END} markers", file=sys.stderr)
+            print(f"docs/results.md has no {BEGIN} ... {END} markers", file=sys.stderr)
             return 1
         head, rest = text.split(BEGIN, 1)
         _, tail = rest.split(END, 1)
