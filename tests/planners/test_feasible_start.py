@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from harness.cli import main
@@ -105,6 +105,7 @@ def test_random_crossing_starts_or_is_refused_with_a_reason(tmp_path, seed):
     path = _write(tmp_path, _crossing(seed), f"c{seed}.yaml")
     scn = load(str(path), [], ())
     chk = check_start(scn)
+    event("refused" if not chk.feasible else "flown")
     if not chk.feasible:
         assert chk.info is not None and chk.info["binding"] and chk.info["fix"] and chk.info["message"]
         assert set(chk.vehicles) <= {a.id for a in scn.aircraft}
