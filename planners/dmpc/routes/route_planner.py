@@ -155,6 +155,11 @@ def _joint_then_rounds(planner, rs: RouteState, inp: PlannerInput, active: list,
             continue
         plans, jstats, valid = got
         if valid:
+            for q, pl in fixed.items():  # the legs their plans end on, as a round sets them
+                lanes, _, on = lanes_of(q)
+                i = lane_of(lanes, plan_to_traj(pl), planner.tol) if (on and pl.arrival_step is None) else None
+                if i is not None:
+                    rs.leg[q] = lanes[i].index
             by = {st.vehicle: st for st in stats}
             return {q: (plans.get(q) or new[q]) for q in active}, [
                 next((j for j in jstats if j.vehicle == q), by.get(q)) for q in active], 0
