@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -175,6 +176,10 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return cmd_calibrate(args)
 
 
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     from harness.scenario.model import ScenarioError
 
@@ -182,6 +187,8 @@ def main(argv: list[str] | None = None) -> int:
     if not (sys.argv[1:] if argv is None else argv):
         parser.print_help()  # `harness` alone: what it can do, not "arguments are required"
         return 2
+    # SIGTERM (timeout, a scheduler, systemd) ends a run as Ctrl-C does: the interrupted line, PARTIAL kept
+    signal.signal(signal.SIGTERM, _interrupt)
     args = parser.parse_args(argv)
     handler = {"run": cmd_run, "compare": cmd_compare, "view": cmd_view, "sweep": _cmd_sweep, "falsify": _cmd_falsify,
                "calibrate": _cmd_calibrate}[args.cmd]

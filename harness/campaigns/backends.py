@@ -9,13 +9,13 @@ copy the parent's HiGHS and JSBSim state), and Dask workers must have one thread
 from __future__ import annotations
 
 import concurrent.futures as cf
-import multiprocessing
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from harness.campaigns.spec import CampaignError
 from harness.campaigns.worker import one_line
+from harness.sim.child_processes import spawn_pool
 
 DASK_MISSING = "--dask needs Dask distributed, which is not installed: pip install -e '.[dask]'"
 
@@ -60,10 +60,8 @@ def check_backend_args(workers: int, dask: str | None) -> None:
 
 def local_backend(workers: int) -> Backend:
     check_backend_args(workers, None)
-    ctx = multiprocessing.get_context("spawn")
-
     def make() -> cf.Executor:
-        return cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+        return spawn_pool(workers)
 
     # window = slots: a worker that dies then takes down only runs that were executing, so a run that
     # kills its process can be told apart (exactly, with one worker) from runs merely queued behind it
@@ -87,7 +85,7 @@ def dask_backend(address: str, connect_timeout_s: float = 20.0) -> Backend:
     else:
         try:
             client = distributed.Client(address, timeout=connect_timeout_s)
-        except (OSError, TimeoutError, ValueError) as exc:
+        except Exception as exc:  # noqa: BLE001 - distributed fails in many ways (even MemoryError) on a bad peer
             raise CampaignError(f"--dask {address}: cannot reach a Dask scheduler there ({one_line(exc)}); "
                                 "start one with `dask scheduler` and workers with `dask worker ADDRESS --nthreads 1`") from None
         closers = [client.close]

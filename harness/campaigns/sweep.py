@@ -166,13 +166,14 @@ def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1,
     backend = None
     try:
         if pending:
+            units = group_tasks(pending)
             try:
-                backend = open_backend(workers, dask)
+                # no more local workers than there is work for: each is a process with JSBSim and HiGHS loaded
+                backend = open_backend(min(workers, len(units)), dask)
             except CampaignError:
                 if fresh:  # nothing flown yet: leave no directory that a re-run would need --resume for
                     _undo_fresh(out, existed)
                 raise
-            units = group_tasks(pending)
             groups = [u for u in units if isinstance(u, TaskGroup)]
             shared = f" ({sum(len(g.tasks) for g in groups)} of them in {len(groups)} groups that share their " \
                      f"linear twin or first planner step)" if groups else ""

@@ -25,6 +25,7 @@ from harness.outputs import report as rpt
 from harness.outputs.report import atomic_write
 from harness.outputs.report_schema import check_report
 from harness.scenario.model import Scenario, ScenarioError, dump
+from harness.sim.child_processes import spawn_pool
 from harness.sim.results import RunResult
 from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 from harness.worlds import WORLDS
@@ -53,6 +54,9 @@ def prepare_run_dir(run_dir: Path, overwrite: bool = False) -> Path:
         if run_dir.is_dir() and any(run_dir.iterdir()):
             if not overwrite:
                 raise ScenarioError(f"--out {run_dir}: directory is not empty; choose another or pass --overwrite")
+            if run_dir.is_symlink():  # clearing through a link would delete what it points at
+                raise ScenarioError(f"--out {run_dir}: is a symbolic link to a non-empty directory; --overwrite "
+                                    f"clears only a real directory (give {run_dir.resolve()} itself)")
             for p in run_dir.iterdir():
                 shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
         run_dir.mkdir(parents=True, exist_ok=True)
@@ -145,10 +149,7 @@ def _pool(wanted: bool):
     share); a null context when not wanted."""
     if not wanted:
         return contextlib.nullcontext()
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    return ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"))
+    return spawn_pool(1)
 
 
 def _outputs(scn: Scenario, result, run_dir: Path, limits, full: bool, pool, phases: dict[str, float]):

@@ -8,18 +8,18 @@ the other, or beside it in another process.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
+from harness.scenario.model import AircraftSpec, Scenario
+from harness.sim.child_processes import spawn_pool
 from harness.sim.loop import Timeline, run_world
 from harness.sim.results import RunResult, WorldResult
-from harness.scenario.model import AircraftSpec, Scenario
 from harness.worlds import WORLDS
-from planners.contract import PlannerSetup, VehicleLimits, capabilities_of, resolve_planner, validate_options
-
+from planners.contract import PlannerSetup, VehicleLimits, capabilities_of, validate_options
 
 
 @dataclass(frozen=True)
@@ -261,15 +261,11 @@ def run_scenario(scn: Scenario, *, worlds: tuple[str, ...] = WORLDS, run_dir: Pa
     def fly_all(s: Scenario, label_of, rdir, mir, rt) -> dict[str, WorldResult]:
         if not (parallel and set(worlds) == set(WORLDS)):
             return {w: fly(s, w, label_of(w), rdir, mir, rt) for w in worlds}
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-
         if pool is not None:  # the caller's (it draws the plots there next)
             lin = pool.submit(_linear_in_child, s, True)
             res = {"jsbsim": fly(s, "jsbsim", label_of("jsbsim"), rdir, mir, rt), "linear": lin.result()}
             return {w: res[w] for w in worlds}
-        # spawn, not fork: the parent holds HiGHS and JSBSim state that a forked child must not share
-        with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as own:
+        with spawn_pool(1) as own:
             lin = own.submit(_linear_in_child, s)
             jsb = fly(s, "jsbsim", label_of("jsbsim"), rdir, mir, rt)
             res = {"linear": lin.result(), "jsbsim": jsb}

@@ -244,3 +244,17 @@ def test_a_report_that_fails_keeps_the_runs_and_resume_writes_it(tmp_path, monke
     monkeypatch.setattr(report, "write_report", real)
     assert sweep(camp, out, workers=1, resume=True, quiet=True) == 0
     assert (out / "report.md").exists()
+
+
+@pytest.mark.slow  # the client retries for its whole connect timeout (20 s) before it gives up
+def test_a_dask_address_where_no_scheduler_answers_is_one_line_and_leaves_nothing(tmp_path):
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on: bound, then closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    camp = campaign(tmp_path, seeds=1, set={"simulation.duration_s": 20})
+    out, err = tmp_path / "out", io.StringIO()
+    with pytest.raises(CampaignError, match=rf"--dask tcp://127.0.0.1:{port}: cannot reach a Dask scheduler there"):
+        sweep(camp, out, dask=f"tcp://127.0.0.1:{port}", stream=err, quiet=True)
+    assert not out.exists()
