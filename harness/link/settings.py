@@ -17,6 +17,9 @@ import socket
 from pathlib import Path
 from typing import Any
 
+# A key file holds 64 hex characters (and perhaps a comment or line ends): read no more than this.
+_KEY_FILE_MAX_BYTES = 4096
+
 DEFAULT_GCS_SYSTEM_ID = 245
 MAX_SYSTEM_ID = 254  # 255 is the conventional GCS id and 0 is broadcast: never an aircraft's
 MAX_RATE_HZ = 1000.0  # a period of at least 1 ms, the finest time_boot_ms resolves
@@ -116,7 +119,15 @@ def load_signing_key(signing: Any) -> bytes | None:
             raise ValueError(f"link.signing.key_file={key_file!r}: expected the path of a file holding 64 hex characters")
         p = Path(key_file).expanduser()
         try:
-            text = p.read_text(encoding="ascii").strip()
+            if p.exists() and not p.is_file():  # a device or a FIFO (/dev/zero, /dev/stdin) would be read for ever
+                raise ValueError(f"link.signing.key_file {str(p)!r}: not a regular file; expected a file holding "
+                                 "64 hex characters")
+            with p.open("rb") as fh:
+                raw = fh.read(_KEY_FILE_MAX_BYTES + 1)
+            if len(raw) > _KEY_FILE_MAX_BYTES:
+                raise ValueError(f"link.signing.key_file {str(p)!r}: over {_KEY_FILE_MAX_BYTES} bytes; expected "
+                                 "64 hex characters")
+            text = raw.decode("ascii").strip()
         except OSError as exc:
             raise ValueError(f"link.signing.key_file {str(p)!r}: cannot read ({exc.strerror}); "
                              "expected a file holding 64 hex characters") from None

@@ -91,3 +91,13 @@ def test_key_file_and_bad_keys(tmp_path):
         with pytest.raises(ValueError, match=msg) as ei:
             make(ids=("A1",), signing=signing)
         assert "\n" not in str(ei.value)
+
+
+def test_a_key_file_that_is_a_device_or_huge_is_refused_at_once(tmp_path):
+    from harness.link.settings import load_signing_key
+
+    big = tmp_path / "big.key"
+    big.write_text(KEY + "\n" + "#" * 10_000)
+    for where, why in (("/dev/zero", "not a regular file"), (str(big), "over 4096 bytes")):
+        with pytest.raises(ValueError, match=why):
+            load_signing_key({"key_file": where})
