@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +26,16 @@ from typing import Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictInt,
+    StrictStr,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from harness.scenario import model as scn_mod
 from harness.scenario.model import ScenarioError
@@ -39,7 +49,12 @@ class CampaignError(ScenarioError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # Finite numbers only ({uniform: [-.inf, .inf]} would be drawn from), no unknown keys.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# A campaign bigger than this is refused before anything is expanded or written (--max-runs raises it).
+MAX_RUNS = 100_000
 
 
 class Uniform(_Strict):
@@ -63,14 +78,15 @@ class Generator(_Strict):
 
 
 class Campaign(_Strict):
-    name: str = Field(min_length=1)
-    description: str = ""
-    base: str | Generator  # scenario path, relative to the campaign file, or a generator
-    seed: int = Field(default=0, ge=0)  # the campaign seed every run seed is derived from
-    seeds: int | list[int] = 1  # replica count, or the exact scenario seeds to fly
+    # a label (the sweep directory is named after it): printable, one line
+    name: StrictStr = Field(min_length=1, max_length=200, pattern=r"^[^\x00-\x1f\x7f]+$")
+    description: StrictStr = ""
+    base: StrictStr | Generator  # scenario path, relative to the campaign file, or a generator
+    seed: StrictInt = Field(default=0, ge=0)  # the campaign seed every run seed is derived from
+    seeds: StrictInt | list[StrictInt] = 1  # replica count, or the exact scenario seeds to fly
     seed_pairing: Literal["common", "independent"] = "common"
     axes: dict[str, list[Any] | Uniform] = {}  # scenario key path -> values (grid product)
-    sample: int | None = Field(default=None, ge=1)  # draw this many axis points at random instead of the grid
+    sample: StrictInt | None = Field(default=None, ge=1)  # draw this many axis points at random instead of the grid
     set: dict[str, Any] = {}  # fixed overrides, key path -> value
     worlds: Literal["linear", "jsbsim", "both"] = "both"
     keep: Literal["full", "report"] = "report"  # full run directories, or report.json/report.md only
@@ -218,8 +234,19 @@ def _points(c: Campaign) -> list[tuple[str, dict[str, Any]]]:
     return out
 
 
-def expand(c: Campaign) -> list[RunSpec]:
-    """Every run of the campaign, in order: axis points outer, seeds inner."""
+def run_count(c: Campaign) -> int:
+    """How many runs the campaign expands to (axis points x seeds), computed without expanding it."""
+    points = c.sample if c.sample is not None else math.prod(len(v) for v in c.axes.values() if isinstance(v, list))
+    return points * (c.seeds if isinstance(c.seeds, int) else len(c.seeds))
+
+
+def expand(c: Campaign, max_runs: int = MAX_RUNS) -> list[RunSpec]:
+    """Every run of the campaign, in order: axis points outer, seeds inner. CampaignError when there would
+    be more than max_runs."""
+    n = run_count(c)
+    if n > max_runs:
+        raise CampaignError(f"campaign {c.name!r}: {n:,} runs (axis points x seeds); the limit is {max_runs:,} "
+                            "(raise it with --max-runs N)")
     if isinstance(c.seeds, int):
         width = len(str(c.seeds - 1))
         reps: list[tuple[str, int | None]] = [(f"rep={i:0{width}d}", None) for i in range(c.seeds)]
@@ -275,7 +302,7 @@ def parse(data: Any, source: Path) -> Campaign:
         raise CampaignError(_format_error(source, exc)) from None
 
 
-def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> CampaignPlan:
+def load(path: str | Path, trusted_planners: tuple[str, ...] = (), max_runs: int = MAX_RUNS) -> CampaignPlan:
     """Load, validate and expand a campaign file; every axis point's scenario is validated and
     preflighted too. trusted_planners: modules a ``module:Class`` planner may be imported from (the
     --trust-planner of the command line). Raises CampaignError or ScenarioError (one line) on bad input."""
@@ -292,7 +319,7 @@ def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> CampaignPl
         if not base_path.is_file():
             raise CampaignError(f"{src}: base: no scenario file {base_path} (paths are relative to the campaign file)")
         base_raw = scn_mod.load_raw(base_path)
-    plan = CampaignPlan(c, src, base_raw, tuple(expand(c)), tuple(trusted_planners))
+    plan = CampaignPlan(c, src, base_raw, tuple(expand(c, max_runs)), tuple(trusted_planners))
     seen: set[str] = set()
     for run in plan.runs:
         point = canonical([run.axes, run.generator_params])

@@ -56,6 +56,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     s.add_argument("--trust-planner", action="append", default=[], metavar="MODULE",
                    help="allow the campaign's scenarios to import planner code from MODULE (module:Class planners)")
     s.add_argument("--quiet", action="store_true", help="no progress output")
+    s.add_argument("--max-runs", type=int, default=cmp.MAX_RUNS, metavar="N",
+                   help=f"refuse a campaign of more than N runs before expanding it (default {cmp.MAX_RUNS:,})")
     return s
 
 
@@ -147,11 +149,11 @@ def _restart(backend: Backend) -> cf.Executor:
 
 def sweep(campaign: str | Path, out: str | Path | None = None, workers: int = 1, dask: str | None = None,
           resume: bool = False, quiet: bool = False, stream: IO[str] | None = None,
-          trusted_planners: tuple[str, ...] = ()) -> int:
+          trusted_planners: tuple[str, ...] = (), max_runs: int = cmp.MAX_RUNS) -> int:
     """Run a campaign into out; returns the exit code. Bad input raises ScenarioError (one line)."""
 
     stream = stream or sys.stderr
-    plan = cmp.load(campaign, tuple(trusted_planners))
+    plan = cmp.load(campaign, tuple(trusted_planners), max_runs)
     out = Path(out) if out else Path("runs") / f"sweep-{label_for_path(plan.campaign.name)}"
     check_backend_args(workers, dask)
     existed = out.exists()
@@ -243,4 +245,4 @@ def print_summary(summary: dict, out: Path, stream: IO[str]) -> None:
 def cmd_sweep(args) -> int:
     """The CLI handler: ``harness sweep`` arguments to :func:`sweep`."""
     return sweep(args.campaign, args.out, args.workers, args.dask, args.resume, args.quiet,
-                 trusted_planners=tuple(args.trust_planner))
+                 trusted_planners=tuple(args.trust_planner), max_runs=args.max_runs)

@@ -196,3 +196,28 @@ def test_summary_groups_rates_and_worst(tmp_path):
     assert s["worst"]["linear"][0]["key"] == "severity=3,rep=0"
     assert s["failures"] == [{"key": "severity=3,rep=1", "failure": "boom"}]
     assert [m["value"] for m in s["marginals"]["simulation.turbulence.severity"]] == [0, 3]
+
+
+@pytest.mark.parametrize("extra, why", [
+    ({"seeds": 1_000_000_000}, "1,000,000,000 runs"),
+    ({"sample": 1_000_000_000, "axes": {"simulation.wind.speed_mps": {"uniform": [0, 5]}}}, "1,000,000,000 runs"),
+    ({"axes": {f"simulation.duration_s_{i}": list(range(10)) for i in range(10)}}, "10,000,000,000 runs"),
+])
+def test_a_huge_campaign_is_refused_before_it_is_expanded(tmp_path, extra, why):
+    p = tmp_path / "huge.yaml"
+    p.write_text(yaml.safe_dump({"name": "huge", "base": str(ROOT / "scenarios" / "headon2.yaml"), **extra}))
+    with pytest.raises(cmp.CampaignError, match=f"{why}.*--max-runs"):
+        cmp.load(p)  # a billion RunSpecs would exhaust memory first: refused from the count alone
+    assert cmp.run_count(cmp.parse(yaml.safe_load(p.read_text()), p)) > cmp.MAX_RUNS
+
+
+@pytest.mark.parametrize("extra, where", [
+    ({"seeds": "5"}, "seeds"), ({"seeds": [True]}, "seeds"), ({"name": "a\x00b"}, "name"),
+    ({"seed": 1.5}, "seed"), ({"axes": {"simulation.wind.speed_mps": {"uniform": [float("-inf"), float("inf")]}},
+                              "sample": 3}, "axes"),
+])
+def test_loose_types_in_a_campaign_are_refused(tmp_path, extra, where):
+    p = tmp_path / "loose.yaml"
+    p.write_text(yaml.safe_dump({"name": "loose", "base": str(ROOT / "scenarios" / "headon2.yaml"), **extra}))
+    with pytest.raises(cmp.CampaignError, match=rf"{p}: {where}"):
+        cmp.load(p)
