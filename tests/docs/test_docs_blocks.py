@@ -10,8 +10,10 @@ The fast tier parses, compiles and validates; the slow tier runs.
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import re
+import signal
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -21,6 +23,7 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
+BLOCK_TIMEOUT_S = 600  # a block that waits for something that never comes fails instead of hanging the suite
 FENCE = re.compile(r"^(?P<marker><!--\s*(?P<what>[^>]*?)\s*-->\s*\n)?```(?P<lang>[\w-]*)[^\n]*\n(?P<body>.*?)^```\s*$",
                    re.M | re.S)
 
@@ -111,6 +114,20 @@ def test_scenario_blocks_validate(block):
         parse(data, block.file_name)
 
 
+@contextlib.contextmanager
+def _time_limit(seconds: int, where: str):
+    def expired(signum, frame):
+        raise TimeoutError(f"{where}: still running after {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     d = tmp_path_factory.mktemp("docs")
@@ -131,10 +148,11 @@ def test_page_runs_as_written(page, workdir, monkeypatch):
         if b.file_name:
             (workdir / b.file_name).write_text(b.body)
         elif b.lang == "python" and not b.marker.startswith("norun:"):
-            exec(compile(b.body, b.where, "exec"), namespace)  # noqa: S102 - the docs' own code
+            with _time_limit(BLOCK_TIMEOUT_S, b.where):
+                exec(compile(b.body, b.where, "exec"), namespace)  # noqa: S102 - the docs' own code
         elif b.expected_status is not None:
             p = subprocess.run(["bash", "-e", "-c", b.body], cwd=workdir, env=env, capture_output=True, text=True,
-                               timeout=600)
+                               timeout=BLOCK_TIMEOUT_S)
             assert p.returncode == b.expected_status, f"{b.where}: exit {p.returncode}\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}"
     for mod in [m for m, v in sys.modules.items() if getattr(v, "__file__", None) and str(workdir) in str(v.__file__)]:
         del sys.modules[mod]  # a module the docs wrote (straight.py) belongs to this directory only
