@@ -10,10 +10,11 @@ that is how people write envelopes; the ``*_rad`` properties convert.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 import yaml
 
@@ -98,6 +99,8 @@ class Profile:
     default_altitude_m: float
     gains: Mapping[str, float] = field(default_factory=dict)
     description: str = ""
+    # the highest altitude (m MSL) the type climbs to (its service ceiling); inf when the profile gives none
+    service_ceiling_m: float = math.inf
     source: str = ""
 
     @property
@@ -130,7 +133,7 @@ _NUMERIC = (
     "default_altitude_m",
 )
 _TEXT = ("name", "jsbsim_model", "f_max_rationale", "f_w_rationale")
-_OPTIONAL = {"description": "", "gains": {}}
+_OPTIONAL = {"description": "", "gains": {}, "service_ceiling_m": math.inf}
 _ALLOWED = tuple(f.name for f in fields(Profile) if f.name != "source")
 
 
@@ -186,6 +189,10 @@ def profile_from_dict(data: Any, src: str = "<dict>") -> Profile:
     if not isinstance(desc, str):
         raise _fail(src, "description", f"must be a string, got {desc!r}")
     vals["description"] = desc.strip()
+    ceiling = data.get("service_ceiling_m", math.inf)
+    if isinstance(ceiling, bool) or not isinstance(ceiling, (int, float)) or not ceiling > 0:
+        raise _fail(src, "service_ceiling_m", f"must be a number > 0 (m MSL), got {ceiling!r}")
+    vals["service_ceiling_m"] = float(ceiling)
 
     positive = [k for k in _NUMERIC if k not in ("min_agl_m",)]
     for k in positive:
@@ -232,11 +239,26 @@ def profile_from_dict(data: Any, src: str = "<dict>") -> Profile:
     return Profile(**vals)
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a key given twice in one mapping (the second would win silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: set = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
 def load_profile(name_or_path: str) -> Profile:
     """Load a profile by name (``aircraft/profiles/<name>.yaml``) or by path to a YAML file."""
     path = _resolve(str(name_or_path))
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader
+    except UnicodeDecodeError:
+        raise ProfileError(f"{path}: not UTF-8 text; a profile is a YAML file") from None
     except yaml.YAMLError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise ProfileError(f"{path}: not valid YAML: {first}") from None

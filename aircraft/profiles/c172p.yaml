@@ -15,5 +15,6 @@ max_bank_deg: 25.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 16.0
 min_agl_m: 5.0
+service_ceiling_m: 4100  # the type's service ceiling (m MSL)
 default_altitude_m: 1000.0
 gains: {}  # the autopilot defaults (aircraft/autopilot.py) are tuned on this airframe

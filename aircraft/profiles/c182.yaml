@@ -15,6 +15,7 @@ max_bank_deg: 25.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 16.0
 min_agl_m: 5.0
+service_ceiling_m: 5500  # the type's service ceiling (m MSL)
 default_altitude_m: 1500.0
 gains:
   # a heavier roll response than the c172p's: faster roll and more damping halved the severity-3 w

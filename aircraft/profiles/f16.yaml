@@ -15,6 +15,7 @@ max_bank_deg: 45.0
 max_pitch_deg: 15.0
 stall_alpha_deg: 25.0
 min_agl_m: 30.0
+service_ceiling_m: 15240  # the type's service ceiling (m MSL)
 default_altitude_m: 6000.0
 gains:
   along_wn_radps: 0.5

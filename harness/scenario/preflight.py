@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from harness.link import validate_link_settings
 from harness.link.settings import resolve_udpout
+from harness.scenario.consistency import consistency_problems
 from harness.scenario.model import Scenario, ScenarioError
 from harness.sim.run_worlds import load_profiles
 
@@ -25,6 +26,11 @@ def preflight(scn: Scenario, source: str, mirror: str | None = None) -> dict:
         if not p.stall_mps <= v <= 1.5 * p.v_max_mps:
             raise ScenarioError(f"{source}: aircraft.{i}.speed_mps={v:g}: outside what profile {p.name} can fly "
                                 f"({p.stall_mps:g} m/s stall .. {1.5 * p.v_max_mps:g} m/s)")
+
+    problems = consistency_problems(scn, profiles)
+    if problems:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise ScenarioError(f"{source}: {problems[0]}{more}")
 
     if mirror:
         try:

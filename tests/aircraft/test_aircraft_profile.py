@@ -154,3 +154,15 @@ def test_shipped_calibration_matches_the_profile_and_its_autopilot(name):
             calm.append(e["flight"]["w_inf"]["max"])
     assert calm, f"{path} has no calm-air T = 5 s calibration"
     assert max(calm) <= prof.f_w_mps2 < prof.f_max_mps2 / (3 * math.sqrt(2))
+
+
+def test_a_profile_with_a_key_twice_or_not_utf8_is_one_line(tmp_path):
+    from aircraft.profile import ProfileError, load_profile
+
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("name: c172p\nname: c182\n")
+    latin = tmp_path / "latin.yaml"
+    latin.write_bytes(b"name: caf\xe9\n")
+    for path, why in ((twice, "duplicate key 'name'"), (latin, "not UTF-8")):
+        with pytest.raises(ProfileError, match=why):
+            load_profile(str(path))
