@@ -14,5 +14,5 @@ adversary:
   onset_s: [0.0, 120.0]
 requirement: {builtin: assumption}
 optimizer: {name: NGOpt, batch: 2}
-budget: 20
+budget: 40
 baseline: random
