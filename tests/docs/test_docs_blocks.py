@@ -131,7 +131,7 @@ def _time_limit(seconds: int, where: str):
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     d = tmp_path_factory.mktemp("docs")
-    for name in ("scenarios", "campaigns", "aircraft"):
+    for name in ("scenarios", "campaigns"):
         (d / name).symlink_to(ROOT / name)
     return d
 
