@@ -208,11 +208,12 @@ def write_entry(path: Path, key: str, entry: dict[str, Any]) -> None:
         loaded = yaml.safe_load(path.read_text()) or {}
         if isinstance(loaded, dict):
             data = loaded
-    cal = data.get("calibrations") if isinstance(data.get("calibrations"), dict) else {}
+    found = data.get("calibrations")
+    cal: dict[str, Any] = dict(found) if isinstance(found, dict) else {}
     cal[key] = entry
     data = {"calibrations": dict(sorted(cal.items()))}
     header = ("# Written by `harness calibrate` (one entry per set of conditions; the command line of each is in\n"
-              "# its `command`). Copy the recommended values you adopt into the profile with their rationale.\n")
+              "# its `command`). Copy the recommended values you adopt into your profile with their rationale.\n")
     atomic_write(path, header + yaml.safe_dump(data, sort_keys=False, width=110))
 
 
