@@ -462,7 +462,7 @@ def load_raw(path: str | Path) -> dict:
     from harness.scenario.yaml_input import read
 
     p = Path(path)
-    data = read(p, "scenario", ScenarioError)
+    data = read(p, "scenario", ScenarioError, {"aircraft": MAX_AIRCRAFT})
     if not isinstance(data, dict):
         raise ScenarioError(f"{p}: top level must be a mapping with keys: {', '.join(Scenario.model_fields)}")
     return data

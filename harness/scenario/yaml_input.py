@@ -7,6 +7,7 @@ are one line with pyyaml's line and column.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -21,27 +22,12 @@ class YamlError(ValueError):
     """One line naming the file, the place and the problem."""
 
 
-class _Loader(yaml.SafeLoader):
-    def __init__(self, stream) -> None:
-        super().__init__(stream)
-        self._aliases = 0
+# libyaml's parser when pyyaml was built with it (the usual wheel): about 4x faster on large files
+_BaseLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
-    def compose_node(self, parent, index):  # noqa: D401 - pyyaml hook
-        if self.check_event(yaml.AliasEvent):
-            self._aliases += 1
-            if self._aliases > MAX_ALIASES:
-                mark = self.peek_event().start_mark
-                raise YamlError(f"line {mark.line + 1}, column {mark.column + 1}: more than {MAX_ALIASES} aliases "
-                                "(anchors expanded again and again); write the values out")
-        depth = getattr(self, "_depth", 0)
-        if depth > MAX_DEPTH:
-            mark = self.peek_event().start_mark
-            raise YamlError(f"line {mark.line + 1}, column {mark.column + 1}: nested deeper than {MAX_DEPTH} levels")
-        self._depth = depth + 1
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self._depth = depth
+
+class _Loader(_BaseLoader):  # type: ignore[misc,valid-type]
+    """The safe loader, refusing a key given twice in one mapping (the second would win silently)."""
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -58,9 +44,47 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def loads(text: str) -> Any:
-    """Parse YAML text with the limits above; raises YamlError (one line)."""
+def _at(ev: yaml.Event) -> str:
+    m = ev.start_mark
+    return f"line {m.line + 1}, column {m.column + 1}: "
+
+
+def _scan(text: str, max_items: Mapping[str, int]) -> None:
+    """Check the limits on the parser's events, before anything is built: aliases, nesting, and the item count
+    of top-level sequences named in max_items (key -> most items). Raises YamlError (one line)."""
+    aliases = 0
+    stack: list[list[Any]] = []  # per open collection: [is_mapping, items, next is a key, last key, item limit]
+    for ev in yaml.parse(text, Loader=_BaseLoader):
+        if isinstance(ev, yaml.AliasEvent):
+            aliases += 1
+            if aliases > MAX_ALIASES:
+                raise YamlError(f"{_at(ev)}more than {MAX_ALIASES} aliases (anchors expanded again and again); "
+                                "write the values out")
+        if isinstance(ev, (yaml.ScalarEvent, yaml.AliasEvent, yaml.CollectionStartEvent)) and stack:
+            top = stack[-1]
+            if top[0]:
+                if top[2]:
+                    top[3] = ev.value if isinstance(ev, yaml.ScalarEvent) else None
+                top[2] = not top[2]
+            else:
+                top[1] += 1
+                if top[4] is not None and top[1] > top[4]:
+                    raise YamlError(f"{_at(ev)}{top[3]}: more than {top[4]} items")
+        if isinstance(ev, yaml.CollectionStartEvent):
+            if len(stack) >= MAX_DEPTH:
+                raise YamlError(f"{_at(ev)}nested deeper than {MAX_DEPTH} levels")
+            key = stack[0][3] if len(stack) == 1 and stack[0][0] else None
+            limit = max_items.get(key) if isinstance(ev, yaml.SequenceStartEvent) and key is not None else None
+            stack.append([isinstance(ev, yaml.MappingStartEvent), 0, True, key, limit])
+        elif isinstance(ev, yaml.CollectionEndEvent):
+            stack.pop()
+
+
+def loads(text: str, max_items: Mapping[str, int] | None = None) -> Any:
+    """Parse YAML text with the limits above (max_items: top-level key -> most items of its sequence);
+    raises YamlError (one line)."""
     try:
+        _scan(text, max_items or {})
         return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
     except YamlError:
         raise
@@ -74,7 +98,7 @@ def loads(text: str) -> Any:
         raise YamlError(f"nested deeper than {MAX_DEPTH} levels") from None
 
 
-def load_file(path: Path) -> Any:
+def load_file(path: Path, max_items: Mapping[str, int] | None = None) -> Any:
     """Read and parse a YAML file (UTF-8, at most MAX_BYTES); raises YamlError (one line, no path)."""
     p = Path(path)
     size = p.stat().st_size
@@ -85,17 +109,17 @@ def load_file(path: Path) -> Any:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise YamlError(f"not UTF-8 text (byte {exc.start})") from None
-    return loads(text)
+    return loads(text, max_items)
 
 
-def read(path, what: str, error: type[Exception]) -> Any:
+def read(path: str | Path, what: str, error: type[Exception], max_items: Mapping[str, int] | None = None) -> Any:
     """A user's YAML file (``what``: 'scenario', 'campaign') as data; ``error`` (one line naming the file)
     when it is missing, unreadable or not valid YAML within the limits."""
     p = Path(path)
     if not p.is_file():
         raise error(f"{p}: no such {what} file")
     try:
-        return load_file(p)
+        return load_file(p, max_items)
     except YamlError as exc:
         raise error(f"{p}: not valid YAML: {exc}") from None
     except OSError as exc:

@@ -94,3 +94,22 @@ def test_a_disturbance_bound_that_leaves_no_force_is_one_line_and_writes_nothing
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert "planner.disturbance_bound_mps2=0.2" in p.stderr and "F_w < 0.1838" in p.stderr
     assert not out.exists()
+
+
+def test_a_scenario_with_thousands_of_aircraft_is_refused_while_it_is_parsed(tmp_path):
+    import copy
+
+    import yaml
+
+    data = yaml.safe_load((ROOT / "scenarios" / "headon2.yaml").read_text())
+    one = data["aircraft"][0]
+    data["aircraft"] = [copy.deepcopy({**one, "id": f"a{i}"}) for i in range(5000)]
+
+    class NoAliases(yaml.SafeDumper):
+        def ignore_aliases(self, data):
+            return True
+
+    p = tmp_path / "many.yaml"
+    p.write_text(yaml.dump(data, Dumper=NoAliases))
+    with pytest.raises(sc.ScenarioError, match=r"aircraft: more than 64 items"):
+        sc.load(p)
