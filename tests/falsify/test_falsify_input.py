@@ -58,3 +58,18 @@ def test_missing_extra_is_one_line(tmp_path, capsys, monkeypatch):
 def test_shipped_search_loads(path):
     plan = search_spec.load(path)
     assert plan.search.name == path.stem
+
+
+def test_the_docs_search_file_loads_and_its_commands_name_shipped_files(tmp_path):
+    import re
+
+    text = (ROOT / "docs" / "falsification.md").read_text()
+    block = re.search(r"```yaml\n(.*?)```", text, re.S).group(1)
+    data = yaml.safe_load(block)
+    data["base"] = str(ROOT / "scenarios" / Path(data["base"]).name)
+    f = tmp_path / f"{data['name']}.yaml"
+    f.write_text(yaml.safe_dump(data))
+    plan = search_spec.load(f)
+    assert set(plan.search.space) == {"aircraft.0.heading_deg", "planner.horizon", "planner.order"}
+    for cmd in re.findall(r"^harness falsify (\S+)", text, re.M):
+        assert (ROOT / cmd).is_file(), cmd
