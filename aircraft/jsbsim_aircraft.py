@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import jsbsim
 import numpy as np
@@ -82,6 +82,44 @@ def turbulence_seed(seed: int) -> int:
     return 2 + s % (2**31 - 3)
 
 
+def _check_inputs(profile: Profile, start_given: object, start: Sequence[float], wind_given: object,
+                  wind: Sequence[float], nums: dict[str, float], turbulence_severity: int) -> None:
+    """ValueError (one line naming the argument) for a start the wrapper cannot fly from."""
+    name = profile.name
+    for k, v in nums.items():
+        if not math.isfinite(float(v)):
+            raise ValueError(f"JSBSimAircraft({name}): {k} must be finite, got {v!r}")
+    if len(start) != 2 or not all(map(math.isfinite, start)):
+        raise ValueError(f"JSBSimAircraft({name}): start_enu_m must be finite (x, y), got {start_given!r}")
+    if len(wind) != 3 or not all(map(math.isfinite, wind)):
+        raise ValueError(f"JSBSimAircraft({name}): wind_ned_mps must be finite (n, e, d), got {wind_given!r}")
+    if nums["fdm_hz"] <= 0 or nums["speed_mps"] <= 0:
+        raise ValueError(f"JSBSimAircraft({name}): fdm_hz and speed_mps must be > 0")
+    if nums["alt_msl_m"] - nums["ground_alt_m"] <= profile.min_agl_m:
+        raise ValueError(
+            f"JSBSimAircraft({name}): alt_msl_m={nums['alt_msl_m']:g} is not above the ground "
+            f"({nums['ground_alt_m']:g} m + min_agl_m {profile.min_agl_m:g})"
+        )
+    sev = int(turbulence_severity)
+    if sev != turbulence_severity or not 0 <= sev <= 7:
+        raise ValueError(f"JSBSimAircraft({name}): turbulence_severity must be an integer 0..7, got {turbulence_severity!r}")
+
+
+def _new_fdm(profile: Profile, dt_s: float) -> jsbsim.FGFDMExec:
+    """A quiet JSBSim FDM of the profile's model at step dt_s (s)."""
+    # Quiet: the logger must be set before the FDM is built (it is per thread); debug level 0 stops
+    # the model-loading report that the logger alone lets through.
+    if hasattr(jsbsim, "set_logger"):
+        jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.ERROR))
+    fdm = jsbsim.FGFDMExec(None)
+    fdm.set_debug_level(0)
+    if not fdm.load_model(profile.jsbsim_model):
+        raise AircraftInitError(f"profile {profile.name}: JSBSim cannot load model {profile.jsbsim_model!r}")
+    fdm.disable_output()  # no CSV files or sockets from models that declare outputs
+    fdm.set_dt(dt_s)
+    return fdm
+
+
 class JSBSimAircraft:
     """A trimmed JSBSim aircraft at a geodetic point.
 
@@ -112,78 +150,64 @@ class JSBSimAircraft:
         turbulence_windspeed_20ft_mps: float = 0.0,
     ) -> None:
         self.profile = profile
-        name = profile.name
         start = [float(v) for v in start_enu_m]
         wind = [float(v) for v in wind_ned_mps]
-        nums = dict(
+        _check_inputs(profile, start_enu_m, start, wind_ned_mps, wind, dict(
             origin_lat_deg=origin_lat_deg, origin_lon_deg=origin_lon_deg, ground_alt_m=ground_alt_m,
             alt_msl_m=alt_msl_m, heading_deg=heading_deg, speed_mps=speed_mps, fdm_hz=fdm_hz,
-            turbulence_windspeed_20ft_mps=turbulence_windspeed_20ft_mps,
-        )
-        for k, v in nums.items():
-            if not math.isfinite(float(v)):
-                raise ValueError(f"JSBSimAircraft({name}): {k} must be finite, got {v!r}")
-        if len(start) != 2 or not all(map(math.isfinite, start)):
-            raise ValueError(f"JSBSimAircraft({name}): start_enu_m must be finite (x, y), got {start_enu_m!r}")
-        if len(wind) != 3 or not all(map(math.isfinite, wind)):
-            raise ValueError(f"JSBSimAircraft({name}): wind_ned_mps must be finite (n, e, d), got {wind_ned_mps!r}")
-        if fdm_hz <= 0 or speed_mps <= 0:
-            raise ValueError(f"JSBSimAircraft({name}): fdm_hz and speed_mps must be > 0")
-        if alt_msl_m - ground_alt_m <= profile.min_agl_m:
-            raise ValueError(
-                f"JSBSimAircraft({name}): alt_msl_m={alt_msl_m:g} is not above the ground "
-                f"({ground_alt_m:g} m + min_agl_m {profile.min_agl_m:g})"
-            )
-        sev = int(turbulence_severity)
-        if sev != turbulence_severity or not 0 <= sev <= 7:
-            raise ValueError(f"JSBSimAircraft({name}): turbulence_severity must be an integer 0..7, got {turbulence_severity!r}")
-
+            turbulence_windspeed_20ft_mps=turbulence_windspeed_20ft_mps), turbulence_severity)
         self._dt = 1.0 / float(fdm_hz)
         self._origin = (float(origin_lat_deg), float(origin_lon_deg), float(ground_alt_m))
         self.turbulence_seed = turbulence_seed(seed)
-
-        # Quiet: the logger must be set before the FDM is built (it is per thread); debug level 0 stops
-        # the model-loading report that the logger alone lets through.
-        if hasattr(jsbsim, "set_logger"):
-            jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.ERROR))
-        fdm = jsbsim.FGFDMExec(None)
-        fdm.set_debug_level(0)
-        if not fdm.load_model(profile.jsbsim_model):
-            raise AircraftInitError(f"profile {name}: JSBSim cannot load model {profile.jsbsim_model!r}")
-        fdm.disable_output()  # no CSV files or sockets from models that declare outputs
-        fdm.set_dt(self._dt)
-        self._fdm = fdm
-
-        # Start point: the geodetic point at ENU (x, y, z) whose ellipsoidal height is alt_msl_m
-        # (z found by a few fixed-point steps, since the ENU vertical is not the local vertical off-origin).
-        lat0, lon0, h0 = self._origin
-        z = float(alt_msl_m) - float(ground_alt_m)
-        for _ in range(4):
-            lat, lon, h = pymap3d.enu2geodetic(start[0], start[1], z, lat0, lon0, h0)
-            z -= float(h) - float(alt_msl_m)
-        lat, lon, _ = pymap3d.enu2geodetic(start[0], start[1], z, lat0, lon0, h0)
-
-        fdm["simulation/randomseed"] = self.turbulence_seed
-        # IC order matters: position first, speed last (setting latitude after the speed changes it).
-        fdm["ic/terrain-elevation-ft"] = float(ground_alt_m) / FT_M
-        fdm["ic/lat-geod-deg"] = float(lat)
-        fdm["ic/long-gc-deg"] = float(lon)
-        fdm["ic/h-sl-ft"] = float(alt_msl_m) / FT_M
-        fdm["ic/psi-true-deg"] = float(heading_deg) % 360.0
-        fdm["ic/gamma-deg"] = 0.0
-        fdm["ic/vt-fps"] = float(speed_mps) / FT_M
-        if not fdm.run_ic():
-            raise AircraftInitError(f"profile {name}: JSBSim run_ic failed")
-        fdm["propulsion/set-running"] = -1
+        self._fdm = _new_fdm(profile, self._dt)
+        self._initial_conditions(start, float(alt_msl_m), float(ground_alt_m), float(heading_deg), float(speed_mps))
         self._trim(speed_mps, alt_msl_m)
         if any(wind):
             self._enter_wind(wind, heading_deg, speed_mps)
-        if sev > 0:
+        if turbulence_severity > 0:
+            fdm = self._fdm
             fdm["atmosphere/turb-type"] = 3  # MIL-SPEC Dryden
-            fdm["atmosphere/turbulence/milspec/severity"] = sev
+            fdm["atmosphere/turbulence/milspec/severity"] = int(turbulence_severity)
             fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = turbulence_windspeed_20ft_mps / FT_M
+        self._enu_frame()
+        self._bind_properties()
+        self.divergence_detail = ""
+        self._last_vals: list[float] | None = None
+        # divergence() thresholds in the units JSBSim reports: agl ft, vc kt, alpha/bank/pitch rad.
+        self._limits = (
+            profile.min_agl_m / FT_M, profile.stall_mps / KT_MPS, math.radians(profile.stall_alpha_deg),
+            math.radians(max(60.0, 2 * profile.max_bank_deg)), math.radians(2 * profile.max_pitch_deg),
+        )
 
-        # ECEF -> ENU as an affine map from pymap3d: origin and the rotation's rows.
+    # -- construction helpers -------------------------------------------------------------------------
+    def _initial_conditions(self, start: Sequence[float], alt_msl_m: float, ground_alt_m: float, heading_deg: float,
+                            speed_mps: float) -> None:
+        """Place the aircraft (m MSL, deg, m/s) and run JSBSim's initial conditions, engine running."""
+        fdm, name = self._fdm, self.profile.name
+        # Start point: the geodetic point at ENU (x, y, z) whose ellipsoidal height is alt_msl_m
+        # (z found by a few fixed-point steps, since the ENU vertical is not the local vertical off-origin).
+        lat0, lon0, h0 = self._origin
+        z = alt_msl_m - ground_alt_m
+        for _ in range(4):
+            lat, lon, h = pymap3d.enu2geodetic(start[0], start[1], z, lat0, lon0, h0)
+            z -= float(h) - alt_msl_m
+        lat, lon, _ = pymap3d.enu2geodetic(start[0], start[1], z, lat0, lon0, h0)
+        fdm["simulation/randomseed"] = self.turbulence_seed
+        # IC order matters: position first, speed last (setting latitude after the speed changes it).
+        fdm["ic/terrain-elevation-ft"] = ground_alt_m / FT_M
+        fdm["ic/lat-geod-deg"] = float(lat)
+        fdm["ic/long-gc-deg"] = float(lon)
+        fdm["ic/h-sl-ft"] = alt_msl_m / FT_M
+        fdm["ic/psi-true-deg"] = heading_deg % 360.0
+        fdm["ic/gamma-deg"] = 0.0
+        fdm["ic/vt-fps"] = speed_mps / FT_M
+        if not fdm.run_ic():
+            raise AircraftInitError(f"profile {name}: JSBSim run_ic failed")
+        fdm["propulsion/set-running"] = -1
+
+    def _enu_frame(self) -> None:
+        """ECEF -> ENU as an affine map from pymap3d: the origin and the rotation's rows (m and ft)."""
+        lat0, lon0, h0 = self._origin
         ox, oy, oz = pymap3d.geodetic2ecef(lat0, lon0, h0)
         self._ecef0 = (float(ox), float(oy), float(oz))
         rows = [pymap3d.ecef2enuv(*unit, lat0, lon0) for unit in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0))]
@@ -192,11 +216,14 @@ class JSBSimAircraft:
         self._R_ft = tuple(self._R[i][j] * FT_M for i in range(3) for j in range(3))
         self._ecef0_ft = tuple(c / FT_M for c in self._ecef0)
 
+    def _bind_properties(self) -> None:
+        """The property nodes read every tick and the command setters, looked up once."""
+        fdm, profile = self._fdm, self.profile
         pm = fdm.get_property_manager()
         self._nodes = tuple(pm.get_node(p) for p in _READ)
         if any(n is None for n in self._nodes):
             missing = [p for p, n in zip(_READ, self._nodes) if n is None]
-            raise AircraftInitError(f"profile {name}: model {profile.jsbsim_model} lacks property {missing[0]}")
+            raise AircraftInitError(f"profile {profile.name}: model {profile.jsbsim_model} lacks property {missing[0]}")
         n_eng = max(1, fdm.get_propulsion().get_num_engines())
         thr = ["fcs/throttle-cmd-norm"] + [f"fcs/throttle-cmd-norm[{i}]" for i in range(1, n_eng)]
         self._cmd_nodes = (
@@ -210,15 +237,7 @@ class JSBSimAircraft:
         self._vc_node = pm.get_node("velocities/vc-kts")
         self._wow_node = pm.get_node("gear/wow")
         self._run = fdm.run
-        self.divergence_detail = ""
-        self._last_vals: list[float] | None = None
-        # divergence() thresholds in the units JSBSim reports: agl ft, vc kt, alpha/bank/pitch rad.
-        self._limits = (
-            profile.min_agl_m / FT_M, profile.stall_mps / KT_MPS, math.radians(profile.stall_alpha_deg),
-            math.radians(max(60.0, 2 * profile.max_bank_deg)), math.radians(2 * profile.max_pitch_deg),
-        )
 
-    # -- construction helpers -------------------------------------------------------------------------
     def _trim(self, speed_mps: float, alt_msl_m: float) -> None:
         fdm = self._fdm
         try:
@@ -275,7 +294,7 @@ class JSBSimAircraft:
         return self._dt
 
     @property
-    def fdm(self) -> "jsbsim.FGFDMExec":
+    def fdm(self) -> jsbsim.FGFDMExec:
         """The underlying FGFDMExec (for tests and tools that need a property not exposed here)."""
         self._last_vals = None  # the caller may change the state behind our back
         return self._fdm
