@@ -1,0 +1,101 @@
+"""Known answers on the analysis's off-nominal paths: an accelerating pair between truth samples, the
+audit of a skipped step, and the verdict when the planner worked on an older plan's continuation.
+
+Every expected value is worked out by hand in the test (closed forms of a parabola, injected
+disturbances), never taken from the code under test."""
+import numpy as np
+
+from harness.analysis.audit import disturbance_series
+from harness.analysis.separation import intersample_lower_bound
+from harness.analysis.world_analysis import AnalysisContext, analyse
+from harness.sim.results import PlannerStep, Track, WorldResult
+from planners.contract import Plan, SolveStats, VehicleLimits
+from planners.model.linear_model import double_integrator
+
+T = 5.0
+LIM = {"a": VehicleLimits(60, 2, 0.3), "b": VehicleLimits(60, 2, 0.3)}
+
+
+def _parabola_track(c, sign, accel=2.0, h=1.0):
+    """x(t) = sign (c + accel/2 (t - h/2)^2), y = 0, sampled at t = 0 and h: the samples sit at
+    sign (c + accel h^2 / 8) and the path dips to sign c at t = h/2, between them."""
+    t = np.array([0.0, h])
+    x = sign * (c + 0.5 * accel * (t - h / 2) ** 2)
+    vx = sign * accel * (t - h / 2)
+    pos = np.stack([x, 0 * t, np.full(2, 1000.0)], axis=1)
+    vel = np.stack([vx, 0 * t, 0 * t], axis=1)
+    return Track(t, pos, vel, np.ones(2, bool))
+
+
+def test_between_sample_bound_subtracts_the_curvature_of_an_accelerating_pair():
+    # a: x = 10 + (t - 1/2)^2 (2 m/s^2), b at rest at the origin: samples 10.25 m apart, closest 10.0 m
+    # at t = 0.5 s. Chord minimum 10.25 minus A h^2 / 8 = 2 * 1 / 8 = 0.25: the bound is exactly 10.0.
+    still = Track(np.array([0.0, 1.0]), np.array([[0.0, 0, 1000], [0.0, 0, 1000]]), np.zeros((2, 3)), np.ones(2, bool))
+    lb = intersample_lower_bound(WorldResult("jsbsim", {"a": _parabola_track(10.0, 1), "b": still}, []))
+    assert abs(lb[("a", "b")] - 10.0) < 1e-9
+    # both accelerate away from each other's path: offset 20 + 2 (t - 1/2)^2, samples 20.5, closest 20.0;
+    # the bound subtracts (A_a + A_b) h^2 / 8 = 4 / 8 = 0.5
+    lb = intersample_lower_bound(WorldResult("jsbsim", {"a": _parabola_track(10.0, 1), "b": _parabola_track(10.0, -1)}, []))
+    assert abs(lb[("a", "b")] - 20.0) < 1e-9
+
+
+def _plan(v, t0, accels):
+    n = len(accels)
+    return Plan(v, t0, T, np.zeros((n + 1, 2)), np.zeros((n + 1, 2)), np.array(accels, float))
+
+
+def test_a_skipped_step_is_audited_against_the_newest_plan_flown():
+    """The plan made at t = 0 holds u0 over [0, 5) and u1 over [5, 10); step 1 (t = 5) is skipped, so the
+    aircraft flies u1 of the t = 0 plan there, and the audit must subtract u1, not a zero input."""
+    A, B = double_integrator(T)
+    u0, u1 = np.array([0.2, -0.1]), np.array([0.5, -0.4])
+    w0, w1 = np.array([0.05, 0.1]), np.array([0.1, 0.2])
+    x0 = np.array([0.0, 0.0, 50.0, 0.0])
+    x1 = A @ x0 + B @ (u0 + w0)
+    x2 = A @ x1 + B @ (u1 + w1)
+    steps = [PlannerStep(0, 0.0, {"a": x0}, {"a": _plan("a", 0.0, [u0, u1])}, [SolveStats("a", 0, 0.0, "Optimal")],
+                         truth={"a": x0}, active=("a",)),
+             PlannerStep(1, T, {}, {}, [], truth={"a": x1}, active=("a",), skipped=True),
+             PlannerStep(2, 2 * T, {}, {}, [], truth={"a": x2}, active=("a",), final=True)]
+    d = disturbance_series(WorldResult("jsbsim", {}, steps), T, LIM)["a"]
+    assert np.allclose(d["w_mps2"], [w0, w1], atol=1e-9)
+    assert np.allclose(d["w_inf_mps2"], [0.1, 0.2], atol=1e-9)
+
+
+def _straight(y, vx, t):
+    pos = np.stack([-2000.0 + vx * t, np.full_like(t, y), np.full_like(t, 1000.0)], axis=1)
+    vel = np.tile([vx, 0.0, 0.0], (t.size, 1))
+    return Track(t, pos, vel, np.ones(t.size, bool))
+
+
+def _exchange_world(ya, yb, predicted_at=None):
+    """a and b fly east at 50 m/s on y = ya and y = yb, planned every 5 s with zero inputs (no disturbance);
+    at step ``predicted_at`` the planner used b's older plan's continuation."""
+    t = np.arange(0.0, 20.01, 1.0)
+    tracks = {"a": _straight(ya, 50.0, t), "b": _straight(yb, 50.0, t)}
+    steps = []
+    for k in range(5):
+        tk = k * T
+        truth = {v: np.array([tr.pos_m[int(tk), 0], tr.pos_m[int(tk), 1], 50.0, 0.0]) for v, tr in tracks.items()}
+        final = k == 4
+        steps.append(PlannerStep(
+            k, tk, {} if final else dict(truth), {} if final else {v: _plan(v, tk, [[0.0, 0.0]]) for v in tracks},
+            [] if final else [SolveStats(v, k, 0.0, "Optimal") for v in tracks], truth=truth, active=("a", "b"),
+            predicted=("b",) if k == predicted_at else (), final=final))
+    return WorldResult("jsbsim", tracks, steps)
+
+
+def _ctx():
+    return AnalysisContext(500.0, 300.0, T, LIM, {"a": 1000.0, "b": 1000.0})
+
+
+def test_predicted_plans_break_the_exchange_assumption_in_the_verdict():
+    held = analyse(_exchange_world(0.0, 800.0), _ctx())
+    assert held.verdict.verdict == "held" and held.verdict.broken == []
+    an = analyse(_exchange_world(0.0, 800.0, predicted_at=2), _ctx())
+    assert an.verdict.verdict == "held_although_assumption_broke"
+    (b,) = an.verdict.broken
+    assert (b.assumption, b.count, b.vehicle, b.first_t_s, b.phase) == ("plans exchanged every step", 1, "b", 10.0, "in flight")
+    # 100 m apart (L = 500 m): lost; with the older plan flown, an assumption broke, not the planner
+    assert analyse(_exchange_world(0.0, 100.0), _ctx()).verdict.verdict == "lost_assumptions_held"
+    assert analyse(_exchange_world(0.0, 100.0, predicted_at=1), _ctx()).verdict.verdict == "lost_assumption_broke"
