@@ -1,11 +1,12 @@
-"""The live mirror: every packet the ground sent or received, as UDP datagrams to a real ground station.
+"""The live mirror: every packet the aircraft sent (main channels as the ground received them, and their
+watcher channels' answers), as UDP datagrams to a real ground station.
 
 A ground station listening with ``udpin`` (``mavproxy.py --master=udpin:127.0.0.1:14550``) sees the
 fleet as if it were on the harness's radio. The socket is bound to loopback when the ground station is
 on this machine (never to every interface), or to the one local address that routes to a remote
 one; it is connected, so it only hears from that ground station. What the watcher sends back (its
 HEARTBEAT, REQUEST_DATA_STREAM, commands) is read, so it never piles up in the socket, and is counted
-by message type; whether it is routed to the aircraft is the network's choice.
+by message type; whether it is routed to the aircraft's watcher channels is the network's choice.
 """
 from __future__ import annotations
 
