@@ -17,19 +17,20 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
 from planners.arrival.agent import Agent, Envelope
+from planners.arrival.arrival_options import ArrivalOptions, edge_map, parse_options
+from planners.arrival.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology
 from planners.arrival.estimation import ReportNoise
 from planners.arrival.guidance import Guidance
-from planners.arrival.arrival_options import ArrivalOptions, edge_map, parse_options
 from planners.arrival.path import segment_point_dist
 from planners.arrival.speed_profile import AlongProfile, TimeModel
 from planners.arrival.tracking import zoh_track
 from planners.contract import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
-from planners.arrival.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology
 
 
 def effective_exchange(exchange: str, link_available: bool) -> str:
@@ -143,11 +144,17 @@ class ArrivalPlanner:
             raise ValueError(f"arrival planner: active vehicle(s) {', '.join(unknown)} not in setup.vehicles")
         in_nb = self.topology.in_neighbours(t, active) if self.coordination else {v: () for v in active}
         self._take_messages(inp, t, active, in_nb)
-        plans: dict[str, Plan] = {}
-        stats: list[SolveStats] = []
+        out = PlannerOutput(plans={}, stats=[], arrived=(), info=self._step_info(active, in_nb), broadcast={})
         arrived: list[str] = []
-        broadcast: dict[str, float] = {}
-        info: dict[str, Any] = {
+        for vid in active:
+            self._step_vehicle(inp, vid, t, active, in_nb, out, arrived)
+        out.arrived = tuple(arrived)
+        return out
+
+    def _step_info(self, active: list[str], in_nb: Mapping[str, tuple[str, ...]]) -> dict[str, Any]:
+        """The step's diagnostics, per vehicle, filled in by :meth:`_step_vehicle`."""
+        setup = self.setup
+        return {
             "eta_s": {},
             "consensus_s": {},
             "predicted_arrival_s": {},
@@ -171,74 +178,77 @@ class ArrivalPlanner:
             "goal_tolerance_m": setup.goal_tolerance_m,
             "coordination": self.coordination,
         }
-        for vid in active:
-            t_start = time.perf_counter()
-            st = inp.states.get(vid)
-            if st is None or vid not in inp.goals:
-                stats.append(SolveStats(vid, inp.step, time.perf_counter() - t_start, "no_state"))
-                continue
-            goal = np.asarray(inp.goals[vid], float)
-            x_meas = st.as_vector()
-            ag = self.agents.get(vid)
-            joined = ag is None
-            if ag is None:
-                ag = Agent(vid, ConsensusAgent(vid, float("nan"), self.opts.delay_compensation), joined_s=t)
-                self.agents[vid] = ag
-            x_est, fdiag = self.noise.estimate(ag, x_meas, t, in_nb.get(vid, ()), active, self.rng)
-            if fdiag:
-                info["filter"][vid] = fdiag
-            pos, vel = x_est[:2], x_est[2:]
-            vel = self._plan_speed(inp, vid, t, vel)
-            speed = float(np.linalg.norm(vel))
-            env = self.env[vid]
-            vmin, vmax = env.band
-            self._keep_path(ag, goal, pos, vel, speed, t, info)
-            D = self.guidance.remaining(ag)
-            v_now = min(max(speed, 1.0), 10 * vmax)
-            tm = self.guidance.time_model(ag, D, v_now)
-            if ag.baseline_speed_mps is None:
-                ag.baseline_speed_mps = float(min(max(speed, vmin), vmax))
-            own_eta = D / v_now
-            if self.coordination:
-                vc, status, disagreement, xi, D, tm = self._coordinate(ag, joined, t, pos, vel, D, v_now, own_eta, tm,
-                                                                       in_nb, info)
-                self._send(vid, xi, t, active, in_nb, info, broadcast)
-            else:
-                vc, status = ag.baseline_speed_mps, "baseline"
-                disagreement = float("nan")
-                xi = t + tm.time(vc)
-            prof = tm.profile
-            info["eta_s"][vid] = own_eta
-            info["consensus_s"][vid] = xi
-            info["predicted_arrival_s"][vid] = t + tm.time(vc)
-            # What the plan flies over the next step: the cruise speed unless a turn ahead (or the
-            # ramp towards vc) holds it lower.
-            v_next = float(prof.sample(vc, np.array([self.dt]))[0][0])
-            cap = float(min(max(prof.envelope[0], vmin), vmax))
-            info["speed_cmd_mps"][vid] = v_next
-            info["speed_limits_mps"][vid] = list(env.band)
-            info["speed_cap_mps"][vid] = cap
-            info["at_speed_limit"][vid] = bool(v_next <= vmin + 1e-6 or v_next >= env.band[1] - 1e-6)
-            info["remaining_m"][vid] = D
-            assert ag.path is not None
-            info["path_length_m"][vid] = ag.path.length_m
-            info["path_extra_m"][vid] = ag.path.extra_m
-            info["path_kind"][vid] = ag.path.kind
-            info["disagreement_s"][vid] = disagreement
-            info["status"][vid] = status
-            info["goals"][vid] = [float(goal[0]), float(goal[1])]
-            plans[vid] = self._plan(ag, t, pos, vel, prof, vc)
-            # Arrived: inside the tolerance circle now, or crossed it since the last step (at 200 m/s a
-            # 1 s step is longer than the circle's chord, so a vehicle can pass through between steps).
-            here = x_meas[:2]
-            prev = ag.prev_pos if ag.prev_pos is not None else here
-            if segment_point_dist(prev, here, goal) <= setup.goal_tolerance_m:
-                arrived.append(vid)
-            ag.prev_pos = here.copy()
-            stats.append(
-                SolveStats(vid, inp.step, time.perf_counter() - t_start, status, extra={"joined": joined})
-            )
-        return PlannerOutput(plans=plans, stats=stats, arrived=tuple(arrived), info=info, broadcast=broadcast)
+
+    def _step_vehicle(self, inp: PlannerInput, vid: str, t: float, active: list[str],
+                      in_nb: Mapping[str, tuple[str, ...]], out: PlannerOutput, arrived: list[str]) -> None:
+        """One vehicle's agent this step: estimate, keep the path, agree on the time, plan, detect arrival."""
+        setup, info, stats, plans, broadcast = self.setup, out.info, out.stats, out.plans, out.broadcast
+        t_start = time.perf_counter()
+        st = inp.states.get(vid)
+        if st is None or vid not in inp.goals:
+            stats.append(SolveStats(vid, inp.step, time.perf_counter() - t_start, "no_state"))
+            return
+        goal = np.asarray(inp.goals[vid], float)
+        x_meas = st.as_vector()
+        ag = self.agents.get(vid)
+        joined = ag is None
+        if ag is None:
+            ag = Agent(vid, ConsensusAgent(vid, float("nan"), self.opts.delay_compensation), joined_s=t)
+            self.agents[vid] = ag
+        x_est, fdiag = self.noise.estimate(ag, x_meas, t, in_nb.get(vid, ()), active, self.rng)
+        if fdiag:
+            info["filter"][vid] = fdiag
+        pos, vel = x_est[:2], x_est[2:]
+        vel = self._plan_speed(inp, vid, t, vel)
+        speed = float(np.linalg.norm(vel))
+        env = self.env[vid]
+        vmin, vmax = env.band
+        self._keep_path(ag, goal, pos, vel, speed, t, info)
+        D = self.guidance.remaining(ag)
+        v_now = min(max(speed, 1.0), 10 * vmax)
+        tm = self.guidance.time_model(ag, D, v_now)
+        if ag.baseline_speed_mps is None:
+            ag.baseline_speed_mps = float(min(max(speed, vmin), vmax))
+        own_eta = D / v_now
+        if self.coordination:
+            vc, status, disagreement, xi, D, tm = self._coordinate(ag, joined, t, pos, vel, D, v_now, own_eta, tm,
+                                                                   in_nb, info)
+            self._send(vid, xi, t, active, in_nb, info, broadcast)
+        else:
+            vc, status = ag.baseline_speed_mps, "baseline"
+            disagreement = float("nan")
+            xi = t + tm.time(vc)
+        prof = tm.profile
+        info["eta_s"][vid] = own_eta
+        info["consensus_s"][vid] = xi
+        info["predicted_arrival_s"][vid] = t + tm.time(vc)
+        # What the plan flies over the next step: the cruise speed unless a turn ahead (or the
+        # ramp towards vc) holds it lower.
+        v_next = float(prof.sample(vc, np.array([self.dt]))[0][0])
+        cap = float(min(max(prof.envelope[0], vmin), vmax))
+        info["speed_cmd_mps"][vid] = v_next
+        info["speed_limits_mps"][vid] = list(env.band)
+        info["speed_cap_mps"][vid] = cap
+        info["at_speed_limit"][vid] = bool(v_next <= vmin + 1e-6 or v_next >= env.band[1] - 1e-6)
+        info["remaining_m"][vid] = D
+        assert ag.path is not None
+        info["path_length_m"][vid] = ag.path.length_m
+        info["path_extra_m"][vid] = ag.path.extra_m
+        info["path_kind"][vid] = ag.path.kind
+        info["disagreement_s"][vid] = disagreement
+        info["status"][vid] = status
+        info["goals"][vid] = [float(goal[0]), float(goal[1])]
+        plans[vid] = self._plan(ag, t, pos, vel, prof, vc)
+        # Arrived: inside the tolerance circle now, or crossed it since the last step (at 200 m/s a
+        # 1 s step is longer than the circle's chord, so a vehicle can pass through between steps).
+        here = x_meas[:2]
+        prev = ag.prev_pos if ag.prev_pos is not None else here
+        if segment_point_dist(prev, here, goal) <= setup.goal_tolerance_m:
+            arrived.append(vid)
+        ag.prev_pos = here.copy()
+        stats.append(
+            SolveStats(vid, inp.step, time.perf_counter() - t_start, status, extra={"joined": joined})
+        )
 
     def _plan_speed(self, inp: PlannerInput, vid: str, t: float, vel: np.ndarray) -> np.ndarray:
         """The velocity (m/s) to plan from: the measured direction at the speed the plan the vehicle flies
