@@ -113,6 +113,8 @@ def _models_in(ann) -> list[type[BaseModel]]:
 def type_text(ann) -> str:
     """A field's type in words: float, int, a list of Waypoint, one of 'a', 'b', ... or null."""
     origin, args = typing.get_origin(ann), typing.get_args(ann)
+    if origin is typing.Annotated:
+        return type_text(args[0])
     if ann is type(None):
         return "null"
     if origin is typing.Literal:
@@ -185,7 +187,7 @@ def default_text(field) -> str:
 def model_sections(root: type[BaseModel], root_key: str, notes: dict[str, str] | None = None) -> list[str]:
     """Markdown: one section per model reachable from ``root``, its key path as the heading, depth first.
     A model met again (XY as start and goal) links to its first section. notes: 'Model.field' -> text for
-    fields whose source carries no description."""
+    fields whose source carries no description (a note for a field that no longer exists is an error)."""
     notes = dict(notes or {})
     first: dict[type, str] = {}
     out: list[str] = []
@@ -209,8 +211,8 @@ def _section(model: type[BaseModel], key: str, first: dict[type, str], notes: di
     for name, f in model.model_fields.items():
         if f.exclude:
             continue
-        desc = (f.description or comments.get(name) or from_doc.get(name, "")
-                or notes.pop(f"{model.__name__}.{name}", ""))
+        note = notes.pop(f"{model.__name__}.{name}", "")  # the source's own description wins
+        desc = f.description or comments.get(name) or from_doc.get(name, "") or note
         subs = _models_in(f.annotation)
         if subs:
             sub = subs[0]
@@ -280,6 +282,12 @@ SCENARIO_NOTES = {
     "Gust.amplitude_mps": "its peak speed", "Gust.length_s": "its rise time (and its fall time)",
 }
 
+PROFILE_NOTES = {
+    "description": "free text for people",
+    "service_ceiling_m": "the type's service ceiling (m MSL): a scenario altitude above it is refused; "
+                         "default: none",
+}
+
 CAMPAIGN_NOTES = {
     "Campaign.name": "a label; the default output directory is runs/sweep-<name>",
     "Campaign.description": "free text for people",
@@ -342,7 +350,7 @@ def profile_page() -> str:
     from aircraft import profile as prof
 
     names = [f.name for f in dataclasses.fields(prof.Profile) if f.name != "source"]
-    desc = {"description": "free text for people", **_docstring_fields(prof.Profile, [*names, "source"])}
+    desc = {**PROFILE_NOTES, **_docstring_fields(prof.Profile, [*names, "source"])}
     required = [n for n in names if n not in prof._OPTIONAL]
     out = ["# Airframe profile", "",
            "An airframe is a YAML file: `aircraft/profiles/<name>.yaml` (a scenario's `aircraft[].profile: "
@@ -362,13 +370,14 @@ def profile_page() -> str:
     out += [f"| `{g}` | {_cell(gain_doc.get(g, ''))} |" for g in prof.GAIN_NAMES]
     out += ["", "## The packaged profiles", "",
             "| profile | JSBSim model | cruise (m/s) | speed band v_min..v_max (m/s) | F (m/s²) | F_w (m/s²) | "
-            "F - 3√2 F_w (m/s²) | max bank (deg) | default altitude (m) |", "|---|---|---|---|---|---|---|---|---|"]
+            "F - 3√2 F_w (m/s²) | max bank (deg) | default altitude (m) | service ceiling (m) |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for name in prof.available_profiles():
         p = prof.load_profile(name)
         left = p.f_max_mps2 - 3 * 2 ** 0.5 * p.f_w_mps2
         out.append(f"| `{name}` | {p.jsbsim_model} | {p.cruise_mps:g} | {p.v_min_mps:g}..{p.v_max_mps:g} | "
                    f"{p.f_max_mps2:g} | {p.f_w_mps2:g} | {left:.3f} | {p.max_bank_deg:g} | "
-                   f"{p.default_altitude_m:g} |")
+                   f"{p.default_altitude_m:g} | {_num(getattr(p, 'service_ceiling_m', float('inf')))} |")
     return "\n".join(out)
 
 
