@@ -27,8 +27,9 @@ harness or planners code: ``harness calibrate`` and tools/calibrate_airframe.py 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -138,6 +139,92 @@ def _stats(a: np.ndarray) -> dict[str, float]:
     return {"max": float(a.max()), **{f"p{q}": float(np.percentile(a, q)) for q in QUANTILES}}
 
 
+def _ticks(T_s: float, autopilot_hz: float, fdm_hz: float) -> tuple[int, int]:
+    """FDM ticks per autopilot period and autopilot periods per planner step; ValueError unless whole."""
+    ticks_ap = fdm_hz / autopilot_hz
+    ticks_T = T_s * autopilot_hz
+    if abs(ticks_ap - round(ticks_ap)) > 1e-9 or abs(ticks_T - round(ticks_T)) > 1e-6 or ticks_T < 1:
+        raise ValueError(f"T_s={T_s:g} and autopilot_hz={autopilot_hz:g} must divide into fdm_hz={fdm_hz:g} ticks")
+    return int(round(ticks_ap)), int(round(ticks_T))
+
+
+@dataclass
+class _Flight:
+    """The calibration flight: the aircraft on its autopilot flying one plan step after another.
+
+    alt_m: the height held (m MSL); T_s: planner step (s); ticks_T: autopilot periods per step; ticks_ap: FDM
+    ticks per autopilot period; dt_ap: the autopilot period (s); band: (v_min, v_max) m/s; wind_en: steady wind (east, north) m/s; mode:
+    'replan' (each step planned from the measured state) or 'fixed' (the plan flown open loop)."""
+
+    ac: Any
+    ap: Autopilot
+    alt_m: float
+    T_s: float
+    ticks_T: int
+    ticks_ap: int
+    dt_ap: float
+    band: tuple[float, float]
+    wind_en: tuple[float, float]
+    mode: str
+
+    def fly(self, plan_steps: Sequence[Segment]) -> tuple[list[np.ndarray], list[np.ndarray], dict[str, float], str | None]:
+        """States x (4,) at each step start (and the end), inputs u (2,), the envelope flown, the divergence."""
+        ac, T = self.ac, self.T_s
+        v_lo, v_hi = self.band
+        s = ac.state()
+        xs: list[np.ndarray] = []
+        us: list[np.ndarray] = []
+        plan_r, plan_v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
+        envelope = {"max_alt_dev_m": 0.0, "min_airspeed_mps": math.inf, "max_airspeed_mps": 0.0, "max_bank_deg": 0.0,
+                    "max_pitch_deg": 0.0}
+        diverged = None
+        for k, seg in enumerate(plan_steps):
+            s = ac.state()
+            r, v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
+            xs.append(np.concatenate([r, v]))
+            if self.mode == "replan":
+                plan_r, plan_v = r, v
+            u = step_input(plan_v, seg, T, v_lo, v_hi, self.wind_en)
+            # The next step's input as this step's plan predicts it (from the plan's own end velocity).
+            nxt = plan_steps[k + 1] if k + 1 < len(plan_steps) else Segment("straight", 1, 0.0, 0.0)
+            u_next = step_input(plan_v + u * T, nxt, T, v_lo, v_hi, self.wind_en)
+            us.append(u)
+            diverged = self._fly_step(plan_r, plan_v, u, u_next, envelope)
+            plan_r = plan_r + plan_v * T + 0.5 * u * T * T
+            plan_v = plan_v + u * T
+            if diverged:
+                break
+        s = ac.state()
+        xs.append(np.concatenate([s.pos_enu_m[:2], s.vel_enu_mps[:2]]))
+        return xs, us, envelope, diverged
+
+    def _fly_step(self, plan_r: np.ndarray, plan_v: np.ndarray, u: np.ndarray, u_next: np.ndarray,
+                  envelope: dict[str, float]) -> str | None:
+        """One planner step of autopilot ticks along the plan; the divergence that cut it short, if any."""
+        ac, ap, alt = self.ac, self.ap, self.alt_m
+        dt_ap = self.dt_ap
+        n_preview = int(round(ap.preview_s / dt_ap))
+        for i in range(self.ticks_T):
+            st = ac.state()
+            tau = i * dt_ap
+            pr = plan_r + plan_v * tau + 0.5 * u * tau * tau
+            pv = plan_v + u * tau
+            ahead = u if i + n_preview < self.ticks_T else u_next
+            ref = Reference(np.array([pr[0], pr[1], alt]), np.array([pv[0], pv[1], 0.0]), np.array([u[0], u[1], 0.0]),
+                            np.array([ahead[0], ahead[1], 0.0]))
+            ac.apply(ap.step(st, ref))
+            ac.advance(self.ticks_ap)
+            envelope["max_alt_dev_m"] = max(envelope["max_alt_dev_m"], abs(st.alt_msl_m - alt))
+            envelope["min_airspeed_mps"] = min(envelope["min_airspeed_mps"], st.airspeed_mps)
+            envelope["max_airspeed_mps"] = max(envelope["max_airspeed_mps"], st.airspeed_mps)
+            envelope["max_bank_deg"] = max(envelope["max_bank_deg"], math.degrees(abs(st.roll_rad)))
+            envelope["max_pitch_deg"] = max(envelope["max_pitch_deg"], math.degrees(abs(st.pitch_rad)))
+            d = ac.divergence()
+            if d:
+                return f"{d} at t={ac.t_s:.1f} s ({ac.divergence_detail})"
+        return None
+
+
 def calibrate(
     profile: Profile,
     *,
@@ -168,11 +255,7 @@ def calibrate(
     """
     if mode not in MODES:
         raise ValueError(f"mode={mode!r}: allowed: {', '.join(MODES)}")
-    ticks_ap = fdm_hz / autopilot_hz
-    ticks_T = T_s * autopilot_hz
-    if abs(ticks_ap - round(ticks_ap)) > 1e-9 or abs(ticks_T - round(ticks_T)) > 1e-6 or ticks_T < 1:
-        raise ValueError(f"T_s={T_s:g} and autopilot_hz={autopilot_hz:g} must divide into fdm_hz={fdm_hz:g} ticks")
-    ticks_ap, ticks_T = int(round(ticks_ap)), int(round(ticks_T))
+    ticks_ap, ticks_T = _ticks(T_s, autopilot_hz, fdm_hz)
     f = float(profile.f_max_mps2 if f_max_mps2 is None else f_max_mps2)
     v_lo, v_hi = (profile.v_min_mps, profile.v_max_mps) if v_band_mps is None else map(float, v_band_mps)
     if not (f > 0 and 0 < v_lo < v_hi):
@@ -183,63 +266,27 @@ def calibrate(
     plan_steps = [sg for sg in segs for _ in range(sg.n_steps)]
     if max_steps is not None:
         plan_steps = plan_steps[: int(max_steps)]
-    alt = profile.default_altitude_m
-    dt_ap = 1.0 / autopilot_hz
-    ap = Autopilot(profile, dt_ap, wind_ned_mps=wind_ned_mps)
+    ap = Autopilot(profile, 1.0 / autopilot_hz, wind_ned_mps=wind_ned_mps)
     ac = settled_aircraft(
         profile, ap, settle_s=settle_s, autopilot_ticks=ticks_ap, start_enu_m=(0.0, 0.0), heading_deg=90.0,
-        speed_mps=cruise, alt_msl_m=alt, ground_alt_m=0.0, wind_ned_mps=wind_ned_mps, origin_lat_deg=47.0,
-        origin_lon_deg=8.0, fdm_hz=fdm_hz, seed=seed, turbulence_severity=turbulence_severity,
+        speed_mps=cruise, alt_msl_m=profile.default_altitude_m, ground_alt_m=0.0, wind_ned_mps=wind_ned_mps,
+        origin_lat_deg=47.0, origin_lon_deg=8.0, fdm_hz=fdm_hz, seed=seed, turbulence_severity=turbulence_severity,
         turbulence_windspeed_20ft_mps=turbulence_windspeed_20ft_mps,
     )
-    T = T_s
-    n_preview = int(round(ap.preview_s / dt_ap))
-    wind_en = (float(wind_ned_mps[1]), float(wind_ned_mps[0]))
+    fl = _Flight(ac, ap, profile.default_altitude_m, T_s, ticks_T, ticks_ap, 1.0 / autopilot_hz, (v_lo, v_hi),
+                 (float(wind_ned_mps[1]), float(wind_ned_mps[0])), mode)
+    xs, us, envelope, diverged = fl.fly(plan_steps)
+    run = {"profile": profile.name, "T_s": T_s, "mode": mode, "f_max_mps2": f, "v_band_mps": [v_lo, v_hi],
+           "turbulence_severity": int(turbulence_severity),
+           "turbulence_windspeed_20ft_mps": float(turbulence_windspeed_20ft_mps),
+           "wind_ned_mps": [float(x) for x in wind_ned_mps], "seed": int(seed), "settle_s": float(settle_s)}
+    return _summary(run, xs, us, plan_steps, envelope, diverged, float(ac.t_s))
 
-    s = ac.state()
-    xs: list[np.ndarray] = []
-    us: list[np.ndarray] = []
-    plan_r, plan_v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
-    envelope = {"max_alt_dev_m": 0.0, "min_airspeed_mps": math.inf, "max_airspeed_mps": 0.0, "max_bank_deg": 0.0,
-                "max_pitch_deg": 0.0}
-    diverged = None
-    for k, seg in enumerate(plan_steps):
-        s = ac.state()
-        r, v = s.pos_enu_m[:2].copy(), s.vel_enu_mps[:2].copy()
-        xs.append(np.concatenate([r, v]))
-        if mode == "replan":
-            plan_r, plan_v = r, v
-        u = step_input(plan_v, seg, T, v_lo, v_hi, wind_en)
-        # The next step's input as this step's plan predicts it (from the plan's own end velocity).
-        nxt = plan_steps[k + 1] if k + 1 < len(plan_steps) else Segment("straight", 1, 0.0, 0.0)
-        u_next = step_input(plan_v + u * T, nxt, T, v_lo, v_hi, wind_en)
-        us.append(u)
-        for i in range(ticks_T):
-            st = ac.state()
-            tau = i * dt_ap
-            pr = plan_r + plan_v * tau + 0.5 * u * tau * tau
-            pv = plan_v + u * tau
-            ahead = u if i + n_preview < ticks_T else u_next
-            ref = Reference(np.array([pr[0], pr[1], alt]), np.array([pv[0], pv[1], 0.0]), np.array([u[0], u[1], 0.0]),
-                            np.array([ahead[0], ahead[1], 0.0]))
-            ac.apply(ap.step(st, ref))
-            ac.advance(ticks_ap)
-            envelope["max_alt_dev_m"] = max(envelope["max_alt_dev_m"], abs(st.alt_msl_m - alt))
-            envelope["min_airspeed_mps"] = min(envelope["min_airspeed_mps"], st.airspeed_mps)
-            envelope["max_airspeed_mps"] = max(envelope["max_airspeed_mps"], st.airspeed_mps)
-            envelope["max_bank_deg"] = max(envelope["max_bank_deg"], math.degrees(abs(st.roll_rad)))
-            envelope["max_pitch_deg"] = max(envelope["max_pitch_deg"], math.degrees(abs(st.pitch_rad)))
-            d = ac.divergence()
-            if d:
-                diverged = f"{d} at t={ac.t_s:.1f} s ({ac.divergence_detail})"
-                break
-        plan_r = plan_r + plan_v * T + 0.5 * u * T * T
-        plan_v = plan_v + u * T
-        if diverged:
-            break
-    s = ac.state()
-    xs.append(np.concatenate([s.pos_enu_m[:2], s.vel_enu_mps[:2]]))
 
+def _summary(run: dict[str, Any], xs: list[np.ndarray], us: list[np.ndarray], plan_steps: Sequence[Segment],
+             envelope: dict[str, float], diverged: str | None, sim_time_s: float) -> dict[str, Any]:
+    """The calibration's result: the run's settings, then the disturbance w per step (m/s^2) and its statistics."""
+    T = float(run["T_s"])
     X = np.array(xs)
     n = len(X) - 1 if diverged is None else len(X) - 2  # a step cut short by divergence is not a step
     X, U = X[: n + 1], np.array(us)[:n].reshape(-1, 2)
@@ -254,18 +301,9 @@ def calibrate(
         by_seg[nm] = max(by_seg.get(nm, 0.0), float(wi))
     worst = int(np.argmax(w_inf)) if n > 0 else None
     return {
-        "profile": profile.name,
-        "T_s": T_s,
-        "mode": mode,
-        "f_max_mps2": f,
-        "v_band_mps": [v_lo, v_hi],
-        "turbulence_severity": int(turbulence_severity),
-        "turbulence_windspeed_20ft_mps": float(turbulence_windspeed_20ft_mps),
-        "wind_ned_mps": [float(x) for x in wind_ned_mps],
-        "seed": int(seed),
-        "settle_s": float(settle_s),
+        **run,
         "n_steps": int(n),
-        "sim_time_s": float(ac.t_s),
+        "sim_time_s": sim_time_s,
         "w_inf": _stats(w_inf),
         "w_x": _stats(W[:, 0]),
         "w_y": _stats(W[:, 1]),
