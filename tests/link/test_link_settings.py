@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from harness.link import DEFAULT_GCS_SYSTEM_ID, MavLinkNetwork, validate_link_settings
 from harness.scenario.model import Link
@@ -79,19 +80,29 @@ def test_the_schema_model_is_checked_the_same_way_and_good_settings_pass(tmp_pat
             validate_link_settings(link)
 
 
+# The cases the schema itself refuses (bounded fields: a 33-byte key's length, ids, rates, impairments);
+# they never reach the link. Every other case must reach it and be refused there.
+SCHEMA_REFUSES = {2, 17, 19, 20, 22, 23, 24, 25, 26}
+
+
 def test_the_network_refuses_what_validation_refuses(tmp_path):
-    for settings, n, tick_hz, _path, _text in _bad_settings(tmp_path):
+    compared = 0
+    for i, (settings, n, tick_hz, path, _text) in enumerate(_bad_settings(tmp_path)):
+        if i in SCHEMA_REFUSES:
+            with pytest.raises(ValidationError) as ev:
+                Link(**settings)
+            assert [".".join(map(str, e["loc"])) for e in ev.value.errors()] == [path.removeprefix("link.")]
+            continue
         if tick_hz is not None:
             continue  # the network does not know the autopilot rate
-        try:
-            cfg = Link(**settings)
-        except Exception:
-            continue  # the schema itself rejects it (e.g. loss 1.5): never reaches the link
+        cfg = Link(**settings)
         with pytest.raises(ValueError) as ei:
             validate_link_settings(cfg, aircraft_count=n or 1)
         with pytest.raises(ValueError) as en:
             MavLinkNetwork(cfg, [f"A{i}" for i in range(n or 1)], ORIGIN, np.random.default_rng(0), None)
         assert str(en.value) == str(ei.value)
+        compared += 1
+    assert compared == 27 - len(SCHEMA_REFUSES) - 1
 
 
 def test_default_gcs_system_id_is_not_mavproxys():
