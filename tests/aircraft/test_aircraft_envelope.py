@@ -10,6 +10,7 @@ import pytest
 from aircraft.envelope import STALL_MARGIN, band_for, scan, throttle_step
 from aircraft.profile import load_profile
 from aircraft.recommend import FORCE_MARGIN_FACTOR, margins, quantile_of, recommend, round_up
+from planners.model.margins import robust_margins
 
 
 def test_c172p_authority_where_the_profile_band_lies():
@@ -56,8 +57,9 @@ def test_recommendation_rounds_f_w_up_and_shows_the_margin():
     assert rec["f_w_mps2"] == pytest.approx(0.035) and rec["w_at_quantile_mps2"] == pytest.approx(0.0312)
     assert (rec["v_min_mps"], rec["v_max_mps"]) == (46.0, 54.0)
     assert rec["f_max_supported_mps2"] == pytest.approx(0.9)
-    assert rec["force_margin_mps2"] == pytest.approx(3 * math.sqrt(2) * 0.035)
-    assert rec["holds"] and rec["force_left_mps2"] == pytest.approx(0.78 - 3 * math.sqrt(2) * 0.035)
+    # d = 3 sqrt(2) F_w: 4.2426407 x 0.035 = 0.1484924 m/s^2, leaving 0.78 - 0.1484924 = 0.6315076
+    assert rec["force_margin_mps2"] == pytest.approx(0.1484924, abs=1e-7)
+    assert rec["holds"] and rec["force_left_mps2"] == pytest.approx(0.6315076, abs=1e-7)
     lower = recommend(prof, env, flight, quantile=0.5, headroom=0.9)
     assert lower["f_w_mps2"] < rec["f_w_mps2"]
 
@@ -65,7 +67,16 @@ def test_recommendation_rounds_f_w_up_and_shows_the_margin():
 def test_margins_fail_when_the_disturbance_eats_the_force_bound():
     m = margins(0.78, 0.2, 44.0)
     assert not m["holds"] and m["force_left_mps2"] < 0 and m["tightest_turn_radius_m"] == math.inf
-    assert m["f_w_limit_mps2"] == pytest.approx(0.78 / FORCE_MARGIN_FACTOR)
+    assert m["f_w_limit_mps2"] == pytest.approx(0.1838478, abs=1e-7)  # 0.78 / (3 sqrt(2))
+    assert m["force_margin_mps2"] == pytest.approx(0.8485281, abs=1e-7)  # 3 sqrt(2) x 0.2
+
+
+def test_the_force_margin_factor_is_the_planners_deadbeat_margin():
+    """3 sqrt(2) from the deadbeat correction: K B = -2 and K L_K B = 1 per axis, whose box images have
+    2-norms 2 sqrt(2) and sqrt(2); the planner's own margins d must give the same number."""
+    assert FORCE_MARGIN_FACTOR == pytest.approx(4.2426407, abs=1e-7)
+    for T_s in (1.0, 5.0):
+        assert robust_margins(T_s, 0.035, 10).d[-1] == pytest.approx(margins(0.78, 0.035, 44.0)["force_margin_mps2"])
 
 
 def test_rounding_and_quantile_rules():
