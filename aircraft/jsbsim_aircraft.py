@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import jsbsim
 import numpy as np
@@ -220,22 +221,22 @@ class JSBSimAircraft:
         """The property nodes read every tick and the command setters, looked up once."""
         fdm, profile = self._fdm, self.profile
         pm = fdm.get_property_manager()
-        self._nodes = tuple(pm.get_node(p) for p in _READ)
-        if any(n is None for n in self._nodes):
-            missing = [p for p, n in zip(_READ, self._nodes) if n is None]
-            raise AircraftInitError(f"profile {profile.name}: model {profile.jsbsim_model} lacks property {missing[0]}")
+
+        def node(path: str) -> Any:
+            n = pm.get_node(path)
+            if n is None:
+                raise AircraftInitError(f"profile {profile.name}: model {profile.jsbsim_model} lacks property {path}")
+            return n
+
+        self._nodes = tuple(node(p) for p in _READ)
         n_eng = max(1, fdm.get_propulsion().get_num_engines())
         thr = ["fcs/throttle-cmd-norm"] + [f"fcs/throttle-cmd-norm[{i}]" for i in range(1, n_eng)]
-        self._cmd_nodes = (
-            pm.get_node("fcs/aileron-cmd-norm"),
-            pm.get_node("fcs/elevator-cmd-norm"),
-            pm.get_node("fcs/rudder-cmd-norm"),
-        )
-        self._thr_nodes = tuple(pm.get_node(p) for p in thr)
+        self._cmd_nodes = (node("fcs/aileron-cmd-norm"), node("fcs/elevator-cmd-norm"), node("fcs/rudder-cmd-norm"))
+        self._thr_nodes = tuple(node(p) for p in thr)
         self._cmd_setters = tuple(n.set_double_value for n in self._cmd_nodes)
         self._thr_setters = tuple(n.set_double_value for n in self._thr_nodes)
-        self._vc_node = pm.get_node("velocities/vc-kts")
-        self._wow_node = pm.get_node("gear/wow")
+        self._vc_node = node("velocities/vc-kts")
+        self._wow_node = node("gear/wow")
         self._run = fdm.run
 
     def _trim(self, speed_mps: float, alt_msl_m: float) -> None:
@@ -356,7 +357,7 @@ class JSBSimAircraft:
             st = object.__new__(AircraftState)
             st.__dict__.update(zip(_STATE_FIELDS, values))
             return st
-        return AircraftState(**dict(zip(_STATE_FIELDS, values)))
+        return AircraftState(**dict(zip(_STATE_FIELDS, values)))  # type: ignore[arg-type]
 
     def divergence(self) -> str | None:
         """Why the aircraft's state can no longer be trusted, or None.

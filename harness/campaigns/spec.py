@@ -210,7 +210,7 @@ def _points(c: Campaign) -> list[tuple[str, dict[str, Any]]]:
     paths = list(c.axes)
     short = _short_names(paths)
     if c.sample is None:
-        lists = [list(enumerate(c.axes[p])) for p in paths]  # type: ignore[arg-type]
+        lists = [list(enumerate(c.axes[p])) for p in paths]
         out = []
         for combo in itertools.product(*lists):
             prefix = ",".join(f"{short[p]}={_key_value(v, i)}" for p, (i, v) in zip(paths, combo))

@@ -19,6 +19,7 @@ from harness.sim.child_processes import spawn_pool
 from harness.sim.loop import Timeline, run_world
 from harness.sim.results import RunResult, WorldResult
 from harness.worlds import WORLDS
+from harness.worlds.protocol import World
 from planners.contract import PlannerSetup, VehicleLimits, capabilities_of, validate_options
 
 
@@ -171,6 +172,7 @@ def run_one_world(scn: Scenario, world: str, profiles: dict, run_dir: Path | Non
     limits = vehicle_limits(profiles) if limits is None else limits
     sim = scn.simulation
     t0 = time.perf_counter()
+    w: World
     if world == "linear":
         from harness.worlds.linear_world import LinearWorld
 
