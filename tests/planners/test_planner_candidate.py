@@ -9,7 +9,6 @@ must not raise; it reports infeasibility).
 from __future__ import annotations
 
 import dataclasses
-
 from dataclasses import replace
 
 import numpy as np
@@ -20,8 +19,8 @@ from harness.sim.linear_twin import exact_min_separation, run_linear_world
 from planners.contract import PlannerSetup, VehicleLimits
 from planners.dmpc.centralized import CentralizedPlanner
 from planners.dmpc.decentralized import DMPCPlanner
-from planners.model.margins import sampled_separation
 from planners.dmpc.subproblem import SOLVED_STATUSES
+from planners.model.margins import sampled_separation
 
 L = 0.6
 # L' for two of these vehicles: per-axis force extent 0.2 m/s^2 (8-gon) and F_w = 0.02 m/s^2 each
@@ -86,11 +85,17 @@ def test_time_out_path_completes_on_candidates_and_stays_safe():
     res = fly(setup, planner, x0, goals, "worst_case", 3)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert any(s.extra.get("timed_out") for s in stats), "a 0.1 ms limit should time out"
-    # every sub-problem either flew the candidate or was solved before the limit (bounds, LPs, presolve);
-    # a timed-out MILP flies the candidate, or the better plan the candidate-anchored LP found before it
-    improved = [s for s in stats if s.extra.get("anchored_arrival") is not None]
-    assert all(s.fallback or s.status in SOLVED_STATUSES or s in improved for s in stats)
-    assert all(s.fallback or s in improved for s in stats if s.status == "Time limit reached")
+    # every sub-problem is exactly one of: solved before the limit (bounds, LPs, presolve), a timed-out
+    # MILP that flew the candidate, or one that flew the better plan the candidate-anchored LP found
+    def kind(s):
+        anchored = s.extra.get("anchored_arrival") is not None
+        return {(True, False, False): "solved", (False, True, False): "candidate",
+                (False, False, True): "improved"}.get((s.status in SOLVED_STATUSES, s.fallback, anchored))
+    kinds = [kind(s) for s in stats]
+    assert None not in kinds, [(s.status, s.fallback, s.extra.get("anchored_arrival")) for s in stats]
+    assert all(s.status == "Time limit reached" for s, k in zip(stats, kinds) if k != "solved")
+    assert "candidate" in kinds
+    improved = [s for s, k in zip(stats, kinds) if k == "improved"]
     assert all(s.extra["anchored_arrival"] < s.extra["horizon"] for s in improved)
     assert not any(s.infeasible for s in stats)
     assert all(s.candidate_feasible for s in stats)
