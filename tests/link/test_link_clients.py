@@ -196,18 +196,15 @@ def test_mavproxy_sees_every_vehicle_on_the_live_mirror(tmp_path):
         assert _wait_for(out_path, "Waiting for heartbeat", 30.0), out_path.read_text()
         net = MavLinkNetwork(Link(signing={"key_hex": KEY}, gcs_system_id=DEFAULT_GCS_SYSTEM_ID), ids, ORIGIN,
                              np.random.default_rng(0), None, mirror=f"udpout:127.0.0.1:{port}", realtime=True)
-        times = np.arange(0, 81) * 0.025  # 2 s, paced to the wall clock
+        times = np.arange(0, 81) * 0.025  # 2 s, paced to the wall clock (the pacing: test_link_pacing.py)
         states = [straight_states(ORIGIN, i, times) for i in range(len(ids))]
-        w0 = time.monotonic()
         for k, t in enumerate(times):
             for i, a in enumerate(ids):
                 net.vehicle_tick(float(t), a, states[i][k])
             net.advance(float(t))
             if k == 40:
                 net.send_plans(float(t), {a: straight_plan(a, i, float(t)) for i, a in enumerate(ids)})
-        elapsed = time.monotonic() - w0
         net.close()
-        assert elapsed >= 1.9  # realtime pacing holds 2 s of simulated time to at least ~2 s of wall clock
         assert net.stats()["mirror"]["datagrams"] > 0
         for sysid in range(1, len(ids) + 1):
             assert _wait_for(out_path, f"Detected vehicle {sysid}:1", 15.0), out_path.read_text()
