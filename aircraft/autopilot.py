@@ -47,8 +47,8 @@ would dominate.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from types import MappingProxyType
-from typing import Sequence
 
 from aircraft.profile import G0_MPS2, GAIN_NAMES, Profile
 from aircraft.state import AircraftState, ControlCommands, Reference

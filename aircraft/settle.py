@@ -17,7 +17,8 @@ that ground velocity. Units: m, s, m/s, degrees for headings.
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 

@@ -76,9 +76,9 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def cmd_run(args) -> int:
     from harness.outputs.run_directory import default_run_dir, execute, prepare_run_dir
+    from harness.scenario.model import load
     from harness.scenario.preflight import preflight
     from harness.sim.progress import Progress
-    from harness.scenario.model import load
     from harness.worlds import worlds_for
 
     if args.trust_planner and os.getcwd() not in sys.path:

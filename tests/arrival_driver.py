@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from harness.sim.results import PlannerStep, Track, WorldResult
 from harness.scenario.model import Scenario
+from harness.sim.results import PlannerStep, Track, WorldResult
 from planners.arrival import ArrivalPlanner
 from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState
 

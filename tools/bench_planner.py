@@ -39,12 +39,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tools.reproduce_paper import PARAMS, CpuTimed, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
-
 from harness.sim.linear_twin import exact_min_separation, run_linear_world  # noqa: E402
 from planners.contract import PlannerSetup, VehicleLimits  # noqa: E402
 from planners.dmpc.centralized import CentralizedPlanner  # noqa: E402
 from planners.dmpc.decentralized import DMPCPlanner  # noqa: E402
+from tools.reproduce_paper import PARAMS, CpuTimed, initial_plans, paper_instance, paper_setup, parse_teams  # noqa: E402
 
 
 def scaled_instance(P: int, rng: np.random.Generator):
@@ -271,7 +270,7 @@ def main(argv=None) -> int:
               "settings": vars(args), "dmpc": {}, "centralized": {}}
     for P in sorted(set(sizes) | set(csizes)):
         druns, cruns = [], []
-        for inst in range(args.instances):
+        for _inst in range(args.instances):
             x0, goals = scaled_instance(P, rng)
             seed = int(rng.integers(2**31))
             setup = paper_setup(list(x0), time_limit_s=args.time_limit, mip_rel_gap=args.gap,

@@ -25,8 +25,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from harness.outputs.recording.recorder import write_recording  # noqa: E402
-from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult  # noqa: E402
 from harness.scenario.model import parse  # noqa: E402
+from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult  # noqa: E402
 from planners.contract import Plan, SolveStats, VehicleLimits  # noqa: E402
 
 

@@ -22,7 +22,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -35,9 +34,9 @@ def _range(text: str) -> list[int]:
 
 def fly(path: Path) -> dict:
     """One crossing in the linear world: its figures (s, m, %)."""
-    from harness.scenario import model as sc
-    from harness.analysis.world_analysis import analyse_run
     from harness.analysis.audit import solve_timing
+    from harness.analysis.world_analysis import analyse_run
+    from harness.scenario import model as sc
     from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
     scn = sc.load(path)

@@ -39,10 +39,10 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from harness.campaigns import spec as cmp  # noqa: E402
-from harness.campaigns.sweep import drive, tasks_for  # noqa: E402
-from harness.campaigns.groups import group_tasks  # noqa: E402
 from harness.campaigns.backends import open_backend  # noqa: E402
+from harness.campaigns.groups import group_tasks  # noqa: E402
 from harness.campaigns.store import open_out_dir  # noqa: E402
+from harness.campaigns.sweep import drive, tasks_for  # noqa: E402
 
 
 def bench_one(camp: Path, out: Path, workers: int, dask: str | None) -> dict:
@@ -101,10 +101,9 @@ def _world_cost(runs_dir: Path, recs: list[dict], world: str) -> float | None:
 def _bare_s_per_sim_s(scenario: Path, repeat: int = 3) -> float:
     """Bare JSBSim stepping of the scenario's aircraft, wall seconds per simulated second (fastest of
     ``repeat`` runs of 300 simulated seconds)."""
-    from tools.bench_harness import bare
-
     from harness.scenario import model as sc
     from harness.sim.run_worlds import load_profiles
+    from tools.bench_harness import bare
 
     scn = sc.load(scenario)
     profiles = load_profiles(scn)

@@ -104,7 +104,7 @@ def compare_arrivals(records, reference) -> dict:
         d["instances"] += 1
         d["diffs"] += [r["arrival_steps"][v] - q["arrival_steps"][v] for v in r["arrival_steps"]
                        if r["arrival_steps"][v] is not None and q["arrival_steps"][v] is not None]
-    for P, d in out.items():
+    for _P, d in out.items():
         x = np.array(d.pop("diffs"), float)
         vals, counts = np.unique(x, return_counts=True)
         d.update(n_vehicles=int(x.size), mean_per_vehicle=float(x.mean()) if x.size else float("nan"),
@@ -148,7 +148,7 @@ def compare_paths(records, reference) -> dict:
             if r["arrival_steps"][v] is not None and q["arrival_steps"][v] is not None and q["path_m"][v] > 0:
                 d["rel"].append(m / q["path_m"][v] - 1.0)
                 d["abs"].append(m - q["path_m"][v])
-    for P, d in out.items():
+    for _P, d in out.items():
         rel, ab = np.array(d.pop("rel")), np.array(d.pop("abs"))
         d.update(n_vehicles=int(rel.size), mean_extra_pct=float(100 * rel.mean()) if rel.size else float("nan"),
                  max_extra_pct=float(100 * rel.max()) if rel.size else float("nan"),

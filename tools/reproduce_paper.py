@@ -59,8 +59,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from harness.sim.linear_twin import min_separation_exact, run_linear_world  # noqa: E402
 from planners.contract import PlannerInput, PlannerSetup, VehicleLimits, VehicleState  # noqa: E402
 from planners.dmpc.centralized import CentralizedPlanner  # noqa: E402
-from planners.dmpc.initialisation import initial_solution  # noqa: E402
 from planners.dmpc.decentralized import DMPCPlanner  # noqa: E402
+from planners.dmpc.initialisation import initial_solution  # noqa: E402
 from tools.paper_summary import compare_arrivals, compare_paths, fastest_of, path_length_m, print_summary, summarize  # noqa: E402
 
 PARAMS = dict(T_s=1.0, V_mps=0.8, F_mps2=0.2, Fw_fraction=0.1, L_m=0.6, goal_tolerance_m=0.3, horizon=24,

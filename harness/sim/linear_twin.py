@@ -5,13 +5,13 @@ loop (harness/sim/loop.py): there is no second loop here.
 """
 from __future__ import annotations
 
-from typing import Callable, Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from harness.analysis.separation import exact_min_separation, min_separation_exact  # noqa: F401 (re-exported)
 from harness.sim.loop import Timeline, run_world
 from harness.sim.results import WorldResult
-from harness.analysis.separation import exact_min_separation, min_separation_exact  # noqa: F401 (re-exported)
 from harness.worlds.linear_world import LinearWorld
 from planners.contract import PlannerSetup
 

@@ -24,7 +24,7 @@ class StartMemo:
         self._firsts: dict[bytes, tuple[Any, Any]] = {}
         self.hits = 0
 
-    def wrap(self, planner, setup) -> "SharedStartPlanner":
+    def wrap(self, planner, setup) -> SharedStartPlanner:
         """``planner`` (built from ``setup``) with its first step shared through this memo."""
         return SharedStartPlanner(planner, setup, self)
 

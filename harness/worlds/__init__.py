@@ -5,8 +5,8 @@
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Mapping
 
 # The one list of worlds, in the order reports, recordings and plots show them.
 WORLDS: tuple[str, ...] = ("linear", "jsbsim")

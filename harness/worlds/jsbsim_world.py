@@ -9,8 +9,9 @@ ground station's decoded telemetry when the link is on, else the truth.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 

@@ -11,8 +11,9 @@ heard, and the notes of what was stale), then ``command(t, out, active)`` with t
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 

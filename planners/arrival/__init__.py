@@ -35,12 +35,12 @@ Units: m, s, m/s, m/s^2; frame ENU (x east, y north). Pure: numpy and pydantic o
 """
 from __future__ import annotations
 
-from planners.arrival.lengthening import dogleg, lengthen, weave
 from planners.arrival.arrival_options import ArrivalOptions, Threat, TopologyChange, parse_options
-from planners.arrival.path import Path, turn_to, turns_long_way
 from planners.arrival.arrival_planner import ArrivalPlanner, effective_exchange
-from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
+from planners.arrival.lengthening import dogleg, lengthen, weave
+from planners.arrival.path import Path, turn_to, turns_long_way
 from planners.arrival.routes import build_path, fillet, route_around
+from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
 from planners.arrival.tracking import zoh_track
 
 __all__ = [

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from planners.arrival.arrival_options import ArrivalOptions
-from planners.arrival.path import Path
-from planners.contract import VehicleLimits
 from planners.arrival.consensus import ConsensusAgent
 from planners.arrival.info_filter import InformationFilter
+from planners.arrival.path import Path
+from planners.contract import VehicleLimits
 
 # Turns are sized for this fraction of the lateral limit: the rest is authority to correct tracking errors.
 TURN_FRACTION = 0.8
@@ -61,7 +61,7 @@ class Envelope:
     turn_R: float
 
     @classmethod
-    def of(cls, vid: str, lim: VehicleLimits, o: ArrivalOptions) -> "Envelope":
+    def of(cls, vid: str, lim: VehicleLimits, o: ArrivalOptions) -> Envelope:
         """The vehicle's limits narrowed by the options; raises ValueError on an empty speed band."""
         lo = max(lim.v_min_mps, float(o.speed_min_mps)) if o.speed_min_mps is not None else lim.v_min_mps
         hi = min(lim.v_max_mps, float(o.speed_max_mps)) if o.speed_max_mps is not None else lim.v_max_mps

@@ -11,7 +11,8 @@ Options that default to None are derived from the vehicle limits or the setup wh
 """
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, Mapping, Optional, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
@@ -133,46 +134,46 @@ class ArrivalOptions(_Options):
         default_factory=dict, description="{'from->to': a_ij > 0}: how much a receiver trusts a sender (default 1)")
     delay_compensation: bool = Field(True, description="recover a neighbour's value from the message's send time "
                                                        "(else a delay biases the team later by that delay)")
-    neighbour_timeout_s: Optional[NonNegative] = Field(
+    neighbour_timeout_s: NonNegative | None = Field(
         None, description="ignore neighbour values older than this (s); default 5 T_s + the largest delay")
-    speed_min_mps: Optional[Positive] = Field(
+    speed_min_mps: Positive | None = Field(
         None, description="lower end of the speed band (m/s); narrows VehicleLimits.v_min_mps, never widens it")
-    speed_max_mps: Optional[Positive] = Field(
+    speed_max_mps: Positive | None = Field(
         None, description="upper end of the speed band (m/s); narrows VehicleLimits.v_max_mps, never widens it")
-    accel_min_mps2: Optional[Negative] = Field(
+    accel_min_mps2: Negative | None = Field(
         None, description="along-track deceleration limit (m/s^2, < 0); default -VehicleLimits.f_max_mps2")
-    accel_max_mps2: Optional[Positive] = Field(
+    accel_max_mps2: Positive | None = Field(
         None, description="along-track acceleration limit (m/s^2, > 0); default VehicleLimits.f_max_mps2")
-    lateral_accel_mps2: Optional[Positive] = Field(
+    lateral_accel_mps2: Positive | None = Field(
         None, description="lateral acceleration limit (m/s^2): turns are sized for 80 % of it, R = v^2 / (0.8 a); "
                           "default VehicleLimits.f_max_mps2")
     lengthening: Literal["auto", "loiter", "sturn", "none"] = Field(
         "auto", description="how an early vehicle lengthens its path: auto = loiter orbit when the extra length is at "
                             "least one orbit, else S-turns (or a dogleg); loiter; sturn; none")
-    preferred_speed_mps: Optional[Positive] = Field(
+    preferred_speed_mps: Positive | None = Field(
         None, description="speed a lengthened path is sized for (m/s, clipped to the band); default mid-band")
-    lengthen_margin_mps: Optional[NonNegative] = Field(
+    lengthen_margin_mps: NonNegative | None = Field(
         None, description="lengthen when the needed speed is below v_min + this (m/s); default 10 % of the band")
     settle_tol_s: NonNegative = Field(
         2.0, description="lengthen (or shorten) only once the local disagreement is below this (s)")
     lengthen_min_early_s: NonNegative = Field(
         2.0, description="... and only when even v_min would arrive more than this early (s)")
-    replan_deviation_m: Optional[Positive] = Field(
+    replan_deviation_m: Positive | None = Field(
         None, description="re-plan the path when the vehicle is more than this off it (m); default 2 R at v_max")
     threats: list[Threat] = Field(default_factory=list, description="[{x_m, y_m, radius_m}, ...] circles (m) the "
                                                                     "paths must avoid")
     threat_margin_m: NonNegative = Field(0.0, description="extra clearance around every threat (m)")
     report_noise_m: NonNegative = Field(
         0.0, description="std of each position report per axis (m); > 0 turns the information filter on")
-    report_noise_mps: Optional[NonNegative] = Field(
+    report_noise_mps: NonNegative | None = Field(
         None, description="std of each velocity report per axis (m/s); default report_noise_m / (10 s)")
     process_noise_mps2: NonNegative = Field(2.0, description="the filter's white-acceleration model (m/s^2 rms)")
     observers: Literal["in_neighbours", "none", "all"] = Field(
         "in_neighbours", description="who reports on a vehicle besides itself: in_neighbours | none | all")
-    plan_speed_tol_mps: Optional[NonNegative] = Field(
+    plan_speed_tol_mps: NonNegative | None = Field(
         5.0, description="plan from the speed the vehicle's current plan gives for now when the measured speed is "
                          "within this of it (m/s), else from the measured speed; None: always the measured speed")
-    plan_dt_s: Optional[Positive] = Field(None, description="sample spacing of the plans (s); default T_s")
+    plan_dt_s: Positive | None = Field(None, description="sample spacing of the plans (s); default T_s")
 
     @field_validator("topology")
     @classmethod
@@ -201,7 +202,7 @@ class ArrivalOptions(_Options):
         return v
 
     @model_validator(mode="after")
-    def _consistent(self, info: ValidationInfo) -> "ArrivalOptions":
+    def _consistent(self, info: ValidationInfo) -> ArrivalOptions:
         if self.report_noise_m > 0 and self.report_noise_mps == 0:
             raise ValueError("report_noise_mps must be > 0 when report_noise_m > 0")
         vehicles = (info.context or {}).get("vehicles")

@@ -6,8 +6,9 @@ Units: m, s, m/s, m/s^2. Pure: numpy only.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 

@@ -7,16 +7,16 @@ Units: m, s, m/s, m/s^2; frame ENU (x east, y north). Pure: numpy only.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
 from planners.arrival.agent import Agent, Envelope
 from planners.arrival.lengthening import lengthen
 from planners.arrival.path import EPS, Path, turns_long_way
-from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
 from planners.arrival.routes import build_path, route_around
+from planners.arrival.speed_profile import AlongProfile, TimeModel, ramp_distance, travel_time
 
 
 @dataclass(frozen=True)

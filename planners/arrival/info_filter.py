@@ -51,7 +51,7 @@ class InformationFilter:
     t_s: float | None = None
 
     @classmethod
-    def empty(cls, q_mps2: float, eps: float = 1e-9) -> "InformationFilter":
+    def empty(cls, q_mps2: float, eps: float = 1e-9) -> InformationFilter:
         return cls(q_mps2=q_mps2, y=np.zeros(4), Y=eps * np.eye(4))
 
     def predict(self, t_s: float) -> None:

@@ -26,7 +26,7 @@ class Path:
     kind: str = "route"
 
     @classmethod
-    def from_points(cls, pts: np.ndarray, extra_m: float = 0.0, kind: str = "route") -> "Path":
+    def from_points(cls, pts: np.ndarray, extra_m: float = 0.0, kind: str = "route") -> Path:
         pts = np.asarray(pts, float)
         keep = np.concatenate([[True], np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-6])
         pts = pts[keep]

@@ -6,7 +6,7 @@ Units: m, rad; frame ENU (x east, y north). Pure: numpy only.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

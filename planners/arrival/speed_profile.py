@@ -61,8 +61,8 @@ class AlongProfile:
     D: float  # remaining length to the goal circle (m), a grid point
 
     @classmethod
-    def build(cls, path: "Path", s0: float, D: float, extend_m: float, v0: float, a_up: float, a_dn: float,
-              a_lat_mps2: float, v_floor_mps: float, step_m: float = 100.0) -> "AlongProfile":
+    def build(cls, path: Path, s0: float, D: float, extend_m: float, v0: float, a_up: float, a_dn: float,
+              a_lat_mps2: float, v_floor_mps: float, step_m: float = 100.0) -> AlongProfile:
         """Profile from arc length s0 over D (m) to the goal circle and extend_m beyond (the plan's
         horizon may run past arrival); turn limits sqrt(a_lat / curvature), never below v_floor."""
         end = D + max(extend_m, 0.0)

@@ -25,9 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from planners.dmpc.problem import FACES, Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.dmpc.reach_bounds import goal_arrival_bound
 from planners.milp.container import Budget, LpSession
-from planners.dmpc.problem import FACES, Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.milp.mip_start import extract
 
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.milp.container import INF
 from planners.dmpc.problem import FACES, Build, RowBlock, VehVars
+from planners.milp.container import INF
 
 
 def add_avoidance(bd: Build, vp: VehVars, Lb: np.ndarray, *, rq: np.ndarray | None = None,

@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.model.linear_model import simulate
 from planners.dmpc.problem import FACES, Traj, VehicleModel
-
+from planners.model.linear_model import simulate
 
 
 def candidate_from(vm: VehicleModel, prev_xs: np.ndarray, prev_us: np.ndarray, shift: int,

@@ -15,14 +15,27 @@ from typing import Any
 
 import numpy as np
 
-from planners.dmpc.avoidance import add_avoidance
 from planners.contract import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.dmpc.avoidance import add_avoidance
 from planners.dmpc.candidate import candidate_from
-from planners.dmpc.plumbing import (MilpOptions, Other, build_models, check_all, check_reachable, check_tolerance, coast,
-                             intake, online_budget, pair_bounds, plan_age, plan_tolerance,
-                             plan_to_traj, traj_to_plan)
-from planners.milp.container import Budget
+from planners.dmpc.plumbing import (
+    MilpOptions,
+    Other,
+    build_models,
+    check_all,
+    check_reachable,
+    check_tolerance,
+    coast,
+    intake,
+    online_budget,
+    pair_bounds,
+    plan_age,
+    plan_to_traj,
+    plan_tolerance,
+    traj_to_plan,
+)
 from planners.dmpc.problem import Build, Traj, add_vehicle
+from planners.milp.container import Budget
 from planners.milp.mip_start import extract, start_vector
 
 

@@ -11,7 +11,8 @@ limit is applied only when the run sets ``PlannerSetup.time_limit_s`` (pacing to
 """
 from __future__ import annotations
 
-from typing import Any, Literal, Mapping
+from collections.abc import Mapping
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
@@ -121,7 +122,7 @@ class MilpOptions(BaseModel):
         return dict(v)
 
     @classmethod
-    def parse(cls, options: Mapping[str, Any], planner: str) -> "MilpOptions":
+    def parse(cls, options: Mapping[str, Any], planner: str) -> MilpOptions:
         """Validate ``options``; a ValueError names the planner, the option and what is allowed."""
         try:
             return cls.model_validate(dict(options))

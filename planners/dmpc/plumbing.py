@@ -4,17 +4,17 @@ a sub-problem sees them, reachability errors, the intake of a PlannerInput.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from typing import Mapping
 
 import numpy as np
 
 from planners.contract import Plan, PlannerInput, PlannerSetup
-from planners.model.margins import sampled_separation
-from planners.milp.container import Budget
-from planners.dmpc.milp_options import MilpOptions
 from planners.dmpc.candidate import check_pair, check_vehicle
+from planners.dmpc.milp_options import MilpOptions
 from planners.dmpc.problem import Traj, VehicleModel, make_vehicle_model
+from planners.milp.container import Budget
+from planners.model.margins import sampled_separation
 
 
 def build_models(setup: PlannerSetup, opts: MilpOptions) -> dict[str, VehicleModel]:
@@ -171,7 +171,7 @@ class StepIntake:
     info: dict
 
 
-def intake(planner: str, inp: "PlannerInput", order, arrived_so_far: set, known_goals: Mapping[str, np.ndarray],
+def intake(planner: str, inp: PlannerInput, order, arrived_so_far: set, known_goals: Mapping[str, np.ndarray],
            models: Mapping[str, VehicleModel], G_tol: float, tol: float) -> StepIntake:
     """Arrival is judged against G (m) on the measured state; a vehicle that arrives leaves the problem
     (added to ``arrived_so_far``). A goal change out of reach mid-flight is noted, not raised."""

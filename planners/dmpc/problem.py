@@ -27,9 +27,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planners.contract import VehicleLimits
+from planners.milp.container import INF, Milp
 from planners.model.linear_model import deadbeat_gain, double_integrator, polygon, polygon_axis_extent, polygon_vertices
 from planners.model.margins import Margins, robust_margins
-from planners.milp.container import INF, Milp
 
 # Sign/axis of the four faces of the inf-norm exclusion box: s * (r_p - r_q)[axis] >= L' + b.
 FACES = ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0))
@@ -198,7 +198,7 @@ class RowBlock:
     constraints make many small rows, and adding them one at a time costs more than building them. A row
     given ``z`` is that binary's big-M row (bd.row_bin). The MILP must gain no other rows before flush()."""
 
-    def __init__(self, bd: "Build") -> None:
+    def __init__(self, bd: Build) -> None:
         self.bd = bd
         self.k = 0  # rows so far
         self._r: list[int] = []

@@ -10,15 +10,14 @@ from typing import Any
 
 import numpy as np
 
+from planners.contract import PlannerSetup, SolveStats
 from planners.dmpc.anchored import anchored_improvement, localize, own_arrival_bound, relaxed_arrival_bound
 from planners.dmpc.avoidance import add_avoidance
-from planners.contract import PlannerSetup, SolveStats
-from planners.dmpc.plumbing import Other, check_all, coast, online_budget
-from planners.milp.container import Budget, LpSession
 from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.plumbing import Other, check_all, coast, online_budget
 from planners.dmpc.problem import Build, Traj, VehicleModel, add_vehicle
+from planners.milp.container import Budget, LpSession
 from planners.milp.mip_start import extract, start_vector
-
 
 # Statuses of a sub-problem solved without fallback: proven optimal ("Optimal"), optimal within the
 # neighbourhood the MILP was restricted to (options.local_radius), the best plan so far kept because

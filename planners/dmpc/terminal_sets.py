@@ -88,9 +88,9 @@ from functools import cached_property
 
 import numpy as np
 
-from planners.model.linear_model import simulate
 from planners.dmpc.problem import Traj, VehicleModel
 from planners.dmpc.routes.lanes import Lane
+from planners.model.linear_model import simulate
 
 # Relative tolerance of the 2-D polygon geometry (vertex feasibility, parallel rows).
 _GEOM_EPS = 1e-9
@@ -126,7 +126,7 @@ class Ray:
     def d(self) -> np.ndarray:
         return self.v / self.speed
 
-    def moved_to(self, t_s: float) -> "Ray":
+    def moved_to(self, t_s: float) -> Ray:
         """The same continuation at a later time t_s (s)."""
         dt = t_s - self.t_s
         return Ray(t_s, self.r + self.v * dt, self.v, self.leave_m - self.speed * dt)

@@ -11,7 +11,13 @@ from hypothesis import strategies as st
 
 from aircraft.autopilot import DEFAULT_GAINS
 from aircraft.profile import (
-    G0_MPS2, GAIN_NAMES, Profile, ProfileError, available_profiles, load_profile, profile_from_dict,
+    G0_MPS2,
+    GAIN_NAMES,
+    Profile,
+    ProfileError,
+    available_profiles,
+    load_profile,
+    profile_from_dict,
 )
 
 
@@ -77,17 +83,23 @@ def test_unknown_key_names_file_key_and_allowed(tmp_path):
 
 
 def test_missing_bad_and_inconsistent_values(tmp_path):
-    d = _raw(); del d["stall_mps"]
-    assert "stall_mps" in _err(tmp_path, d) 
-    d = _raw(); d["v_max_mps"] = "fast"
+    d = _raw()
+    del d["stall_mps"]
+    assert "stall_mps" in _err(tmp_path, d)
+    d = _raw()
+    d["v_max_mps"] = "fast"
     assert "v_max_mps" in _err(tmp_path, d)
-    d = _raw(); d["v_min_mps"] = d["v_max_mps"] + 1
+    d = _raw()
+    d["v_min_mps"] = d["v_max_mps"] + 1
     assert "v_min_mps" in _err(tmp_path, d)
-    d = _raw(); d["f_max_mps2"] = d["f_lat_max_mps2"] + 10
+    d = _raw()
+    d["f_max_mps2"] = d["f_lat_max_mps2"] + 10
     assert "f_max_mps2" in _err(tmp_path, d)
-    d = _raw(); d["max_bank_deg"] = 89
+    d = _raw()
+    d["max_bank_deg"] = 89
     assert "max_bank_deg" in _err(tmp_path, d)
-    d = _raw(); d["gains"] = {"roll_kpp": 1.0}
+    d = _raw()
+    d["gains"] = {"roll_kpp": 1.0}
     msg = _err(tmp_path, d)
     assert "gains.roll_kpp" in msg and "roll_kp" in msg
     assert "not valid YAML" in _err(tmp_path, "name: [unclosed\n")

@@ -2,8 +2,8 @@
 feasible with it (the linear twin flown again with that bound)."""
 from pathlib import Path
 
-from harness.scenario import model as sc
 from harness.analysis.counterfactual import counterfactual
+from harness.scenario import model as sc
 from harness.sim.run_worlds import load_profiles, vehicle_limits
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-from harness.scenario import model as sc
 from harness.outputs.run_directory import execute, prepare_run_dir
+from harness.scenario import model as sc
 
 ROOT = Path(__file__).resolve().parents[2]
 

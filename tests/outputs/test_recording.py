@@ -19,9 +19,9 @@ from rerun.chunk import RrdReader
 
 from harness.analysis.separation import pair_series
 from harness.outputs.recording.recorder import RecordingError, attitude_quaternions, blueprint, write_recording
-from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult
-from harness.scenario.model import parse
 from harness.outputs.view import has_display, view
+from harness.scenario.model import parse
+from harness.sim.results import Event, PlannerStep, RunResult, Track, WorldResult
 from planners.contract import Plan, SolveStats, VehicleLimits
 
 ORIGIN = (47.0, 8.0, 400.0)  # lat, lon (deg), ground elevation (m MSL)

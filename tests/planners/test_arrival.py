@@ -19,19 +19,28 @@ from planners.arrival import (
     AlongProfile,
     ArrivalOptions,
     ArrivalPlanner,
-    effective_exchange,
-    parse_options,
     Path,
     build_path,
+    effective_exchange,
     lengthen,
+    parse_options,
     travel_time,
     turns_long_way,
     zoh_track,
 )
-from planners.contract import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState, capabilities_of,
-                           resolve_planner, validate_options)
 from planners.arrival.consensus import ConsensusAgent, DelayChannel, Message, TimedTopology, parse_topology, repair
 from planners.arrival.info_filter import InformationFilter, contribution, report_covariance
+from planners.contract import (
+    Capabilities,
+    Plan,
+    PlannerInput,
+    PlannerSetup,
+    VehicleLimits,
+    VehicleState,
+    capabilities_of,
+    resolve_planner,
+    validate_options,
+)
 from tests.arrival_driver import fly, setup_from_scenario
 
 SCEN = "scenarios/arrival4.yaml"
@@ -442,9 +451,9 @@ def test_speed_commands_never_leave_their_limits(n, data):
     for k in range(12):
         inp = PlannerInput(float(k), k, {v: VehicleState(x[:2], x[2:], float(k)) for v, x in states.items()}, goals, {}, tuple(states))
         out = pl.step(inp)
-        for v, vc in out.info["speed_cmd_mps"].items():
+        for _v, vc in out.info["speed_cmd_mps"].items():
             assert vmin - 1e-9 <= vc <= vmax + 1e-9
-        for v, plan in out.plans.items():
+        for _v, plan in out.plans.items():
             sp = np.linalg.norm(plan.velocities_mps, axis=1)
             assert sp.min() >= vmin - 2.0 and sp.max() <= vmax + 2.0
             # Along-track input (the part that changes speed) inside the acceleration limits.
@@ -730,7 +739,7 @@ def test_along_profile_is_flyable_and_monotone(gx, gy, heading, v0, vc, a_up, a_
     v = prof.speeds(vc)
     floor = np.sqrt(np.maximum(v0**2 - 2 * a_dn * prof.s, 0.0))
     # Never above the cruise speed or a turn's limit, unless the vehicle cannot have slowed yet.
-    assert np.all((v <= max(vc, v0) + 1e-6))
+    assert np.all(v <= max(vc, v0) + 1e-6)
     assert np.all((v <= prof.envelope + 1e-6) | (v <= floor + 1e-6))
     # Between grid points the speed changes no faster than the along-track limits allow.
     dv2 = np.diff(v**2)

@@ -9,11 +9,11 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from planners.dmpc.anchored import own_arrival_bound
-from planners.dmpc.reach_bounds import earliest_arrival, goal_arrival_bound
 from planners.contract import VehicleLimits
-from planners.milp.container import Budget
+from planners.dmpc.anchored import own_arrival_bound
 from planners.dmpc.problem import make_vehicle_model
+from planners.dmpc.reach_bounds import earliest_arrival, goal_arrival_bound
+from planners.milp.container import Budget
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 PAPER = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)

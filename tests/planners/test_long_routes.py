@@ -58,7 +58,7 @@ def _health(res):
 
 def _extra_path_pct(res, x0):
     out = []
-    for v, tr in res.tracks.items():
+    for _v, tr in res.tracks.items():
         p = tr.pos_m[tr.active, :2]
         flown = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
         route = float(np.linalg.norm(p[-1] - p[0]))

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 from harness.scenario import model as sc
 from harness.sim.run_worlds import run_scenario
-from planners.milp.backoff import MilpBackoff
 from planners.dmpc.subproblem import RESTING, SOLVED_STATUSES
+from planners.milp.backoff import MilpBackoff
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -4,7 +4,8 @@ model whose entries repeat a (row, column) is still solved as scipy sums it."""
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from planners.milp.container import Budget, Milp
 
@@ -12,7 +13,7 @@ from planners.milp.container import Budget, Milp
 def _random_model(rng: np.random.Generator, n_rows: int, n_cols: int, density: float, duplicates: bool) -> Milp:
     m = Milp()
     m.add_vars(n_cols, lb=-10.0, ub=10.0, cost=rng.normal(size=n_cols))
-    for i in range(n_rows):
+    for _i in range(n_rows):
         k = max(1, int(density * n_cols))
         cols = rng.choice(n_cols, size=k, replace=duplicates)
         m.add_row(cols, rng.normal(size=k), lo=-5.0, hi=5.0)

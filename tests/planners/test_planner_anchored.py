@@ -13,13 +13,13 @@ from hypothesis import strategies as st
 
 import planners.dmpc.decentralized
 from harness.sim.linear_twin import run_linear_world
-from planners.dmpc.anchored import own_arrival_bound
 from planners.contract import PlannerSetup, VehicleLimits
-from planners.dmpc.plumbing import check_all
+from planners.dmpc.anchored import own_arrival_bound
 from planners.dmpc.decentralized import DMPCPlanner
-from planners.milp.container import Budget, LpSession, Milp
 from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.plumbing import check_all
 from planners.dmpc.subproblem import OPTIMAL, SOLVED_STATUSES, solve_single
+from planners.milp.container import Budget, LpSession, Milp
 
 LIM = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)
 EXACT = {"local_radius": None, "mip_min_gain": 1}

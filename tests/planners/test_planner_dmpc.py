@@ -36,7 +36,7 @@ def test_minimum_speed_respected_in_every_plan_and_at_every_step():
         for v, plan in step.plans.items():
             speeds = np.linalg.norm(plan.velocities_mps[1:], axis=1)
             assert np.all(speeds >= 0.6 - 1e-9), f"plan of {v} at step {step.k} below V_min: {speeds.min()}"
-        for v, x in step.states.items():
+        for _v, x in step.states.items():
             assert np.linalg.norm(x[2:]) >= 0.6 - 1e-9
     assert min(m for m, _ in exact_min_separation(res, setup).values()) >= 0.8 - 1e-9
     stats = [s for step in res.steps[1:] for s in step.stats]

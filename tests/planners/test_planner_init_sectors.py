@@ -14,11 +14,11 @@ from hypothesis import strategies as st
 from harness.scenario import model as sc
 from harness.sim.run_worlds import load_profiles, run_one_world
 from planners.contract import PlannerSetup, VehicleLimits
-from planners.dmpc.plumbing import Other
-from planners.milp.container import Budget
 from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.plumbing import Other
 from planners.dmpc.problem import make_vehicle_model
 from planners.dmpc.subproblem import solve_single
+from planners.milp.container import Budget
 
 ROOT = Path(__file__).resolve().parents[2]
 # a fixed-wing-like vehicle: a speed band 0.45-0.8 m/s, so every step has minimum-speed binaries

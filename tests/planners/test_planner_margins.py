@@ -5,8 +5,13 @@ import numpy as np
 import pytest
 
 from planners.model.linear_model import deadbeat_gain, double_integrator, polygon, polygon_axis_extent, simulate
-from planners.model.margins import (norm_inf_to_2, pair_margin_centralized, pair_margin_decentralized,
-                              robust_margins, sampled_separation)
+from planners.model.margins import (
+    norm_inf_to_2,
+    pair_margin_centralized,
+    pair_margin_decentralized,
+    robust_margins,
+    sampled_separation,
+)
 
 
 @pytest.mark.parametrize("T", [0.5, 1.0, 5.0])

@@ -8,8 +8,16 @@ import numpy as np
 import pytest
 from pydantic import BaseModel
 
-from planners.contract import (Capabilities, Plan, PlannerInput, PlannerSetup, VehicleLimits, VehicleState,
-                           capabilities_of, validate_options)
+from planners.contract import (
+    Capabilities,
+    Plan,
+    PlannerInput,
+    PlannerSetup,
+    VehicleLimits,
+    VehicleState,
+    capabilities_of,
+    validate_options,
+)
 from planners.dmpc.centralized import CentralizedPlanner
 from planners.dmpc.decentralized import DMPCPlanner
 

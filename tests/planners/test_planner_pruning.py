@@ -9,11 +9,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from planners.contract import PlannerSetup, VehicleLimits
+from planners.dmpc.milp_options import MilpOptions
 from planners.dmpc.plumbing import Other, check_all
+from planners.dmpc.problem import make_vehicle_model
 from planners.dmpc.subproblem import SOLVED_STATUSES, solve_single
 from planners.milp.container import Budget, Milp
-from planners.dmpc.milp_options import MilpOptions
-from planners.dmpc.problem import make_vehicle_model
 
 LIM = VehicleLimits(v_max_mps=0.8, f_max_mps2=0.2, f_w_mps2=0.02)
 TOL = 1e-6  # the check tolerance of these problems (1e-6 of a length scale of 1 m)

@@ -4,7 +4,15 @@ from __future__ import annotations
 import numpy as np
 
 from harness.sim.linear_twin import run_linear_world
-from planners.contract import Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats, VehicleLimits, resolve_planner
+from planners.contract import (
+    Plan,
+    PlannerInput,
+    PlannerOutput,
+    PlannerSetup,
+    SolveStats,
+    VehicleLimits,
+    resolve_planner,
+)
 
 
 class StraightAtGoal:

@@ -11,15 +11,22 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planners.dmpc.reach_bounds import progress_bounds
 from planners.contract import PlannerSetup, VehicleLimits
 from planners.dmpc.plumbing import Other, pair_bounds, pair_separation
 from planners.dmpc.problem import make_vehicle_model
+from planners.dmpc.reach_bounds import progress_bounds
 from planners.dmpc.routes.lanes import Lane, offset_lane
 from planners.dmpc.routes.route_avoidance import FACES8
 from planners.dmpc.routes.route_subproblem import RouteOther, Schedule, orderings
-from planners.dmpc.terminal_sets import (Ray, _first_of_each, conflict_region, conflict_regions, exclusion_region, lane_end,
-                               speed_range)
+from planners.dmpc.terminal_sets import (
+    Ray,
+    _first_of_each,
+    conflict_region,
+    conflict_regions,
+    exclusion_region,
+    lane_end,
+    speed_range,
+)
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 T = 5.0

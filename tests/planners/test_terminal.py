@@ -11,13 +11,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from planners.contract import VehicleLimits
-from planners.model.linear_model import simulate
-from planners.milp.container import Budget, LpSession
 from planners.dmpc.problem import Build, Traj, add_vehicle, make_vehicle_model
+from planners.dmpc.reach_bounds import arrival_bound, progress_bound
 from planners.dmpc.routes.lanes import Lane, Route, offset_lane, on_lane
 from planners.dmpc.routes.route_avoidance import FACES8, NORM1
-from planners.dmpc.reach_bounds import arrival_bound, progress_bound
 from planners.dmpc.terminal_sets import Ray, conflict_region, exclusion_region, snap_to_lane, speed_range
+from planners.milp.container import Budget, LpSession
+from planners.model.linear_model import simulate
 
 C172 = VehicleLimits(v_max_mps=56.0 * math.cos(math.pi / 8), f_max_mps2=0.78, f_w_mps2=0.05, v_min_mps=44.0)
 T = 5.0
@@ -227,8 +227,8 @@ def test_route_lanes_offsets_and_cost_to_go():
 
 @pytest.mark.parametrize("n", [4, 8, 12])
 def test_unit_polygon_vertices_in_closed_form(n):
-    from planners.model.linear_model import polygon, polygon_vertices
     from planners.dmpc.reach_bounds import unit_vertices
+    from planners.model.linear_model import polygon, polygon_vertices
 
     assert np.allclose(unit_vertices(n), polygon_vertices(polygon(n), 1.0))
 
@@ -238,8 +238,8 @@ def test_an_ordering_with_one_side_left_caps_the_progress():
     first from where it can be (a* <= -2 km, at most 55 m/s), so it goes second: at 44 m/s it must not be
     past the box's near edge (9.5 km) before q has left its far edge (nu = 10.5 km, after 210 s):
     a* <= 9500 - 210 * 44 = 260 m."""
-    from planners.dmpc.routes.route_subproblem import Schedule
     from planners.dmpc.routes.route_solve import ordering_caps
+    from planners.dmpc.routes.route_subproblem import Schedule
 
     lane = _lane(90.0, origin=(-10_000.0, 0.0))
     ray = Ray(0.0, np.array([0.0, -10_000.0]), np.array([0.0, 50.0]), math.inf)

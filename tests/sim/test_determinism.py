@@ -3,10 +3,10 @@ byte apart from its ``timing`` section (the only wall-clock figures), and the sa
 another seed does not."""
 import json
 import subprocess
-
-import pytest
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERRIDES = ["planner.name=tests.user_planners:GoStraight", "simulation.duration_s=20",

@@ -3,7 +3,6 @@ from the origin, where a float32 plan exchange put the candidates 0.6-2.8 mm off
 planned against (16 candidates failed their checks with the disturbance at 0.23 of its bound)."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest

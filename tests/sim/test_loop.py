@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness.scenario import model as sc
 from harness.analysis.world_analysis import analyse_run
+from harness.scenario import model as sc
 from harness.sim.run_worlds import load_profiles, run_scenario, vehicle_limits
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -31,7 +31,7 @@ def _recompute(truth_csv: Path) -> tuple[float, float]:
             by_t[r["t_s"]][r["aircraft"]] = (float(r["x_m"]), float(r["y_m"]))
             vmax = max(vmax, float(np.hypot(float(r["vx_mps"]), float(r["vy_mps"]))))
     best = np.inf
-    for t, pos in by_t.items():
+    for _t, pos in by_t.items():
         for a, b in combinations(sorted(pos), 2):
             best = min(best, max(abs(pos[a][0] - pos[b][0]), abs(pos[a][1] - pos[b][1])))
     return best, vmax

@@ -82,7 +82,7 @@ class Route:
         return float(sum(l.length_m for l in self.lanes))
 
     @classmethod
-    def through(cls, start: np.ndarray, waypoints: np.ndarray) -> "Route":
+    def through(cls, start: np.ndarray, waypoints: np.ndarray) -> Route:
         """The route from ``start`` (2,) through ``waypoints`` (n, 2), the last being the goal (m).
         Raises ValueError when the goal is the start (no direction to fly)."""
         pts = [np.asarray(start, float).reshape(2)]

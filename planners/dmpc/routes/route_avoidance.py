@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.milp.container import INF
 from planners.dmpc.problem import Build, RowBlock, Traj, VehVars
+from planners.milp.container import INF
 
 # Integer face normals n: the half-plane n . (r_p - r_q) >= (L' + b) |n|_1.
 FACES8 = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)], float)

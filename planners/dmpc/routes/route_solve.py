@@ -17,19 +17,32 @@ from typing import Any
 import numpy as np
 
 from planners.contract import PlannerSetup, SolveStats
-from planners.dmpc.plumbing import coast
-from planners.milp.container import Budget, LpSession
-from planners.dmpc.milp_options import MilpOptions
-from planners.dmpc.problem import Traj, VehicleModel, reach_boxes
-from planners.dmpc.routes.lanes import Lane
-from planners.dmpc.routes.route_subproblem import (LATERAL_WEIGHT, Choice, RouteOther, Schedule, build, check,
-                                    cost_scale, extract, lane_of, objective, offset_cost, orderings, start)
 from planners.dmpc.anchored import own_arrival_bound, relaxed_arrival_bound
+from planners.dmpc.milp_options import MilpOptions
+from planners.dmpc.plumbing import coast
+from planners.dmpc.problem import Traj, VehicleModel, reach_boxes
 from planners.dmpc.reach_bounds import arrival_bound, earliest_arrival, progress_bound, progress_bounds
+from planners.dmpc.routes.lanes import Lane
 from planners.dmpc.routes.route_avoidance import localize8
-from planners.milp.backoff import MilpBackoff
+from planners.dmpc.routes.route_subproblem import (
+    LATERAL_WEIGHT,
+    Choice,
+    RouteOther,
+    Schedule,
+    build,
+    check,
+    cost_scale,
+    extract,
+    lane_of,
+    objective,
+    offset_cost,
+    orderings,
+    start,
+)
 from planners.dmpc.subproblem import NEIGHBOURHOOD, OPTIMAL, RESTING, SMALL_GAIN
 from planners.dmpc.terminal_sets import forward_speed, snap_to_lane
+from planners.milp.backoff import MilpBackoff
+from planners.milp.container import Budget, LpSession
 
 # Cost (steps) within which a candidate at the progress bound is kept without a model: what one step of
 # the disturbance moves the measured state (and with it the bound) ahead of the candidate, which the

@@ -19,13 +19,21 @@ import numpy as np
 
 from planners.dmpc.candidate import check_vehicle
 from planners.dmpc.plumbing import Other, pair_separation
-from planners.milp.container import INF
 from planners.dmpc.problem import Build, Traj, VehicleModel, VehVars, add_vehicle
 from planners.dmpc.routes.lanes import Lane, on_lane
-from planners.milp.mip_start import start_vector
 from planners.dmpc.routes.route_avoidance import FACES8, add_avoidance8, check_pair8, pair_ok8
-from planners.dmpc.terminal_sets import (Conflict, Ray, conflict_regions, exclusion_region, forward_speed, lane_end,
-                               snap_to_lane, speed_range)
+from planners.dmpc.terminal_sets import (
+    Conflict,
+    Ray,
+    conflict_regions,
+    exclusion_region,
+    forward_speed,
+    lane_end,
+    snap_to_lane,
+    speed_range,
+)
+from planners.milp.container import INF
+from planners.milp.mip_start import start_vector
 
 
 @dataclass
