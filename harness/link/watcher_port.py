@@ -23,6 +23,7 @@ this autopilot flies the planner's plans and nothing else. Every refusal is coun
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import harness
@@ -33,6 +34,7 @@ from harness.link.codec import text_field
 from harness.link.endpoint import Endpoint
 from harness.link.gcs_mission import MissionItem, item_message, plan_items
 from harness.link.gcs_params import Airframe, build_table
+from harness.link.settings import MAX_RATE_HZ
 from harness.link.streams import TelemetrySchedule, period_us
 
 WATCHER_LINK_ID_BASE = 128  # signing link id of aircraft i's watcher port: 128 + i (its main link is i)
@@ -59,8 +61,17 @@ _SETPOINTS = frozenset(("SET_MODE", "SET_POSITION_TARGET_LOCAL_NED", "SET_POSITI
                         "SET_ATTITUDE_TARGET", "MANUAL_CONTROL", "RC_CHANNELS_OVERRIDE", "MISSION_COUNT",
                         "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_CLEAR_ALL", "MISSION_SET_CURRENT",
                         "MISSION_WRITE_PARTIAL_LIST", "SET_HOME_POSITION", "SET_GPS_GLOBAL_ORIGIN"))
+# Commands whose first parameter is a message id.
+_ID_COMMANDS = frozenset((mav2.MAV_CMD_REQUEST_MESSAGE, mav2.MAV_CMD_SET_MESSAGE_INTERVAL,
+                          mav2.MAV_CMD_GET_MESSAGE_INTERVAL))
 _MISSION_MESSAGES = frozenset(("MISSION_COUNT", "MISSION_ITEM", "MISSION_ITEM_INT", "MISSION_CLEAR_ALL",
                                "MISSION_SET_CURRENT", "MISSION_WRITE_PARTIAL_LIST"))
+
+
+def _whole(x: float) -> int | None:
+    """A command's float parameter as the integer it carries; None for NaN, infinities and values beyond
+    int32 (a watcher's bytes are not trusted to be sane)."""
+    return int(x) if math.isfinite(x) and abs(x) < 2**31 else None
 
 
 def _name(enum: str, value: int) -> str:
@@ -208,8 +219,11 @@ class WatcherPort:
         if not self._for_me(m):
             return
         cmd = m.command
-        if cmd == mav2.MAV_CMD_REQUEST_MESSAGE:
-            reply = self._message(int(m.param1), t_s, self.state)
+        p1, p2 = _whole(m.param1), _whole(m.param2)
+        if cmd in _ID_COMMANDS and (p1 is None or (cmd == mav2.MAV_CMD_SET_MESSAGE_INTERVAL and p2 is None)):
+            self._ack(t_s, m, cmd, mav2.MAV_RESULT_DENIED)  # supported, but its parameters are not numbers
+        elif cmd == mav2.MAV_CMD_REQUEST_MESSAGE:
+            reply = self._message(p1, t_s, self.state)
             self._ack(t_s, m, cmd, mav2.MAV_RESULT_ACCEPTED if reply is not None else mav2.MAV_RESULT_UNSUPPORTED)
             if reply is not None:
                 self.send(t_s, reply)
@@ -217,9 +231,9 @@ class WatcherPort:
             self._ack(t_s, m, cmd, mav2.MAV_RESULT_ACCEPTED)
             self.send(t_s, self._message(mav2.MAVLINK_MSG_ID_AUTOPILOT_VERSION, t_s, None))
         elif cmd == mav2.MAV_CMD_SET_MESSAGE_INTERVAL:
-            self._ack(t_s, m, cmd, self._set_interval(t_s, m, int(m.param1), int(m.param2)))
+            self._ack(t_s, m, cmd, self._set_interval(t_s, m, p1, p2))
         elif cmd == mav2.MAV_CMD_GET_MESSAGE_INTERVAL:
-            msg_id = int(m.param1)
+            msg_id = p1
             sched = self.schedule if msg_id in PORT_MESSAGE_IDS else self.v.schedule
             self._ack(t_s, m, cmd, mav2.MAV_RESULT_ACCEPTED)
             self.send(t_s, self.ep.mav.message_interval_encode(msg_id, sched.message_interval_us(msg_id)))
@@ -278,13 +292,17 @@ class WatcherPort:
         if i is None:
             return  # an unknown name gets no answer (as ArduPilot)
         p = self.params.params[i]
-        if p.set is None:
+        value = float(m.param_value)
+        if p.set is None or not 0.0 <= value <= MAX_RATE_HZ:
             self._refuse(f"PARAM_SET:{name}")
-            text = f"{name}: needs link.watcher.control" if name.startswith("SR1_") else f"{name}: read-only"
+            if p.set is not None:
+                text = f"{name}: 0..{MAX_RATE_HZ:g} Hz"
+            else:
+                text = f"{name}: needs link.watcher.control" if name.startswith("SR1_") else f"{name}: read-only"
             self.send(t_s, self.ep.mav.statustext_encode(mav2.MAV_SEVERITY_WARNING, text.encode()[:50]))
         else:
-            p.set(float(m.param_value))
-            self._changed(t_s, m, f"PARAM_SET:{name}", float(m.param_value))
+            p.set(value)
+            self._changed(t_s, m, f"PARAM_SET:{name}", value)
         self.send(t_s, self.params.value_message(self.ep.mav, i))  # the value now, changed or not
 
     def _set_stream_param(self, stream: int, hz: float) -> None:

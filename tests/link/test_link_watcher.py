@@ -320,3 +320,39 @@ def test_without_a_mirror_link_watcher_telemetry_puts_gps_in_the_tlog_for_pymavl
     gpx = (tmp_path / "link.tlog.gpx").read_text()
     lats = [float(x) for x in re.findall(r'<trkpt lat="([0-9.]+)"', gpx)]
     assert n == len(lats) > 10 and all(abs(la - ORIGIN.lat_deg) < 1e-4 for la in lats)
+
+
+def test_nonsense_from_a_watcher_is_refused_and_never_stops_the_run():
+    w = Watcher()
+    net = _network(w, control=True)
+    nan, inf = float("nan"), float("inf")
+    try:
+        _fly(net, w, 1.0)
+        w.send(_cmd(1, mav2.MAV_CMD_REQUEST_MESSAGE, nan), _cmd(1, mav2.MAV_CMD_SET_MESSAGE_INTERVAL, 33, inf),
+               _cmd(1, mav2.MAV_CMD_GET_MESSAGE_INTERVAL, -inf), _cmd(1, mav2.MAV_CMD_REQUEST_MESSAGE, 3e9),
+               _cmd(1, mav2.MAV_CMD_SET_MESSAGE_INTERVAL, 424242, 1000), _cmd(1, 31999),
+               lambda m: m.param_set_encode(1, 1, b"SR1_POSITION", nan, mav2.MAV_PARAM_TYPE_REAL32),
+               lambda m: m.param_set_encode(1, 1, b"SR1_EXTRA1", -4.0, mav2.MAV_PARAM_TYPE_REAL32),
+               lambda m: m.param_set_encode(1, 1, b"NO_SUCH_PARAM", 1.0, mav2.MAV_PARAM_TYPE_REAL32),
+               lambda m: m.param_request_read_encode(1, 1, b"", 9999),
+               lambda m: m.mission_request_int_encode(1, 1, 9999, 0))
+        _fly(net, w, 2.0, 1.025, None)
+        net.close()
+        got = w.take()
+    finally:
+        net.close()
+        w.close()
+    acks = [(a.command, a.result) for a in _of(got, "COMMAND_ACK", 1)]
+    assert acks == [(mav2.MAV_CMD_REQUEST_MESSAGE, mav2.MAV_RESULT_DENIED),
+                    (mav2.MAV_CMD_SET_MESSAGE_INTERVAL, mav2.MAV_RESULT_DENIED),
+                    (mav2.MAV_CMD_GET_MESSAGE_INTERVAL, mav2.MAV_RESULT_DENIED),
+                    (mav2.MAV_CMD_REQUEST_MESSAGE, mav2.MAV_RESULT_DENIED),
+                    (mav2.MAV_CMD_SET_MESSAGE_INTERVAL, mav2.MAV_RESULT_FAILED),  # a message it never sends
+                    (31999, mav2.MAV_RESULT_UNSUPPORTED)]
+    assert net.vehicle_rates("A1") == net.vehicle_rates("A2")  # nothing changed, control or not
+    s = net.stats()["watcher"]
+    assert s["changes_accepted"] == 0
+    assert s["aircraft"]["A1"]["refused"] == {"PARAM_SET:SR1_EXTRA1": 1, "PARAM_SET:SR1_POSITION": 1}
+    assert [m.type for m in _of(got, "MISSION_ACK", 1)] == [mav2.MAV_MISSION_INVALID_SEQUENCE]
+    values = {codec.text_field(v.param_id): v.param_value for v in _of(got, "PARAM_VALUE", 1)}
+    assert values == {"SR1_POSITION": 5.0, "SR1_EXTRA1": 10.0}  # unchanged; nothing for the unknown ones
