@@ -51,7 +51,7 @@ from harness.link.ground import GroundLink
 from harness.link.mirror import UdpMirror
 from harness.link.pacing import WallClockPacer
 from harness.link.routing import Router
-from harness.link.settings import TELEMETRY, load_signing_key, validate_link_settings
+from harness.link.settings import TELEMETRY, load_signing_key, parse_udpout, validate_link_settings
 from harness.link.stats import PlanLag, channel_sections, trust_section
 from harness.link.streams import period_us
 from harness.link.tlog import GroundRecord, TlogWriter
@@ -117,13 +117,14 @@ class MavLinkNetwork:
                         for i, (s, aid) in enumerate(zip(sysids, ids))]
         self._lags = [PlanLag() for _ in ids]
         mirror = mirror if mirror is not None else cfg.mirror
-        self._mirror = UdpMirror(mirror) if mirror else None
-        tlog = TlogWriter(Path(tlog_path)) if tlog_path is not None else None
-        self._record = GroundRecord(tlog, self._mirror)
-        self._router = Router(self._vehicles, self._ground, transport, self._record, self._lags)
-        self._route_watcher = (self._mirror is not None) if route_watcher is None else bool(route_watcher)
         self._watcher = _watcher_settings(cfg)
-        self._attach_ports(origin3, airframes or {})
+        self._mirror, self._vehicle_mirrors = _open_mirrors(mirror, self._watcher[2], len(ids))
+        watched = self._mirror is not None or bool(self._vehicle_mirrors)
+        tlog = TlogWriter(Path(tlog_path)) if tlog_path is not None else None
+        self._record = GroundRecord(tlog, self._mirror, self._vehicle_mirrors)
+        self._router = Router(self._vehicles, self._ground, transport, self._record, self._lags)
+        self._route_watcher = watched if route_watcher is None else bool(route_watcher) and watched
+        self._attach_ports(origin3, airframes or {}, watched)
         self._pacer = WallClockPacer() if (realtime or cfg.realtime) else None
         self._next_gcs_hb_us = 0
         self._retry_at_s = math.inf
@@ -139,15 +140,17 @@ class MavLinkNetwork:
     def transport(self) -> Transport:
         return self._transport
 
-    def _attach_ports(self, origin3: tuple[float, float, float], airframes: Mapping[str, Airframe]) -> None:
+    def _attach_ports(self, origin3: tuple[float, float, float], airframes: Mapping[str, Airframe],
+                      watched: bool) -> None:
         """A watcher port on every aircraft when a watcher can be answered or its telemetry is wanted."""
-        control, telemetry = self._watcher
-        streams = (self._mirror is not None) if telemetry is None else telemetry
-        if not (streams or (self._route_watcher and self._mirror is not None)):
+        control, telemetry, _ = self._watcher
+        streams = watched if telemetry is None else telemetry
+        if not (streams or self._route_watcher):
             return
+        add = self._record.add
         for v in self._vehicles:
-            v.attach_port(WatcherPort(v, self._key, self._record.add, origin3, airframes.get(v.aircraft_id),
-                                      control, streams))
+            v.attach_port(WatcherPort(v, self._key, lambda t, d, i=v.index: add(t, d, i), origin3,
+                                      airframes.get(v.aircraft_id), control, streams))
 
     def _i(self, where: str, aircraft_id: str) -> int:
         try:
@@ -288,6 +291,8 @@ class MavLinkNetwork:
             self._next_gcs_hb_us += GCS_HEARTBEAT_PERIOD_US * (1 + (t_us - self._next_gcs_hb_us) // GCS_HEARTBEAT_PERIOD_US)
         if self._mirror is not None:
             self._router.from_watcher(t_s, self._mirror.poll(), self._route_watcher)
+        for i, m in enumerate(self._vehicle_mirrors):
+            self._router.from_watcher(t_s, m.poll(), self._route_watcher, only=i)
         self._router.deliver(t_s)
         if t_s >= self._retry_at_s:  # after the deliveries: an echo arriving now cancels the retry
             self._retransmit_plans(t_s)
@@ -336,18 +341,24 @@ class MavLinkNetwork:
         if tl is not None:
             out["tlog"] = {"path": str(tl.path), "packets": tl.records, "bytes": tl.bytes}
         out["watcher"] = self._watcher_stats()
-        if self._mirror is not None:
-            out["mirror"] = {"spec": self._mirror.spec, "datagrams": self._mirror.datagrams,
-                             "send_errors": self._mirror.errors, "from_watcher": dict(self._router.watcher_messages),
+        if self._mirror is not None or self._vehicle_mirrors:
+            out["mirror"] = {"from_watcher": dict(self._router.watcher_messages),
                              "routed_to_aircraft": self._router.watcher_routed}
+            if self._mirror is not None:
+                out["mirror"].update(spec=self._mirror.spec, datagrams=self._mirror.datagrams,
+                                     send_errors=self._mirror.errors)
+            if self._vehicle_mirrors:
+                out["mirror"]["vehicle_ports"] = {
+                    aid: {"spec": m.spec, "datagrams": m.datagrams, "send_errors": m.errors}
+                    for aid, m in zip(self.ids, self._vehicle_mirrors)}
         return out
 
     def _watcher_stats(self) -> dict:
         """What watchers asked and got, per aircraft; ``reproducible`` is False once one changed the flight."""
-        control, _ = self._watcher
+        control = self._watcher[0]
         ports = {aid: v.port.stats() for aid, v in zip(self.ids, self._vehicles) if v.port is not None}
         changes = sum(len(p["changes"]) for p in ports.values())
-        return {"routed": self._route_watcher and self._mirror is not None, "ports": bool(ports),
+        return {"routed": self._route_watcher, "ports": bool(ports),
                 "control": control, "changes_accepted": changes, "reproducible": changes == 0,
                 "refused": sum(sum(p["refused"].values()) for p in ports.values()), "aircraft": ports}
 
@@ -368,7 +379,22 @@ class MavLinkNetwork:
         self.close()
 
 
-def _watcher_settings(cfg) -> tuple[bool, bool | None]:
-    """(control, telemetry) of ``link.watcher`` (absent: off, automatic)."""
+def _watcher_settings(cfg) -> tuple[bool, bool | None, str | None]:
+    """(control, telemetry, ports) of ``link.watcher`` (absent: off, automatic, none)."""
     w = getattr(cfg, "watcher", None)
-    return (False, None) if w is None else (bool(w.control), w.telemetry)
+    return (False, None, None) if w is None else (bool(w.control), w.telemetry, w.ports)
+
+
+def _open_mirrors(fleet: str | None, ports: str | None, n: int) -> tuple[UdpMirror | None, list[UdpMirror]]:
+    """The fleet's mirror and, with ``ports`` (udpout:HOST:PORT), one mirror per aircraft on PORT + i;
+    a socket that cannot be opened closes those already open and raises."""
+    opened: list[UdpMirror] = []
+    try:
+        if ports:
+            host, port = parse_udpout(ports, "link.watcher.ports")
+            opened = [UdpMirror(f"udpout:{host}:{port + i}") for i in range(n)]
+        return (UdpMirror(fleet) if fleet else None), opened
+    except ValueError:
+        for m in opened:
+            m.close()
+        raise

@@ -43,7 +43,7 @@ class Router:
 
     def ground_send(self, t_s: float, index: int, data: bytes) -> None:
         """The ground sends ``data`` to aircraft ``index`` at t_s (s): recorded, then on the uplink."""
-        self.record.add(t_s, data, mirror=False)
+        self.record.add(t_s, data)  # the tlog only: the harness's own GCS is not mirrored
         self.transport.send(t_s, self.grounds[index].up, data)
 
     def deliver(self, t_s: float) -> None:
@@ -62,7 +62,7 @@ class Router:
             self.lags[i].flown(t_s, pid)
 
     def _to_ground(self, t_s: float, i: int, data: bytes) -> None:
-        self.record.add(t_s, data)  # every byte the ground got, corrupt ones too (mavlogdump shows BAD_DATA)
+        self.record.add(t_s, data, i)  # every byte the ground got, corrupt ones too (mavlogdump shows BAD_DATA)
         g = self.grounds[i]
         route, heard = g.receive(t_s, data)
         if heard is not None:
@@ -74,9 +74,9 @@ class Router:
                     g.coord_forwarded += 1
                     self.transport.send(t_s, other.up, data)
 
-    def from_watcher(self, t_s: float, datagrams: Sequence[bytes], route: bool) -> None:
+    def from_watcher(self, t_s: float, datagrams: Sequence[bytes], route: bool, only: int | None = None) -> None:
         """Count (and if ``route``, record and deliver at t_s to the watcher ports) what a watching
-        ground station sent."""
+        ground station sent; ``only``: the index of the one aircraft its port shows (None: the fleet's)."""
         p = self._watcher_parser
         for dg in datagrams:
             try:
@@ -90,8 +90,10 @@ class Router:
                     continue
                 target = getattr(m, "target_system", 0)
                 targets = self.vehicles if target == 0 else [v for v in (self._by_sysid.get(target),) if v is not None]
+                if only is not None:
+                    targets = [v for v in targets if v.index == only]
                 raw = bytes(m.get_msgbuf())
-                self.record.add(t_s, raw, mirror=False)
+                self.record.add(t_s, raw)
                 for v in targets:
                     if v.port is not None:
                         self.watcher_routed += 1

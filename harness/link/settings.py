@@ -78,6 +78,13 @@ def validate_link_settings(link: Any, aircraft_count: int | None = None, tick_hz
             raise ValueError(f"link.watcher.control={control!r}: expected true or false (default false)")
         if telemetry is not None and not isinstance(telemetry, bool):
             raise ValueError(f"link.watcher.telemetry={telemetry!r}: expected true, false or null (null: with a mirror)")
+        ports = _get(watcher, "ports")
+        if ports is not None:
+            _, port = resolve_udpout(ports, "link.watcher.ports")
+            last = port + (aircraft_count or 1) - 1
+            if last > 65535:
+                raise ValueError(f"link.watcher.ports={ports!r}: aircraft i listen on port + i, up to {last}; "
+                                 f"expected a port <= {65536 - (aircraft_count or 1)}")
 
 
 def _check_rates(rates: Any, tick_hz: float | None) -> None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import struct
+from collections.abc import Sequence
 from pathlib import Path
 
 from harness.link import codec
@@ -54,25 +55,31 @@ class TlogWriter:
 
 class GroundRecord:
     """Every packet the ground sent (stamped on sending) or received (stamped on arrival), to the tlog
-    and the mirror, in time order. The mirror gets only what the aircraft sent (``mirror=False`` for
-    the rest): a watcher must see the aircraft, not the harness's own ground station as one more
-    system (MAVSDK lists every system it hears, and its default identity is the harness's 245/190).
+    and the mirrors, in time order. The mirrors get only what the aircraft sent (a record's ``source``,
+    the aircraft's index; None for the rest): a watcher must see the aircraft, not the harness's own
+    ground station as one more system (MAVSDK lists every system it hears, and its default identity is
+    the harness's 245/190). ``mirror`` gets every aircraft's packets, ``vehicle_mirrors[i]`` (if any)
+    aircraft i's only.
 
     A plan sent at t is recorded before the telemetry that arrived just before t is delivered, so
     records are buffered and written in stamp order up to the time the link has reached.
     """
 
-    def __init__(self, tlog: TlogWriter | None, mirror: UdpMirror | None) -> None:
+    def __init__(self, tlog: TlogWriter | None, mirror: UdpMirror | None,
+                 vehicle_mirrors: Sequence[UdpMirror] = ()) -> None:
         self.tlog = tlog
         self.mirror = mirror
-        self._records: list[tuple[int, int, bytes, bool]] = []  # (usec, n, bytes, to the mirror)
+        self.vehicle_mirrors = list(vehicle_mirrors)
+        self._records: list[tuple[int, int, bytes, int | None]] = []  # (usec, n, bytes, source)
         self._n = 0
+        self._off = tlog is None and mirror is None and not self.vehicle_mirrors
 
-    def add(self, t_s: float, data: bytes, mirror: bool = True) -> None:
-        """Record ``data`` at t_s (s); ``mirror``: send it to the live mirror too."""
-        if self.tlog is None and self.mirror is None:
+    def add(self, t_s: float, data: bytes, source: int | None = None) -> None:
+        """Record ``data`` at t_s (s); ``source``: the index of the aircraft that sent it (mirrored),
+        None for the tlog only."""
+        if self._off:
             return
-        self._records.append((codec.tlog_usec(t_s), self._n, data, mirror))
+        self._records.append((codec.tlog_usec(t_s), self._n, data, source))
         self._n += 1
 
     def flush(self, upto_s: float, to_disk: bool = False) -> None:
@@ -85,12 +92,15 @@ class GroundRecord:
             k = len(r)
             if r[-1][0] > upto:
                 k = next(i for i, rec in enumerate(r) if rec[0] > upto)
-            tl, mi = self.tlog, self.mirror
-            for usec, _, data, to_mirror in r[:k]:
+            tl, mi, vm = self.tlog, self.mirror, self.vehicle_mirrors
+            for usec, _, data, source in r[:k]:
                 if tl is not None:
                     tl.write(usec, data)
-                if mi is not None and to_mirror:
-                    mi.write(data)
+                if source is not None:
+                    if mi is not None:
+                        mi.write(data)
+                    if vm:
+                        vm[source].write(data)
             del r[:k]
         if to_disk and self.tlog is not None:
             self.tlog.flush()
@@ -101,3 +111,5 @@ class GroundRecord:
             self.tlog.close()
         if self.mirror is not None:
             self.mirror.close()
+        for m in self.vehicle_mirrors:
+            m.close()

@@ -264,6 +264,9 @@ class Watcher(_Strict):
     # the ground-station telemetry (GPS_RAW_INT, HOME_POSITION, ...) on each aircraft's watcher port;
     # None: only when a mirror is configured
     telemetry: bool | None = None
+    # udpout:HOST:PORT: besides the fleet's mirror, aircraft i alone on PORT + i (as SITL instances offer
+    # one port each), for ground stations that attach to a single vehicle
+    ports: str | None = Field(default=None, max_length=300)
 
 
 class Link(_Strict):

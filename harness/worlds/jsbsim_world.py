@@ -237,11 +237,12 @@ def build_jsbsim_world(scn, profiles: Mapping[str, Any], turbulence_seeds: Seque
 
         tlog = (run_dir / "link.tlog") if (run_dir is not None and scn.outputs.tlog) else None
         mirror = mirror or scn.link.mirror
-        # With a mirror, what a watching ground station sends reaches the aircraft's watcher ports (their
-        # answers never change the flight); the airframes fill their parameter sets and missions.
+        # With a mirror (--mavlink, link.mirror or link.watcher.ports), what a watching ground station
+        # sends reaches the aircraft's watcher ports (their answers never change the flight); the airframes
+        # fill their parameter sets and missions.
         airframes = {a.id: Airframe(profiles[a.id], autopilots[a.id].gains, a.altitude_m) for a in scn.aircraft}
         link = MavLinkNetwork(scn.link, scn.ordered_ids(), scn.origin, link_rng, tlog, mirror=mirror,
-                              realtime=realtime or scn.link.realtime, route_watcher=bool(mirror),
+                              realtime=realtime or scn.link.realtime, route_watcher=True,
                               airframes=airframes)
     altitude = {a.id: a.altitude_m - scn.origin.alt_m for a in scn.aircraft}
     gusts: dict[str, list] = {}

@@ -13,11 +13,12 @@ import time
 
 import numpy as np
 import pymap3d
+import pytest
 
 import harness
 from aircraft.autopilot import DEFAULT_GAINS
 from aircraft.profile import load_profile
-from harness.link import G2V, V2G, MavLinkNetwork, codec
+from harness.link import G2V, V2G, MavLinkNetwork, codec, validate_link_settings
 from harness.link import gcs_messages as gm
 from harness.link import mavlink_dialect as mav2
 from harness.link.gcs_params import Airframe
@@ -356,3 +357,63 @@ def test_nonsense_from_a_watcher_is_refused_and_never_stops_the_run():
     assert [m.type for m in _of(got, "MISSION_ACK", 1)] == [mav2.MAV_MISSION_INVALID_SEQUENCE]
     values = {codec.text_field(v.param_id): v.param_value for v in _of(got, "PARAM_VALUE", 1)}
     assert values == {"SR1_POSITION": 5.0, "SR1_EXTRA1": 10.0}  # unchanged; nothing for the unknown ones
+
+
+def _consecutive_watchers(n: int) -> list[Watcher]:
+    """n watchers on consecutive loopback ports (as the per-vehicle ports are)."""
+    for _ in range(50):
+        first = Watcher()
+        base = first.sock.getsockname()[1]
+        ws = [first]
+        try:
+            for i in range(1, n):
+                w = Watcher()
+                w.sock.close()
+                w.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                w.sock.bind(("127.0.0.1", base + i))
+                w.sock.setblocking(False)
+                ws.append(w)
+            return ws
+        except OSError:
+            for w in ws:
+                w.close()
+    raise RuntimeError("no consecutive free UDP ports")
+
+
+def test_per_vehicle_ports_show_one_aircraft_each_and_route_to_it_only():
+    ws = _consecutive_watchers(2)
+    base = ws[0].sock.getsockname()[1]
+    prof = load_profile("c172p")
+    net = MavLinkNetwork(Link(watcher={"ports": f"udpout:127.0.0.1:{base}"}), list(IDS), ORIGIN,
+                         np.random.default_rng(3), None, airframes={a: Airframe(prof, DEFAULT_GAINS, ALT_MSL) for a in IDS})
+    for w, m in zip(ws, net._vehicle_mirrors):
+        w.peer = m.local_address
+    try:
+        _fly(net, None, 1.0)
+        for w in ws:  # each asks every system (broadcast) and aircraft 1 by name
+            w.send(lambda m: m.param_request_read_encode(0, 0, b"SYSID_THISMAV", -1),
+                   lambda m: m.param_request_read_encode(1, 1, b"HRN_ALT", -1))
+        _fly(net, None, 2.0, 1.025, None)
+        net.close()
+        got = [w.take() for w in ws]
+    finally:
+        net.close()
+        for w in ws:
+            w.close()
+    for i, g in enumerate(got):
+        assert {m.get_srcSystem() for m in g} == {i + 1}  # its own aircraft only, on its own port
+        assert _of(g, "GPS_RAW_INT") and _of(g, "GLOBAL_POSITION_INT") and _of(g, "HEARTBEAT")
+    assert [codec.text_field(v.param_id) for v in _of(got[0], "PARAM_VALUE")] == ["SYSID_THISMAV", "HRN_ALT"]
+    assert [codec.text_field(v.param_id) for v in _of(got[1], "PARAM_VALUE")] == ["SYSID_THISMAV"]  # not aircraft 1's
+    s = net.stats()
+    assert set(s["mirror"]["vehicle_ports"]) == set(IDS) and "spec" not in s["mirror"]
+    assert s["mirror"]["vehicle_ports"]["A2"]["spec"] == f"udpout:127.0.0.1:{base + 1}"
+    assert s["mirror"]["routed_to_aircraft"] == 3 and s["watcher"]["routed"]
+
+
+def test_per_vehicle_ports_beyond_65535_are_refused_with_the_key_named():
+    with pytest.raises(ValueError, match=r"^link\.watcher\.ports='udpout:127\.0\.0\.1:65535': aircraft i listen "
+                                         r"on port \+ i, up to 65536; expected a port <= 65534$"):
+        validate_link_settings(Link(watcher={"ports": "udpout:127.0.0.1:65535"}), aircraft_count=2)
+    with pytest.raises(ValueError, match=r"^link\.watcher\.ports='tcp:x': expected udpout:HOST:PORT"):
+        validate_link_settings(Link(watcher={"ports": "tcp:x"}), aircraft_count=2)
