@@ -46,6 +46,9 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a scenario value, e.g. --set planner.T_s=3 (value parsed as YAML)")
     r.add_argument("--mavlink", default=None, metavar="udpout:HOST:PORT", help="mirror the link to a ground station")
+    r.add_argument("--mavlink-control", action="store_true",
+                   help="let a ground station on the mirror change the rates the planner reads (link.watcher.control: "
+                        "each change logged, the run then not reproducible from its seed)")
     r.add_argument("--realtime", action="store_true", help="pace the JSBSim world to the wall clock")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--overwrite", action="store_true", help="clear a non-empty --out directory first")
@@ -85,7 +88,8 @@ def cmd_run(args) -> int:
         # A module the user trusts is looked for where they are, as `python -m` would (the installed
         # `harness` script's path holds only its own directory); a spawned linear twin inherits sys.path.
         sys.path.insert(0, os.getcwd())
-    scn = load(args.scenario, args.set, tuple(args.trust_planner))
+    sets = args.set + (["link.watcher.control=true"] if args.mavlink_control else [])
+    scn = load(args.scenario, sets, tuple(args.trust_planner))
     preflight(scn, args.scenario, args.mavlink)  # nothing runs or is written before the input is known good
     if args.dry_run:
         print(f"{args.scenario}: valid ({len(scn.aircraft)} aircraft, planner {scn.planner.name})")
