@@ -2,7 +2,7 @@
 'flight-harness[gcs]'``) connected to the live mirror of cross5 sees exactly the five aircraft,
 identifies them, downloads their parameters and their missions (the plans they fly, checked against the
 plans in the run's tlog), names their flight mode, finds them healthy, at home and with GPS, and sets
-a rate, which takes effect (the run allows it with link.watcher.control) and is logged in the report."""
+a rate, which takes effect (the run allows it: --mavlink-control, link.watcher.control) and is logged in the report."""
 from __future__ import annotations
 
 import json
@@ -80,7 +80,7 @@ def test_mavsdk_reads_and_sets_what_a_ground_station_needs_on_a_realtime_cross5(
         run = subprocess.Popen(
             [sys.executable, "-m", "harness.cli", "run", "--exit-zero", str(ROOT / "scenarios/cross5.yaml"), "--world", "jsbsim",
              "--realtime", "--mavlink", f"udpout:127.0.0.1:{port}", "--quiet", "--out", str(tmp_path / "run"),
-             "--set", "simulation.duration_s=40", "--set", "link.watcher.control=true",
+             "--set", "simulation.duration_s=40", "--mavlink-control",
              "--set", "outputs.recording=false", "--set", "outputs.plots=false"],
             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         end = time.monotonic() + 90.0
