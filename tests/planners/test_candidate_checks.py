@@ -3,8 +3,9 @@
 import numpy as np
 
 from planners.contract import VehicleLimits
-from planners.dmpc.candidate import check_vehicle
+from planners.dmpc.candidate import candidate_from, check_vehicle
 from planners.dmpc.problem import Traj, make_vehicle_model
+from planners.model.linear_model import double_integrator
 
 # F = 1 m/s^2, V = 10 m/s, F_w small: the margins are far below the 5 m/s^2 and 20 m/s used here
 VM = make_vehicle_model("a", VehicleLimits(v_max_mps=10.0, f_max_mps2=1.0, f_w_mps2=0.01), 1.0, 5)
@@ -49,3 +50,42 @@ def test_the_terminal_box_is_checked_at_the_arrival_step():
     assert len(out) == 1 and out[0].startswith("terminal box at step 3:")
     tr.xs[3, :2] = [0.985, 0.0]
     assert check_vehicle(VM, tr, GOAL, 1.0, 1e-6) == []
+
+
+def test_the_candidate_absorbs_any_state_error_in_two_steps():
+    """Deadbeat (L_K^2 = 0): from the third state on the shifted candidate is back on the previous plan,
+    and its inputs from the third on are the previous plan's own."""
+    A, B = double_integrator(VM.T_s)
+    prev_us = np.array([[0.1, -0.2], [0.3, 0.0], [-0.1, 0.1], [0.0, 0.2], [0.2, 0.2]])
+    prev_xs = [np.array([0.0, 0.0, 5.0, 1.0])]
+    for u in prev_us:
+        prev_xs.append(A @ prev_xs[-1] + B @ u)
+    prev_xs = np.array(prev_xs)
+    e = np.array([0.7, -0.4, 0.3, 0.25])  # any error: position and velocity
+    tr = candidate_from(VM, prev_xs, prev_us, 1, prev_xs[1] + e)
+    assert tr.us.shape == (4, 2) and np.allclose(tr.xs[0], prev_xs[1] + e)
+    assert np.abs(tr.xs[1] - prev_xs[2]).max() > 0.1  # one step is not enough
+    assert np.allclose(tr.xs[2:], prev_xs[3:], atol=1e-9)
+    assert np.allclose(tr.us[2:], prev_us[3:], atol=1e-12)
+    assert candidate_from(VM, prev_xs, prev_us, 5, prev_xs[5]) is None  # no steps left
+
+
+# The tightened bounds from step 2 on, worked by hand for T = 1 s, F_w = 0.01 m/s^2 (deadbeat K B = -2,
+# K L_K B = 1; S B = T, S L_K B = -T; box images' 2-norms): force d = 3 sqrt(2) F_w, speed c = 2 sqrt(2) T F_w.
+D2, C2, TOL = 3 * 2**0.5 * 0.01, 2 * 2**0.5 * 0.01, 1e-3
+
+
+def test_the_check_tolerance_is_a_slack_not_a_tightening():
+    face = VM.G[0]  # a unit face normal of the polygons: the component along it is what the face bounds
+    for f, ok in ((1.0 - D2 + TOL / 2, True), (1.0 - D2 + 2 * TOL, False)):
+        us = np.zeros((3, 2))
+        us[2] = f * face
+        assert (check_vehicle(VM, _traj(us), GOAL, 1.0, TOL) == []) is ok, f
+    for v, ok in ((10.0 - C2 + TOL / 2, True), (10.0 - C2 + 2 * TOL, False)):
+        speeds = np.zeros((4, 2))
+        speeds[2] = v * face
+        assert (check_vehicle(VM, _traj(np.zeros((3, 2)), speeds), GOAL, 1.0, TOL) == []) is ok, v
+    for r, ok in ((1.0 - 0.01 + TOL / 2, True), (1.0 - 0.01 + 2 * TOL, False)):  # a(3) = T^2 F_w
+        tr = _traj(np.zeros((3, 2)))
+        tr.xs[3, :2] = [r, 0.0]
+        assert (check_vehicle(VM, tr, GOAL, 1.0, TOL) == []) is ok, r
