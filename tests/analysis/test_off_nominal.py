@@ -5,8 +5,9 @@ Every expected value is worked out by hand in the test (closed forms of a parabo
 disturbances), never taken from the code under test."""
 import numpy as np
 
-from harness.analysis.audit import disturbance_series
+from harness.analysis.audit import disturbance_audit, disturbance_series
 from harness.analysis.separation import intersample_lower_bound
+from harness.analysis.verdict import BrokenAssumption, broken_assumptions, decide
 from harness.analysis.world_analysis import AnalysisContext, analyse
 from harness.sim.results import PlannerStep, Track, WorldResult
 from planners.contract import Plan, SolveStats, VehicleLimits
@@ -99,3 +100,54 @@ def test_predicted_plans_break_the_exchange_assumption_in_the_verdict():
     # 100 m apart (L = 500 m): lost; with the older plan flown, an assumption broke, not the planner
     assert analyse(_exchange_world(0.0, 100.0), _ctx()).verdict.verdict == "lost_assumptions_held"
     assert analyse(_exchange_world(0.0, 100.0, predicted_at=1), _ctx()).verdict.verdict == "lost_assumption_broke"
+
+
+def test_every_broken_assumption_is_named_with_its_first_occurrence():
+    """A hand-built run that breaks each assumption once (or twice) at known times: the list names each,
+    in order, with its count, first time, vehicle and phase (a, b in the problem from t = 0)."""
+    lim = {"a": VehicleLimits(60, 2, 0.3, v_min_mps=40.0)}
+    series = {"a": {"t_s": np.array([0.0, 5.0, 10.0, 15.0]), "ratio": np.array([0.5, 0.5, 2.0, 3.0]),
+                    "w_inf_mps2": np.array([0.15, 0.15, 0.6, 0.9]), "speed_mps": np.array([50.0, 50.0, 35.0, 30.0]),
+                    "accel_inf_mps2": np.zeros(4), "phase": ["start-up", "in flight", "in flight", "in flight"]}}
+    aud = disturbance_audit(series, lim)
+
+    def stats(k, **flags):
+        return [SolveStats(v, k, 0.0, "Optimal", **flags.get(v, {})) for v in ("a", "b")]
+
+    plans = {v: _plan(v, 0.0, [[0.0, 0.0]]) for v in ("a", "b")}
+    steps = [PlannerStep(0, 0.0, {}, plans, stats(0, a={"infeasible": True}), info={"start": {"message": "boxed in"}},
+                         active=("a", "b")),
+             PlannerStep(1, 5.0, {}, {}, [], active=("a", "b"), skipped=True),
+             PlannerStep(2, 10.0, {}, plans, stats(2, b={"candidate_feasible": False}), active=("a", "b"), stale=("a",)),
+             PlannerStep(3, 15.0, {}, plans, stats(3), active=("a", "b"), predicted=("b",)),
+             PlannerStep(4, 20.0, {}, {}, [], active=("a", "b"), final=True)]
+    got = [(b.assumption, b.count, b.first_t_s, b.vehicle, b.phase) for b in
+           broken_assumptions(WorldResult("jsbsim", {}, steps), aud, T)]
+    assert got == [("a feasible start", 1, 0.0, "a", "start-up"),
+                   ("disturbance bound F_w", 2, 10.0, "a", "in flight"),
+                   ("speed band (below_v_min)", 2, 10.0, "a", "in flight"),
+                   ("sub-problem feasibility", 1, 0.0, "a", "start-up"),
+                   ("candidate feasibility", 1, 10.0, "b", "in flight"),
+                   ("every planner step runs", 1, 5.0, None, None),
+                   ("fresh states", 1, 10.0, "a", "in flight"),
+                   ("plans exchanged every step", 1, 15.0, "b", "in flight")]
+    br = broken_assumptions(WorldResult("jsbsim", {}, steps), aud, T)
+    assert "boxed in" in br[0].sentence
+    assert (br[1].worst_vehicle, br[1].worst_t_s, br[1].size) == ("a", 15.0, 3.0)
+    assert (br[2].worst_t_s, br[2].size) == (15.0, 30.0)
+    # a run whose planner never produced a plan
+    never = [PlannerStep(0, 0.0, {}, {}, [], active=("a",)), PlannerStep(1, 5.0, {}, {}, [], active=("a",), final=True)]
+    assert [b.assumption for b in broken_assumptions(WorldResult("jsbsim", {}, never), {}, T)] == ["the planner ran"]
+    # the arrival phase: the last step before an aircraft arrived
+    arrived = WorldResult("jsbsim", {}, steps, arrivals_s={"b": 15.0 + T})
+    assert broken_assumptions(arrived, aud, T)[-1].phase == "at arrival"
+
+
+def test_no_pair_together_is_held_and_a_broken_assumption_still_says_so():
+    w = WorldResult("jsbsim", {}, [])
+    br = [BrokenAssumption("fresh states", 1, 5.0, "a", "in flight", sentence="stale")]
+    assert decide(w, None, 500.0, [], True).verdict == "held"
+    assert decide(w, None, 500.0, br, True).verdict == "held_although_assumption_broke"
+    assert decide(w, 600.0, 500.0, [], True, non_finite=["a"]).verdict == "diverged"
+    lost = decide(w, 300.0, 500.0, br, False)
+    assert lost.verdict == "lost_no_guarantee" and "stale" in lost.explanation
