@@ -5,7 +5,7 @@ Every expected value is worked out by hand in the test (closed forms of a parabo
 disturbances), never taken from the code under test."""
 import numpy as np
 
-from harness.analysis.audit import disturbance_audit, disturbance_series
+from harness.analysis.audit import disturbance_audit, disturbance_series, planner_health
 from harness.analysis.separation import intersample_lower_bound
 from harness.analysis.verdict import BrokenAssumption, broken_assumptions, decide
 from harness.analysis.world_analysis import AnalysisContext, analyse
@@ -151,3 +151,73 @@ def test_no_pair_together_is_held_and_a_broken_assumption_still_says_so():
     assert decide(w, 600.0, 500.0, [], True, non_finite=["a"]).verdict == "diverged"
     lost = decide(w, 300.0, 500.0, br, False)
     assert lost.verdict == "lost_no_guarantee" and "stale" in lost.explanation
+
+
+def test_audit_series_at_arrival_across_a_gap_and_in_the_wind():
+    """Steps at 0, 5, 10, 20 (no record at 15), the aircraft arrives at 20: the step at 10 is not audited
+    (its successor is 10 s on, not T), nor the arrival step; speed is relative to the wind."""
+    A, B = double_integrator(T)
+    us = [np.array([0.2, -0.1]), np.array([-0.3, 0.4])]
+    ws = [np.array([0.05, 0.1]), np.array([-0.2, 0.0])]
+    x = [np.array([0.0, 0.0, 50.0, 5.0])]
+    for u, w in zip(us, ws):
+        x.append(A @ x[-1] + B @ (u + w))
+    x.append(A @ A @ x[-1])  # 10 s of drift to the arrival step
+    plan = _plan("a", 0.0, us)
+    steps = [PlannerStep(0, 0.0, {}, {"a": plan}, [], truth={"a": x[0]}, active=("a",)),
+             PlannerStep(1, 5.0, {}, {}, [], truth={"a": x[1]}, active=("a",), predicted=("a",)),
+             PlannerStep(2, 10.0, {}, {}, [], truth={"a": x[2]}, active=("a",)),
+             PlannerStep(3, 20.0, {}, {}, [], truth={"a": x[3]}, active=("a",), arrived=("a",))]
+    world = WorldResult("jsbsim", {}, steps, arrivals_s={"a": 10.0 + T})
+    d = disturbance_series(world, T, LIM, wind_mps=(10.0, -3.0))["a"]
+    assert list(d["t_s"]) == [0.0, 5.0]
+    assert np.allclose(d["w_mps2"], ws, atol=1e-9)
+    assert np.allclose(d["accel_inf_mps2"], [0.25, 0.5], atol=1e-9)  # ||u + w||_inf: 0.25 and 0.5
+    assert abs(d["speed_mps"][0] - np.hypot(40.0, 8.0)) < 1e-9  # (50 - 10, 5 + 3)
+    assert np.allclose(d["ratio"], [0.1 / 0.3, 0.2 / 0.3])
+    assert d["phase"] == ["start-up", "in flight"]
+    # the step at 10 s is the last before the arrival at 15 s (arrival - T): its phase says so
+    steps[3] = PlannerStep(3, 15.0, {}, {}, [], truth={"a": A @ x[2]}, active=("a",), arrived=("a",))
+    d = disturbance_series(WorldResult("jsbsim", {}, steps, arrivals_s={"a": 15.0}), T, LIM)["a"]
+    assert list(d["t_s"]) == [0.0, 5.0, 10.0] and d["phase"][-1] == "at arrival"
+
+
+def _series(speeds, w_inf, fw=0.3):
+    n = len(speeds)
+    return {"t_s": 5.0 * np.arange(n), "ratio": np.asarray(w_inf) / fw, "w_inf_mps2": np.asarray(w_inf, float),
+            "speed_mps": np.asarray(speeds, float), "accel_inf_mps2": np.linspace(0.0, 1.0, n),
+            "phase": ["in flight"] * n}
+
+
+def test_audit_speed_band_edges_and_per_vehicle_figures():
+    lim = {"a": VehicleLimits(60.0, 2, 0.3, v_min_mps=40.0), "b": VehicleLimits(60.0, 2, 0.2)}
+    # exactly on the band's edges: not an excursion; 2e-6 beyond (tolerance 1e-6): an excursion
+    on = disturbance_audit({"a": _series([40.0, 60.0, 50.0], [0.1, 0.1, 0.1])}, lim)
+    assert on["speed_excursions"] == []
+    out = disturbance_audit({"a": _series([40.0 * (1 - 2e-6), 50.0, 60.0 * (1 + 2e-6), 61.0], [0.1] * 4)}, lim)
+    got = [(e["kind"], e["steps"], e["first_t_s"], e["worst_t_s"], e["limit_mps"]) for e in out["speed_excursions"]]
+    assert got == [("below_v_min", 1, 0.0, 0.0, 40.0), ("above_v_max", 2, 10.0, 15.0, 60.0)]
+    # b has no minimum speed: 0 m/s is not below it
+    assert disturbance_audit({"b": _series([0.0, 10.0], [0.0, 0.0], 0.2)}, lim)["speed_excursions"] == []
+    w = np.linspace(0.0, 0.3, 101)  # percentile 99 of 0 .. 0.3 in 100 steps: 0.297
+    aud = disturbance_audit({"a": _series(np.full(101, 50.0), w), "b": _series(np.full(3, 50.0), [0.1, 0.3, 0.0], 0.2)}, lim)
+    pa, pb = aud["per_vehicle"]["a"], aud["per_vehicle"]["b"]
+    assert abs(pa["p99_w_inf_mps2"] - 0.297) < 1e-12 and pa["max_w_inf_mps2"] == 0.3 and pa["steps"] == 101
+    assert pa["steps_exceeding"] == 0 and pa["max_accel_inf_mps2"] == 1.0 and pa["t_max_ratio_s"] == 500.0
+    assert abs(pb["max_ratio"] - 1.5) < 1e-12 and (pb["t_max_ratio_s"], pb["steps_exceeding"]) == (5.0, 1)
+    assert aud["bound"] == {"a": 0.3, "b": 0.2} and aud["steps"] == 104 and aud["steps_exceeding"] == 1
+    assert aud["worst"]["vehicle"] == "b" and abs(aud["worst"]["ratio"] - 1.5) < 1e-12
+
+
+def test_planner_health_counts_a_hand_built_run():
+    plans = {"a": _plan("a", 0.0, [[0.0, 0.0]])}
+    steps = [PlannerStep(0, 0.0, {}, plans, [SolveStats("a", 0, 0.1, "Optimal", work=7),
+                                             SolveStats("b", 0, 0.2, "x", infeasible=True, work=3)]),
+             PlannerStep(1, 5.0, {}, {}, [], skipped=True),
+             PlannerStep(2, 10.0, {}, plans, [SolveStats("a", 2, 0.3, "x", timed_out=True, fallback=True, work=11),
+                                              SolveStats("b", 2, 0.4, "x", candidate_feasible=False)],
+                         stale=("a", "b"), predicted=("b",)),
+             PlannerStep(3, 15.0, {}, {}, [], final=True)]
+    h = planner_health(WorldResult("jsbsim", {}, steps))
+    assert h == {"steps": 3, "steps_skipped": 1, "subproblems": 4, "timeouts": 1, "fallbacks": 1, "infeasible": 1,
+                 "candidate_infeasible": 1, "stale_states": 2, "predicted_plans": 1, "work_total": 21, "work_max": 11}
