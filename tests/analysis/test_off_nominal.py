@@ -221,3 +221,25 @@ def test_planner_health_counts_a_hand_built_run():
     h = planner_health(WorldResult("jsbsim", {}, steps))
     assert h == {"steps": 3, "steps_skipped": 1, "subproblems": 4, "timeouts": 1, "fallbacks": 1, "infeasible": 1,
                  "candidate_infeasible": 1, "stale_states": 2, "predicted_plans": 1, "work_total": 21, "work_max": 11}
+
+
+def _still(x, active):
+    n = len(active)
+    return Track(np.arange(n, dtype=float), np.tile([x, 0.0, 1000.0], (n, 1)) + 0.0, np.zeros((n, 3)), np.array(active))
+
+
+def test_between_sample_bound_counts_only_samples_where_both_are_in_the_problem():
+    # b at rest 300 m from a, a moving: separations 300, 200, 100, 50 m at t = 0..3
+    t = np.arange(4.0)
+    xa = np.array([0.0, 100.0, 200.0, 250.0])
+    a = Track(t, np.stack([xa, 0 * t, 1000 + 0 * t], axis=1), np.zeros((4, 3)), np.array([True, True, False, True]))
+    b = _still(300.0, [True, True, True, True])
+    # together on [0, 1] (one interval, straight chord: 200 m at its end) and alone at t = 3 (50 m)
+    w = WorldResult("jsbsim", {"a": a, "b": b}, [])
+    # the finite-difference accelerations are 0 (no velocities): only the samples matter
+    assert abs(intersample_lower_bound(w)[("a", "b")] - 50.0) < 1e-9
+    a.active[:] = [False, True, False, False]  # together at one sample only: its separation
+    assert abs(intersample_lower_bound(w)[("a", "b")] - 200.0) < 1e-9
+    a.active[:] = [True, False, False, False]
+    b.active[:] = [False, True, True, True]  # never together
+    assert intersample_lower_bound(w)[("a", "b")] == float("inf")
