@@ -3,10 +3,11 @@ directories are cleared, a finished but unlogged directory is adopted, one of ot
 import json
 from pathlib import Path
 
+import pytest
 import yaml
 
-from harness.campaigns.spec import load
-from harness.campaigns.store import LOG, open_out_dir
+from harness.campaigns.spec import CampaignError, load
+from harness.campaigns.store import LOG, META, RunLog, open_out_dir
 from harness.campaigns.worker import RECORD
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,3 +45,49 @@ def test_resume_clears_partial_directories_and_adopts_finished_ones(tmp_path):
     assert sorted(p.name for p in runs.iterdir()) == sorted([k0, k1])
     assert set(done) == {k0, k1} and done[k1] == rec1 and warnings == []
     assert [json.loads(x)["key"] for x in (out / LOG).read_text().splitlines()] == [k0, k1]
+
+
+def test_the_log_drops_a_torn_last_line_and_refuses_a_damaged_one(tmp_path):
+    p = tmp_path / LOG
+    p.write_bytes(b'{"key": "a"}\n\n{"key": "b"}\n{"key": "c", "ta')
+    assert RunLog(p).read() == [{"key": "a"}, {"key": "b"}]
+    assert p.read_bytes() == b'{"key": "a"}\n\n{"key": "b"}\n'  # cut off on disk too
+    RunLog(p).append({"key": "d"})
+    assert [r["key"] for r in RunLog(p).read()] == ["a", "b", "d"]
+    p.write_bytes(b'{"key": "a"}\nnot json\n')
+    with pytest.raises(CampaignError, match="line 2 is not a JSON record"):
+        RunLog(p).read()
+    assert RunLog(tmp_path / "none.jsonl").read() == []
+
+
+def test_directories_that_are_not_this_sweeps_are_refused(tmp_path):
+    plan = _plan(tmp_path)
+    busy = tmp_path / "busy"
+    busy.mkdir()
+    (busy / "x").write_text("")
+    with pytest.raises(CampaignError, match="not empty; pass --resume"):
+        open_out_dir(busy, plan, resume=False)
+    with pytest.raises(CampaignError, match="not a sweep directory"):
+        open_out_dir(busy, plan, resume=True)
+    with pytest.raises(CampaignError, match="exists and is not a directory"):
+        open_out_dir(busy / "x", plan, resume=True)
+    out = tmp_path / "out"
+    open_out_dir(out, plan, resume=False)
+    meta = json.loads((out / META).read_text())
+    assert meta["name"] == "store" and meta["keys"] == [r.key for r in plan.runs]
+    (out / META).write_text(json.dumps({**meta, "name": "other"}))
+    with pytest.raises(CampaignError, match="holds campaign 'other'"):
+        open_out_dir(out, plan, resume=True)
+
+
+def test_resume_refuses_other_settings_and_warns_of_runs_left_out(tmp_path):
+    plan = _plan(tmp_path)
+    out = tmp_path / "out"
+    log, _, _ = open_out_dir(out, plan, resume=False)
+    k0 = plan.runs[0].key
+    log.append({"key": "gone=1", "task": "x"})
+    _, done, warnings = open_out_dir(out, plan, resume=True)
+    assert done == {} and warnings == [f"run gone=1 in {LOG} is not in the campaign any more: left out of the summary"]
+    log.append({"key": k0, "task": "0" * 12})
+    with pytest.raises(CampaignError, match=f"run {k0} was flown with other settings"):
+        open_out_dir(out, plan, resume=True)
