@@ -243,3 +243,28 @@ def test_between_sample_bound_counts_only_samples_where_both_are_in_the_problem(
     a.active[:] = [True, False, False, False]
     b.active[:] = [False, True, True, True]  # never together
     assert intersample_lower_bound(w)[("a", "b")] == float("inf")
+
+
+def test_one_exceedance_and_ties_name_the_first_vehicle_in_order():
+    lim = {"a": VehicleLimits(60, 2, 0.3), "b": VehicleLimits(60, 2, 0.3)}
+    one = disturbance_audit({"a": _series([50.0] * 3, [0.1, 0.4, 0.1])}, lim)
+    assert one["bound"] == 0.3 and one["steps_exceeding"] == 1
+    assert [b.assumption for b in broken_assumptions(WorldResult("x", {}, []), one, T)] == [
+        "disturbance bound F_w", "the planner ran"]
+    # a and b exceed first at the same step by the same ratio: the first in order is named, both times
+    tie = disturbance_audit({"a": _series([50.0] * 2, [0.1, 0.6]), "b": _series([50.0] * 2, [0.1, 0.6])}, lim)
+    assert tie["first_exceedance"]["vehicle"] == "a" and tie["worst"]["vehicle"] == "a"
+
+
+def test_a_skipped_first_step_is_not_the_start_the_first_planner_call_is():
+    stuck = [SolveStats("a", 1, 0.0, "Infeasible", infeasible=True)]
+    steps = [PlannerStep(0, 0.0, {}, {}, [], active=("a",), skipped=True),
+             PlannerStep(1, 5.0, {}, {"a": _plan("a", 5.0, [[0.0, 0.0]])}, stuck, active=("a",)),
+             PlannerStep(2, 10.0, {}, {}, [], active=("a",), final=True)]
+    br = broken_assumptions(WorldResult("x", {}, steps), {}, T)
+    assert (br[0].assumption, br[0].first_t_s, br[0].vehicle) == ("a feasible start", 5.0, "a")
+    # a start that was feasible is not named, though a later step had no plan
+    steps[1] = PlannerStep(1, 5.0, {}, {"a": _plan("a", 5.0, [[0.0, 0.0]])}, [SolveStats("a", 1, 0.0, "Optimal")],
+                           active=("a",))
+    steps.insert(2, PlannerStep(2, 10.0, {}, {}, [SolveStats("a", 2, 0.0, "Infeasible", infeasible=True)], active=("a",)))
+    assert "a feasible start" not in [b.assumption for b in broken_assumptions(WorldResult("x", {}, steps), {}, T)]
