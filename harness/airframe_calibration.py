@@ -27,7 +27,7 @@ from typing import Any
 
 import yaml
 
-from aircraft.profile import CALIBRATION_SUFFIX
+from aircraft.profile import CALIBRATION_SUFFIX, PROFILE_DIR
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -185,6 +185,14 @@ def summary_lines(entry: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _adopt_line(profile_source: str, name: str) -> str:
+    values = "the values you adopt (v_min_mps, v_max_mps, f_max_mps2, f_w_mps2) with their rationale"
+    if Path(profile_source).resolve().parent == PROFILE_DIR.resolve():  # a packaged profile: never edited in place
+        return (f"        to adopt it: copy {profile_source} to my_{name}.yaml, set {values}, and name it in a "
+                f"scenario: profile: ./my_{name}.yaml")
+    return f"        to adopt it: set {values} in {profile_source}"
+
+
 def next_steps(entry: dict[str, Any], path: Path, profile_source: str) -> list[str]:
     """What to do with the result, as the command prints it after writing it."""
     rec, name = entry["recommended"], entry["profile"]["name"]
@@ -193,8 +201,7 @@ def next_steps(entry: dict[str, Any], path: Path, profile_source: str) -> list[s
              f"  next: no robust plan exists with F_w = {rec['f_w_mps2']:g} for this airframe in these conditions")
     return [
         first,
-        f"        to adopt it: copy {profile_source} to my_{name}.yaml, set the values you adopt (v_min_mps, v_max_mps, "
-        f"f_max_mps2, f_w_mps2) with their rationale, and name it in a scenario: profile: ./my_{name}.yaml",
+        _adopt_line(profile_source, name),
         f"        (the measurement behind each figure is in {path}, with the command that made it)",
     ]
 

@@ -33,7 +33,9 @@ def test_writes_one_entry_per_condition_in_the_current_directory_and_is_determin
     out = capsys.readouterr().out
     path = work / "c172p.calibration.yaml"
     assert not profile_copy.with_name("c172p.calibration.yaml").exists()
-    assert "next: to fly with F_w" in out and "planner.disturbance_bound_mps2=" in out and "profile: ./my_c172p.yaml" in out
+    assert "next: to fly with F_w" in out and "planner.disturbance_bound_mps2=" in out
+    assert f"to adopt it: set the values you adopt (v_min_mps, v_max_mps, f_max_mps2, f_w_mps2) with their rationale in {profile_copy}" in out
+    assert "my_" not in out  # an own profile file is edited in place; only a packaged one is copied first
     first = path.read_text()
     data = yaml.safe_load(first)["calibrations"]
     (key,) = data
