@@ -63,7 +63,9 @@ def _copy_tree(dst: Path) -> None:
 
 
 def _test_command(tests: tuple[str, ...]) -> str:
-    return " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-m", "'not slow'", *tests])
+    # pytest's plugin autoload costs about half of each short run; these tests need none of the plugins
+    return " ".join(["env", "PYTEST_DISABLE_PLUGIN_AUTOLOAD=1", sys.executable, "-m", "pytest", "-x", "-q",
+                     "-p", "no:cacheprovider", "-m", "'not slow'", *tests])
 
 
 def _config(module: str, tests: tuple[str, ...], timeout_s: float) -> str:
