@@ -32,7 +32,7 @@ MODULES: dict[str, tuple[str, ...]] = {  # in the order they run (the largest, s
     "harness/analysis/verdict.py": (_T + "analysis/test_analysis.py", _T + "analysis/test_off_nominal.py"),
     "harness/analysis/audit.py": (_T + "analysis/test_analysis.py", _T + "analysis/test_off_nominal.py"),
     "planners/model/margins.py": (_T + "planners/test_planner_margins.py", _T + "planners/test_margins_edges.py",
-                                  _T + "planners/test_candidate_checks.py", _T + "aircraft/test_aircraft_envelope.py"),
+                                  _T + "planners/test_candidate_checks.py"),
     "harness/analysis/separation.py": (_T + "analysis/test_analysis.py", _T + "analysis/test_off_nominal.py",
                                        _T + "sim/test_linear_world.py"),
     "planners/dmpc/candidate.py": (_T + "planners/test_candidate_checks.py",),
