@@ -268,3 +268,14 @@ def test_a_skipped_first_step_is_not_the_start_the_first_planner_call_is():
                            active=("a",))
     steps.insert(2, PlannerStep(2, 10.0, {}, {}, [SolveStats("a", 2, 0.0, "Infeasible", infeasible=True)], active=("a",)))
     assert "a feasible start" not in [b.assumption for b in broken_assumptions(WorldResult("x", {}, steps), {}, T)]
+
+
+def test_sampled_acceleration_per_axis_by_hand():
+    from harness.analysis.separation import max_sampled_accel
+
+    t = np.array([0.0, 0.5, 0.5, 1.5])  # a repeated sample time (no interval) is not an acceleration
+    vel = np.array([[10.0, 0.0, 0.0], [11.0, -2.0, 0.0], [50.0, 0.0, 0.0], [50.0, 3.0, 0.0]])
+    one = Track(np.array([0.0]), np.zeros((1, 3)), np.ones((1, 3)), np.ones(1, bool))
+    acc = max_sampled_accel(WorldResult("jsbsim", {"a": Track(t, np.zeros((4, 3)), vel, np.ones(4, bool)), "b": one}, []))
+    # per axis |dv| / dt: (2, 4) over the first half second, (0, 3) over the last second: 4 m/s^2
+    assert acc == {"a": 4.0, "b": 0.0}
