@@ -85,18 +85,20 @@ def test_time_out_path_completes_on_candidates_and_stays_safe():
     res = fly(setup, planner, x0, goals, "worst_case", 3)
     stats = [s for step in res.steps[1:] for s in step.stats]
     assert any(s.extra.get("timed_out") for s in stats), "a 0.1 ms limit should time out"
-    # every sub-problem is exactly one of: solved before the limit (bounds, LPs, presolve), a timed-out
-    # MILP that flew the candidate, or one that flew the better plan the candidate-anchored LP found
+    # every sub-problem is exactly one of: solved before the limit (bounds, LPs, presolve, the anchored LP
+    # proven optimal), a timed-out MILP that flew the candidate, or one that flew the better plan the
+    # candidate-anchored LP found
     def kind(s):
         anchored = s.extra.get("anchored_arrival") is not None
-        return {(True, False, False): "solved", (False, True, False): "candidate",
-                (False, False, True): "improved"}.get((s.status in SOLVED_STATUSES, s.fallback, anchored))
+        if s.status in SOLVED_STATUSES and not s.fallback:
+            return "solved"
+        return {(True, False): "candidate", (False, True): "improved"}.get((s.fallback, anchored))
     kinds = [kind(s) for s in stats]
-    assert None not in kinds, [(s.status, s.fallback, s.extra.get("anchored_arrival")) for s in stats]
+    assert None not in kinds, [(s.status, s.fallback, s.extra.get("anchored_arrival"), s.extra) for s, k in zip(stats, kinds) if k is None]
     assert all(s.status == "Time limit reached" for s, k in zip(stats, kinds) if k != "solved")
     assert "candidate" in kinds
-    improved = [s for s, k in zip(stats, kinds) if k == "improved"]
-    assert all(s.extra["anchored_arrival"] < s.extra["horizon"] for s in improved)
+    anchored = [s for s in stats if s.extra.get("anchored_arrival") is not None]
+    assert all(s.extra["anchored_arrival"] < s.extra["horizon"] for s in anchored)
     assert not any(s.infeasible for s in stats)
     assert all(s.candidate_feasible for s in stats)
     assert any(e.kind == "fallback" for e in res.events)
