@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import random
 import re
 import shutil
 import subprocess
@@ -73,22 +74,25 @@ def _config(module: str, tests: tuple[str, ...], timeout_s: float) -> str:
             f'test-command = "{_test_command(tests)}"\n\n[cosmic-ray.distributor]\nname = "local"\n')
 
 
-def _skip_other_operators(db: Path, limit: int | None) -> int:
-    """Mark every work item whose operator is not in OPERATORS (and past the first ``limit`` kept, a smoke
-    check) as skipped; returns how many run."""
+def _skip_other_operators(db: Path, limit: int | None, sample: int | None, seed: int) -> int:
+    """Mark every work item whose operator is not in OPERATORS as skipped, and of the rest all but the
+    first ``limit`` (a smoke check) or all but a random ``sample`` (drawn with ``seed``: the same mutants
+    every run); returns how many run."""
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
-    kept = 0
     with use_db(str(db), WorkDB.Mode.open) as wdb:
-        skip = []
-        for item in wdb.work_items:
-            if all(OPERATORS.match(m.operator_name) for m in item.mutations) and (limit is None or kept < limit):
-                kept += 1
-            else:
-                skip.append(item.job_id)
-        wdb.set_multiple_results(skip, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
-    return kept
+        items = sorted(wdb.work_items, key=lambda i: (i.mutations[0].start_pos, i.mutations[0].operator_name,
+                                                      i.mutations[0].occurrence))
+        run = [i.job_id for i in items if all(OPERATORS.match(m.operator_name) for m in i.mutations)]
+        if limit is not None:
+            run = run[:limit]
+        if sample is not None and sample < len(run):
+            run = random.Random(seed).sample(run, sample)
+        keep = set(run)
+        wdb.set_multiple_results([i.job_id for i in items if i.job_id not in keep],
+                                 WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
+    return len(keep)
 
 
 def _collect(db: Path, module: str, source: list[str]) -> dict[str, Any]:
@@ -119,7 +123,8 @@ def _collect(db: Path, module: str, source: list[str]) -> dict[str, Any]:
             "survivors": sorted(survived, key=lambda e: e["line"]), "equivalents": equivalent}
 
 
-def run_module(work: Path, module: str, timeout_s: float, limit: int | None = None) -> dict[str, Any]:
+def run_module(work: Path, module: str, timeout_s: float, limit: int | None = None, sample: int | None = None,
+               seed: int = 0) -> dict[str, Any]:
     """Mutate one module in the scratch copy ``work`` and run its tests after each mutation."""
     tests = MODULES[module]
     base = subprocess.run(_test_command(tests), shell=True, cwd=work, capture_output=True, text=True)
@@ -129,11 +134,13 @@ def run_module(work: Path, module: str, timeout_s: float, limit: int | None = No
     cfg, db = work / f"cr-{stem}.toml", work / f"cr-{stem}.sqlite"
     cfg.write_text(_config(module, tests, timeout_s))
     subprocess.run(["cosmic-ray", "init", str(cfg), str(db)], cwd=work, check=True, capture_output=True)
-    kept = _skip_other_operators(db, limit)
+    kept = _skip_other_operators(db, limit, sample, seed)
     print(f"{module}: {kept} mutants, tests: {' '.join(tests)}", flush=True)
     subprocess.run(["cosmic-ray", "exec", str(cfg), str(db)], cwd=work, check=True, capture_output=True)
     out = _collect(db, module, (work / module).read_text().splitlines())
     out["tests"] = list(tests)
+    out["mutants_run"] = kept
+    out["sampled"] = sample is not None or limit is not None
     return out
 
 
@@ -144,6 +151,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--timeout", type=float, default=120.0, help="per mutant test run (s)")
     ap.add_argument("--limit", type=int, default=None, help="only the first N mutants per module (a smoke check)")
+    ap.add_argument("--sample", type=int, default=None,
+                    help="a random sample of N mutants per module (an estimate of the score in less time)")
+    ap.add_argument("--seed", type=int, default=0, help="the sample's seed")
     args = ap.parse_args(argv)
     if shutil.which("cosmic-ray") is None:
         print("mutation_run: cosmic-ray is not installed: pip install -e '.[mutation]'", file=sys.stderr)
@@ -156,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
         work = Path(tmp)
         _copy_tree(work)
         for m in modules:
-            r = run_module(work, m, args.timeout, args.limit)
+            r = run_module(work, m, args.timeout, args.limit, args.sample, args.seed)
             report["modules"][m] = r
             print(f"{m}: killed {r['killed']}, survived {r['survived']}, equivalent {r['equivalent']}, "
                   f"score {r['score']}", flush=True)

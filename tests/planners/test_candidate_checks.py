@@ -3,7 +3,7 @@
 import numpy as np
 
 from planners.contract import VehicleLimits
-from planners.dmpc.candidate import candidate_from, check_vehicle
+from planners.dmpc.candidate import candidate_from, check_pair, check_vehicle
 from planners.dmpc.problem import Traj, make_vehicle_model
 from planners.model.linear_model import double_integrator
 
@@ -89,3 +89,30 @@ def test_the_check_tolerance_is_a_slack_not_a_tightening():
         tr = _traj(np.zeros((3, 2)))
         tr.xs[3, :2] = [r, 0.0]
         assert (check_vehicle(VM, tr, GOAL, 1.0, TOL) == []) is ok, r
+
+
+def _pair_traj(points):
+    """A trajectory through positions (n+1, 2) (m), inputs zero: only positions matter to the pair check."""
+    xs = np.zeros((len(points), 4))
+    xs[:, :2] = points
+    return Traj(xs=xs, us=np.zeros((len(points) - 1, 2)))
+
+
+def test_the_pair_check_needs_the_same_face_at_both_ends_of_every_step():
+    rq = np.zeros((4, 2))  # the other aircraft holds the origin
+    Lb = np.full(4, 5.0)
+    # east of it by 10 m, by 6 m twice (2 m north), then north of it by 8 m at x = 0: the last step
+    # changes face (east 6 then 0; north 2 then 8), cutting the box's corner though both ends are clear
+    tr = _pair_traj([[10.0, 0.0], [6.0, 0.0], [6.0, 2.0], [0.0, 8.0]])
+    out = check_pair(tr, rq, 10, Lb, 1e-6)
+    assert len(out) == 1 and out[0].startswith("separation on step 2->3:")
+    # west, then south: both faces negative, each step on one face
+    assert check_pair(_pair_traj([[-9.0, 0.0], [-9.0, -9.0], [0.0, -9.0], [0.0, -6.0]]), rq, 10, Lb, 1e-6) == []
+    # the second end of a step inside the box is a violation of that step only
+    out = check_pair(_pair_traj([[10.0, 0.0], [4.0, 0.0], [10.0, 0.0], [10.0, 0.0]]), rq, 10, Lb, 1e-6)
+    assert [o.split(":")[0] for o in out] == ["separation on step 0->1", "separation on step 1->2"]
+    # only the steps while the other's plan lasts (T_q = 1) are checked
+    assert check_pair(_pair_traj([[10.0, 0.0], [10.0, 0.0], [0.0, 0.0], [0.0, 0.0]]), rq, 1, Lb, 1e-6) == []
+    assert len(check_pair(_pair_traj([[10.0, 0.0], [10.0, 0.0], [0.0, 0.0], [0.0, 0.0]]), rq, 2, Lb, 1e-6)) == 1
+    # the bound per sample: 5 m at the start of the step, 12 m at its end
+    assert len(check_pair(_pair_traj([[10.0, 0.0], [10.0, 0.0]]), rq[:2], 10, np.array([5.0, 12.0]), 1e-6)) == 1
