@@ -11,5 +11,5 @@ adversary:
   frame: nearest
 requirement: {builtin: separation}
 optimizer: {name: NGOpt, batch: 2}
-budget: 100
+budget: 60
 baseline: random
