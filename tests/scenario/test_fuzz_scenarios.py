@@ -58,7 +58,7 @@ def _expected(key: str, old, value: str) -> int | None:
     if value == SAME:
         return 0
     is_number = isinstance(old, (int, float)) and not isinstance(old, bool)
-    if is_number and value in NONSENSE_NUMBERS and not (leaf == "seed" and value == "0"):
+    if is_number and value in NONSENSE_NUMBERS:
         return 2
     if is_number and value in NOT_NUMBERS and leaf not in NUMBER_OR_MAPPING:
         return 2
