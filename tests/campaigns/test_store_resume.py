@@ -41,8 +41,9 @@ def test_resume_clears_partial_directories_and_adopts_finished_ones(tmp_path):
     (runs / k1 / RECORD).write_text(json.dumps(rec1))
     (runs / k2).mkdir()
     (runs / k2 / RECORD).write_text(json.dumps({"key": k2, "task": "0" * 12}))
+    (runs / "notes").mkdir()  # not a run of this sweep's: never touched
     _, done, warnings = open_out_dir(out, plan, resume=True)
-    assert sorted(p.name for p in runs.iterdir()) == sorted([k0, k1])
+    assert sorted(p.name for p in runs.iterdir()) == sorted([k0, k1, "notes"])
     assert set(done) == {k0, k1} and done[k1] == rec1 and warnings == []
     assert [json.loads(x)["key"] for x in (out / LOG).read_text().splitlines()] == [k0, k1]
 
