@@ -16,12 +16,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import random
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -166,7 +168,10 @@ def main(argv: list[str] | None = None) -> int:
         work = Path(tmp)
         _copy_tree(work)
         for m in modules:
+            t0 = time.monotonic()
             r = run_module(work, m, args.timeout, args.limit, args.sample, args.seed)
+            # conditions of the measurement (the counts do not depend on them)
+            r["wall_s"], r["load_avg_1min"] = round(time.monotonic() - t0, 1), round(os.getloadavg()[0], 2)
             report["modules"][m] = r
             print(f"{m}: killed {r['killed']}, survived {r['survived']}, equivalent {r['equivalent']}, "
                   f"score {r['score']}", flush=True)
