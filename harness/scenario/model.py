@@ -98,6 +98,18 @@ class AircraftSpec(_Strict):
     join_s: float = Field(default=0.0, ge=0, le=86400)  # time the vehicle enters the problem
     drop_out_s: float | None = Field(default=None, ge=0, le=86400)  # time the vehicle leaves the problem
 
+    @field_validator("profile")
+    @classmethod
+    def _known_profile(cls, v: str) -> str:
+        # A name must be a packaged profile (a path is read, and checked, when the profiles are loaded).
+        if Path(v).suffix in (".yaml", ".yml") or Path(v).parent != Path("."):
+            return v
+        from aircraft.profile import available_profiles
+
+        if v not in available_profiles():
+            raise ValueError(f"unknown profile {v!r}; allowed: {', '.join(available_profiles())} or a path to a .yaml")
+        return v
+
     @model_validator(mode="before")
     @classmethod
     def _goal_from_route(cls, data):
