@@ -57,6 +57,7 @@ nav:
       - Campaign file: reference/campaign.md
       - Airframe profile: reference/profile.md
       - Run directory and report.json: reference/run-directory.md
+      - report.json keys: reference/report.md
       - The recording: reference/recording.md
   - Results: results.md
   - Performance: performance.md

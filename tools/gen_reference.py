@@ -282,6 +282,38 @@ SCENARIO_NOTES = {
     "Gust.amplitude_mps": "its peak speed", "Gust.length_s": "its rise time (and its fall time)",
 }
 
+REPORT_NOTES = {
+    "Report.schema_version": "changes when a key a reader relies on changes",
+    "Report.scenario": "the scenario's name", "Report.seed": "the seed it flew",
+    "Report.separation_L_m": "L, the separation the planner keeps (its metric)",
+    "Report.vertical_separation_H_m": "H, the vertical separation of the operational losses",
+    "Report.frame": "the local frame: ENU about the scenario's origin",
+    "Report.planner": "the planner's name, step, horizon and every option", "Report.limits": "aircraft id -> the envelope the planner was given",
+    "Report.worlds": "world name (linear, jsbsim) -> what happened there",
+    "Report.comparison": "per pair, the minimum separation of each world and their difference",
+    "WorldReport.verdict": "see [the verdicts](../concepts/guarantee.md#the-verdicts)",
+    "WorldReport.explanation": "the verdict in sentences: the closest approach, then each broken assumption",
+    "WorldReport.broken_assumptions": "each assumption of the guarantee that broke",
+    "WorldReport.separation_method": "exact (ZOH segments) in the linear twin; truth samples and an inter-sample bound in JSBSim",
+    "WorldReport.worst_pair": "the pair of the closest approach", "WorldReport.t_closest_s": "when",
+    "WorldReport.nmac": "a near mid-air collision: closer than 500 ft (152 m) horizontally and 100 ft (30 m) vertically",
+    "WorldReport.operational_losses": "pairs closer than L horizontally and H vertically, as air traffic control counts a loss",
+    "WorldReport.pairs": "per pair", "WorldReport.arrivals": "aircraft id -> its arrival",
+    "WorldReport.events": "the run's events in time order",
+    "WorldReport.disturbance_audit": "see [The audit](../concepts/audit.md)",
+    "WorldReport.planner_health": "steps, skipped steps, sub-problems, budget stops, fallbacks, infeasible sub-problems and candidates, stale states, predicted plans, solver work",
+    "WorldReport.sim_time_s": "simulated time flown",
+    "WorldReport.vertical_separation_H_m": "H of the operational losses",
+    "PairReport.a": "one aircraft", "PairReport.b": "the other", "PairReport.t_closest_s": "when they were closest",
+    "PairReport.time_inside_L_s": "time they were closer than L", "PairReport.nmac": "a near mid-air collision",
+    "ArrivalReport.reached": "it arrived in its goal box",
+    "EventReport.t_s": "when", "EventReport.kind": "what happened", "EventReport.vehicle": "which aircraft (null: the run's)",
+    "EventReport.text": "in words",
+    "PlannerReport.name": "the planner", "PlannerReport.horizon": "steps", "PlannerReport.options": "every option, defaults included",
+    "LimitsReport.v_max_mps": "V", "LimitsReport.v_min_mps": "the minimum speed", "LimitsReport.f_max_mps2": "F",
+    "LimitsReport.f_w_mps2": "F_w",
+}
+
 PROFILE_NOTES = {
     "description": "free text for people",
     "service_ceiling_m": "the type's service ceiling (m MSL): a scenario altitude above it is refused; "
@@ -431,9 +463,21 @@ def _usage(parser: argparse.ArgumentParser) -> str:
     return fmt.format_help().strip()
 
 
+def report_page() -> str:
+    from harness.outputs import report_schema
+
+    head = ["# report.json", "",
+            "The keys every report.json holds, from the typed models it is checked against before it is written "
+            "(`harness/outputs/report_schema.py`); sections may hold more (the link, the counterfactual, arrival "
+            "metrics), described in [The run directory and report.json](run-directory.md). The JSON Schema to "
+            "validate stored reports with: [report.schema.json](report.schema.json). Units as the key names say.",
+            ""]
+    return "\n".join(head + model_sections(report_schema.Report, "", REPORT_NOTES))
+
+
 PAGES: dict[str, Callable[[], str]] = {
     "cli.md": cli_page, "scenario.md": scenario_page, "planner_options.md": planner_options_page,
-    "campaign.md": campaign_page, "profile.md": profile_page,
+    "campaign.md": campaign_page, "profile.md": profile_page, "report.md": report_page,
 }
 
 
