@@ -156,3 +156,12 @@ def test_page_runs_as_written(page, workdir, monkeypatch):
             assert p.returncode == b.expected_status, f"{b.where}: exit {p.returncode}\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}"
     for mod in [m for m, v in sys.modules.items() if getattr(v, "__file__", None) and str(workdir) in str(v.__file__)]:
         del sys.modules[mod]  # a module the docs wrote (straight.py) belongs to this directory only
+
+
+def test_the_readme_keeps_the_two_set_up_commands():
+    """The README's promise: these two lines, exactly, are what a fresh clone types (and what .ci/run does)."""
+    text = (ROOT / "README.md").read_text()
+    assert "\npip install -e . && harness run scenarios/cross5.yaml\n" in text
+    assert "\npip install -e '.[test]' && pip install --no-deps 'MAVProxy>=1.8.70' && python -m pytest -q\n" in text
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert "-e '.[test]'" in ci and "--no-deps 'MAVProxy>=1.8.70'" in ci and "python -m pytest -q" in ci
