@@ -62,5 +62,6 @@ nav:
   - Results: results.md
   - Performance: performance.md
   - Design decisions: decisions.md
+  - Mutation testing: mutation.md
   - Contributing: contributing.md
   - Changelog: changelog.md

@@ -165,3 +165,11 @@ def test_the_readme_keeps_the_two_set_up_commands():
     assert "\npip install -e '.[test]' && pip install --no-deps 'MAVProxy>=1.8.70' && python -m pytest -q\n" in text
     ci = (ROOT / ".ci" / "run").read_text()
     assert "-e '.[test]'" in ci and "--no-deps 'MAVProxy>=1.8.70'" in ci and "python -m pytest -q" in ci
+
+
+def test_every_page_is_in_the_nav():
+    """mkdocs build --strict fails on a page the nav omits (CI runs it); this says which, in a second."""
+    nav = yaml.safe_dump(yaml.safe_load((ROOT / "mkdocs.yml").read_text())["nav"])
+    in_nav = set(re.findall(r"[\w./-]+\.md", nav))
+    missing = sorted(p for p in pages() if p.startswith("docs/") and p.removeprefix("docs/") not in in_nav)
+    assert not missing, f"add these pages to the nav of mkdocs.yml: {', '.join(missing)}"
