@@ -279,3 +279,25 @@ def test_sampled_acceleration_per_axis_by_hand():
     acc = max_sampled_accel(WorldResult("jsbsim", {"a": Track(t, np.zeros((4, 3)), vel, np.ones(4, bool)), "b": one}, []))
     # per axis |dv| / dt: (2, 4) over the first half second, (0, 3) over the last second: 4 m/s^2
     assert acc == {"a": 4.0, "b": 0.0}
+
+
+def test_exact_separation_propagates_a_segment_to_where_the_other_starts():
+    from harness.analysis.separation import exact_min_separation
+
+    # rows (t0, t1, x, y, vx, vy, ax, ay, active). a holds (-0.9, 11) in two segments; b starts at the
+    # origin northbound at 4 m/s, accelerating north at 1 m/s^2 in one segment over [0, 2]: its y is
+    # 4 t + t^2 / 2, 10 m at t = 2, so the closest is max(0.9, 11 - 10) = 1.0 m at t = 2 s (in a's
+    # second segment, from b's state propagated to t = 1).
+    a = np.array([[0.0, 1.0, -0.9, 11.0, 0, 0, 0, 0, 1], [1.0, 2.0, -0.9, 11.0, 0, 0, 0, 0, 1]])
+    b = np.array([[0.0, 2.0, 0.0, 0.0, 0.0, 4.0, 0.0, 1.0, 1]])
+    m, tm = exact_min_separation(WorldResult("linear", {}, [], segments={"a": a, "b": b}))[("a", "b")]
+    assert abs(m - 1.0) < 1e-9 and abs(tm - 2.0) < 1e-9
+
+
+def test_a_step_without_the_next_truth_is_not_audited():
+    A, B = double_integrator(T)
+    x0 = np.array([0.0, 0.0, 50.0, 0.0])
+    x1 = A @ x0
+    steps = [PlannerStep(0, 0.0, {}, {"a": _plan("a", 0.0, [[0.0, 0.0]])}, [], truth={"a": x0}, active=("a",)),
+             PlannerStep(1, T, {}, {}, [], truth={"b": x1}, active=("a",), final=True)]
+    assert disturbance_series(WorldResult("jsbsim", {}, steps), T, LIM) == {}

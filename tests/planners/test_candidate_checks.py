@@ -116,3 +116,15 @@ def test_the_pair_check_needs_the_same_face_at_both_ends_of_every_step():
     assert len(check_pair(_pair_traj([[10.0, 0.0], [10.0, 0.0], [0.0, 0.0], [0.0, 0.0]]), rq, 2, Lb, 1e-6)) == 1
     # the bound per sample: 5 m at the start of the step, 12 m at its end
     assert len(check_pair(_pair_traj([[10.0, 0.0], [10.0, 0.0]]), rq[:2], 10, np.array([5.0, 12.0]), 1e-6)) == 1
+
+
+def test_the_minimum_speed_is_checked_at_its_tightened_bound():
+    vm = make_vehicle_model("a", VehicleLimits(v_max_mps=10.0, f_max_mps2=1.0, f_w_mps2=0.01, v_min_mps=5.0), 1.0, 5)
+    face = vm.G_in[0]
+    for v, ok in ((5.0 + C2 - TOL / 2, True), (5.0 + C2 - 2 * TOL, False)):  # v_min + c(2)
+        speeds = np.tile(8.0 * face, (4, 1))
+        speeds[2] = v * face
+        out = check_vehicle(vm, _traj(np.zeros((3, 2)), speeds), GOAL, 1.0, TOL)
+        assert (out == []) is ok, (v, out)
+        if not ok:
+            assert len(out) == 1 and out[0].startswith("min speed at step 2:")
