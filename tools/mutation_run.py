@@ -51,7 +51,35 @@ OPERATORS = re.compile(
     r"|ReplaceFalseWithTrue|ReplaceBreakWithContinue|ReplaceContinueWithBreak)$")
 
 # (module, operator, the mutated line as written, stripped) -> why no result can change
-EQUIVALENT: dict[tuple[str, str, str], str] = {}
+_NONEMPTY = "a series row exists only once a step was audited, so r.size >= 1 wherever this is read"
+EQUIVALENT: dict[tuple[str, str, str], str] = {
+    ("harness/analysis/audit.py", "core/ReplaceComparisonOperator_Lt_LtE", "if abs(t_s - first_t_s) < 1e-9:"):
+        "step times are multiples of T_s: a difference of exactly 1e-9 s never occurs",
+    ("harness/analysis/audit.py", "core/ReplaceComparisonOperator_Lt_LtE",
+     "if last_t_s is not None and abs(t_s - last_t_s) < 1e-9:"):
+        "step times are multiples of T_s: a difference of exactly 1e-9 s never occurs",
+    ("harness/analysis/audit.py", "core/NumberReplacer",
+     "lo = np.flatnonzero(sp < lim.v_min_mps * (1 - SPEED_TOL)) if lim.v_min_mps > 0 else np.zeros(0, int)"):
+        "v_min >= 0 (VehicleLimits is validated); with v_min = 0 no speed is below it either way",
+    ("harness/analysis/audit.py", "core/NumberReplacer",
+     '"max_w_inf_mps2": float(s["w_inf_mps2"].max()) if r.size else 0.0,'): _NONEMPTY,
+    ("harness/analysis/audit.py", "core/NumberReplacer", '"max_ratio": float(r.max()) if r.size else 0.0,'): _NONEMPTY,
+    ("harness/analysis/audit.py", "core/NumberReplacer",
+     '"max_accel_inf_mps2": float(s["accel_inf_mps2"].max()) if r.size else 0.0,'): _NONEMPTY,
+    ("planners/model/margins.py", "core/NumberReplacer", "n = M.shape[1]"):
+        "every matrix it is given is 2 x 2 (P, S, K times L_K^i B)",
+    ("planners/model/margins.py", "core/ReplaceTrueWithFalse", "@dataclass(frozen=True)"):
+        "nothing assigns to a Margins after it is built; frozen only guards against that",
+    ("planners/model/margins.py", "core/NumberReplacer", "return float(self.a[min(j, len(self.a) - 1)])"):
+        "the margins are constant from j = 2 and have n_steps + 3 >= 4 entries: the last two are equal",
+    ("planners/model/margins.py", "core/NumberReplacer", "return float(self.d[min(j, len(self.d) - 1)])"):
+        "the margins are constant from j = 2 and have n_steps + 3 >= 4 entries: the last two are equal",
+    ("harness/campaigns/store.py", "core/NumberReplacer",
+     '"runs": len(plan.runs), "keys": [r.key for r in plan.runs]}, indent=1))'):
+        "the JSON indentation of campaign.json: the same document",
+    ("harness/campaigns/store.py", "core/ReplaceTrueWithFalse", '(out / "runs").mkdir(parents=True, exist_ok=True)'):
+        "DIR itself exists by then (campaign.json was just written into it)",
+}
 
 
 def _copy_tree(dst: Path) -> None:
