@@ -301,3 +301,14 @@ def test_a_step_without_the_next_truth_is_not_audited():
     steps = [PlannerStep(0, 0.0, {}, {"a": _plan("a", 0.0, [[0.0, 0.0]])}, [], truth={"a": x0}, active=("a",)),
              PlannerStep(1, T, {}, {}, [], truth={"b": x1}, active=("a",), final=True)]
     assert disturbance_series(WorldResult("jsbsim", {}, steps), T, LIM) == {}
+
+
+def test_the_first_of_several_failed_sub_problems_is_named():
+    plans = {"a": _plan("a", 0.0, [[0.0, 0.0]])}
+    steps = [PlannerStep(0, 0.0, {}, plans, [SolveStats("a", 0, 0.0, "Optimal", candidate_feasible=True)], active=("a", "b")),
+             PlannerStep(1, 5.0, {}, plans, [SolveStats("b", 1, 0.0, "x", infeasible=True, candidate_feasible=False)],
+                         active=("a", "b")),
+             PlannerStep(2, 10.0, {}, plans, [SolveStats("a", 2, 0.0, "x", infeasible=True, candidate_feasible=False)],
+                         active=("a", "b"))]
+    got = [(b.assumption, b.count, b.first_t_s, b.vehicle) for b in broken_assumptions(WorldResult("x", {}, steps), {}, T)]
+    assert got == [("sub-problem feasibility", 2, 5.0, "b"), ("candidate feasibility", 2, 5.0, "b")]
