@@ -259,7 +259,8 @@ def test_mavproxy_downloads_the_parameters_and_with_control_sets_the_stream_rate
             assert r["heartbeat_hz"] == 1.0  # in no stream group, as on ArduPilot
             port_ = s["watcher"]["aircraft"][a]
             assert port_["rates"]["gps_raw_int_hz"] == 4.0  # the watcher port's EXTENDED_STATUS group too
-            assert [c["what"] for c in port_["changes"]] == ["REQUEST_DATA_STREAM:MAV_DATA_STREAM_ALL"]
+            # MAVProxy repeats its request until it sees the rates; every change logged is that one request
+            assert {c["what"] for c in port_["changes"]} == {"REQUEST_DATA_STREAM:MAV_DATA_STREAM_ALL"}
         # MAVProxy's param module downloads the parameters of its target system (1): the whole set
         assert s["watcher"]["aircraft"]["A1"]["answered"]["PARAM_VALUE"] >= 45
         assert not s["watcher"]["reproducible"]
