@@ -36,7 +36,12 @@ def test_restarts_find_a_feasible_start_where_the_greedy_passes_get_stuck():
     assert not any(st.infeasible for st in step.stats)  # probes are work, not failures
 
 
-@pytest.mark.slow  # the greedy pass's softened re-solve takes ~10 s
-def test_one_pass_is_the_greedy_initialisation_and_reports_the_stuck_vehicle():
+@pytest.mark.slow  # ~20 s: the greedy pass, then the start on the routes
+def test_one_pass_that_leaves_a5_stuck_still_starts_everyone_on_their_routes():
+    # One greedy pass in the scenario's order leaves a5 without a plan that arrives inside the horizon
+    # (the first test's probe); a fixed-wing vehicle may instead end its first plan on its final leg, so
+    # the start exists and is found without softening anything.
     step = _first_step("planner.options.init_passes=1")
-    assert [st.vehicle for st in step.stats if st.infeasible] == ["a5"]
+    assert sorted(step.plans) == ["a1", "a2", "a3", "a4", "a5"]
+    assert not any(st.infeasible or st.fallback or st.timed_out for st in step.stats)
+    assert {st.status for st in step.stats} == {"Optimal"}
