@@ -16,7 +16,7 @@ on any machine.
 """
 from __future__ import annotations
 
-from typing import Hashable
+from collections.abc import Hashable
 
 
 class MilpBackoff:

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.model.linear_model import simulate
 from planners.dmpc.problem import Build, Traj
+from planners.model.linear_model import simulate
 
 
 def start_vector(bd: Build, trajs: list[Traj]) -> np.ndarray | None:

@@ -6,8 +6,8 @@ import warnings
 
 import numpy as np
 
-from harness.campaigns.summary_report import BINS, _binned, _label, rates_figure, scatter_figure, separation_figure
 from harness.campaigns.summary import wilson
+from harness.campaigns.summary_report import BINS, _binned, _label, rates_figure, scatter_figure, separation_figure
 
 AXIS = "simulation.wind.east_mps"
 

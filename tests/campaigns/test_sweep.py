@@ -18,8 +18,8 @@ import yaml
 from pydantic import BaseModel, ConfigDict
 
 from harness.campaigns.spec import CampaignError
-from harness.campaigns.sweep import sweep
 from harness.campaigns.store import LOG
+from harness.campaigns.sweep import sweep
 from tests.user_planners import GoStraight
 
 ROOT = Path(__file__).resolve().parents[2]

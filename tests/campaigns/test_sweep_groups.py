@@ -10,10 +10,9 @@ import pytest
 import yaml
 
 from harness.campaigns import spec as cmp
-from harness.campaigns.sweep import tasks_for
 from harness.campaigns.groups import MAX_GROUP, group_tasks
-from harness.campaigns.sweep import sweep
 from harness.campaigns.store import LOG
+from harness.campaigns.sweep import sweep, tasks_for
 from harness.campaigns.worker import TaskGroup, run_group, run_task
 from tests.user_planners import GoStraight
 

@@ -2,14 +2,15 @@
 default blueprint by harness/outputs/recording/recorder.py."""
 from __future__ import annotations
 
+from collections.abc import Sequence
 from types import MappingProxyType
-from typing import Sequence
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
 from harness.worlds import WORLDS
+
 WORLD_LABELS = MappingProxyType({"linear": "linear twin", "jsbsim": "6-DOF"})
 TIMELINE = "sim_time"
 

@@ -60,20 +60,21 @@ import math
 import os
 import time
 import uuid
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import rerun as rr
-import rerun.blueprint as rrb
 
 from harness.analysis.world_analysis import WorldAnalysis, analyse_run
+from harness.outputs.recording.airframe_geometry import attitude_quaternions  # noqa: F401
+from harness.outputs.recording.airframe_geometry import silhouette as _silhouette
+from harness.outputs.recording.blueprint import TIMELINE, WORLD_LABELS, WORLDS, blueprint  # noqa: F401
+from harness.outputs.recording.blueprint import entity as _e
 from harness.sim.results import Event, RunResult, Track, WorldResult
 from planners.contract import VehicleLimits
-
-from harness.outputs.recording.airframe_geometry import attitude_quaternions, silhouette as _silhouette  # noqa: F401
-from harness.outputs.recording.blueprint import TIMELINE, WORLD_LABELS, WORLDS, blueprint, entity as _e  # noqa: F401
 
 APPLICATION_ID = "flight-harness"
 RECORDING_NAME = "recording.rrd"
