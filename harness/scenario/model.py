@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from harness.scenario.yaml_input import YamlError
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 
 class ScenarioError(ValueError):
@@ -124,7 +124,7 @@ class AircraftSpec(_Strict):
         return data
 
     @model_validator(mode="after")
-    def _drop_after_join(self) -> "AircraftSpec":
+    def _drop_after_join(self) -> AircraftSpec:
         if self.drop_out_s is not None and self.drop_out_s <= self.join_s:
             raise ValueError(f"drop_out_s={self.drop_out_s:g} must be after join_s={self.join_s:g}")
         return self
@@ -161,7 +161,7 @@ class PlannerSpec(_Strict):
 
         return self._cls if self._cls is not None else resolve_planner(self.name)
 
-    def with_class(self, cls: type) -> "PlannerSpec":
+    def with_class(self, cls: type) -> PlannerSpec:
         """This spec flying ``cls`` (labelled by its import path)."""
         spec = self.model_copy(update={"name": f"{cls.__module__}:{cls.__qualname__}"})
         spec._cls = cls
@@ -335,7 +335,7 @@ class Scenario(_Strict):
         return v
 
     @model_validator(mode="after")
-    def _check_rates_and_order(self) -> "Scenario":
+    def _check_rates_and_order(self) -> Scenario:
         sim = self.simulation
         # Rates must divide: each slower loop runs on an exact FDM tick (no drifting phase).
         for name, hz in (("autopilot_hz", sim.autopilot_hz), ("truth_hz", sim.truth_hz)):
@@ -368,7 +368,7 @@ class Scenario(_Strict):
         return self
 
     @model_validator(mode="after")
-    def _check_disturbance_sequence(self) -> "Scenario":
+    def _check_disturbance_sequence(self) -> Scenario:
         ld = self.simulation.linear_disturbance
         unknown = sorted(set(ld.sequence) - set(self.ordered_ids()))
         if unknown:
@@ -390,7 +390,7 @@ def _set_path(data: dict, dotted: str, value: Any) -> None:
     """Apply one override ``a.b.0.c=value``; list indices are integers."""
     keys = dotted.split(".")
     node: Any = data
-    for i, k in enumerate(keys[:-1]):
+    for _i, k in enumerate(keys[:-1]):
         if isinstance(node, list):
             node = node[int(k)]
         else:
