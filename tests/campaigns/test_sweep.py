@@ -108,6 +108,7 @@ def test_local_sweep_records_every_run(reference):
     assert "plots/rates.png" in md and (out / "plots" / "separation.png").stat().st_size > 1000
 
 
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_dask_cluster_gives_the_same_runs(reference, tmp_path):
     distributed = pytest.importorskip("distributed")
     _, _, ref = reference

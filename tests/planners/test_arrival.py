@@ -399,6 +399,7 @@ def _world_record(w: WorldResult) -> list:
     return rec
 
 
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_same_seed_same_run():
     # Every random part at once: noisy reports (the information filter), jittered delays, lost messages.
     opts = {"report_noise_m": 30.0, "delay_jitter_s": 0.5, "message_loss": 0.1}

@@ -7,6 +7,7 @@ import collections
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -71,6 +72,7 @@ def _long5_start(backoff: int):
     return run_scenario(scn, worlds=("jsbsim",), parallel=False).worlds["jsbsim"]
 
 
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_long5_rests_the_milp_of_the_held_back_aircraft_and_flies_the_same():
     """long5 in the JSBSim world: a4, held behind a crossing, has a few steps of possible gain that the
     orderings never grant; its MILPs rest instead of proving that every step. Here the skipped MILPs are

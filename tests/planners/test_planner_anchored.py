@@ -57,6 +57,7 @@ def _instance(goal_ys, n):
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(goal_ys=st.lists(st.floats(-4.0, 4.0), min_size=4, max_size=4),
        disturbance=st.sampled_from(["random", "worst_case"]), seed=st.integers(0, 2**31 - 1))
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_anchored_proofs_are_exact_and_bounds_valid(monkeypatch, goal_ys, disturbance, seed):
     setup, x0, goals = _instance(goal_ys, 4)
     subs = _capture(monkeypatch, setup, x0, goals, disturbance, seed, steps=4)

@@ -12,6 +12,7 @@ import dataclasses
 from dataclasses import replace
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -53,6 +54,7 @@ def fly(setup, planner, x0, goals, disturbance, seed, fraction=1.0, duration_s=4
 @given(n=st.integers(2, 3), goal_ys=st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3),
        speed=st.floats(0.2, 0.6), disturbance=st.sampled_from(["random", "worst_case"]),
        seed=st.integers(0, 2**31 - 1))
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_candidate_feasible_every_step_and_separation_held(n, goal_ys, speed, disturbance, seed):
     setup, x0, goals = small_instance(n, goal_ys, speed)
     res = fly(setup, DMPCPlanner(setup), x0, goals, disturbance, seed)

@@ -67,6 +67,7 @@ def _flights(c, lane, ray, q):
 
 @settings(max_examples=300, deadline=None)
 @given(pair)
+@pytest.mark.slow  # ~8-10 s: in the full suite, not the fast tier
 def test_an_ordering_that_holds_keeps_the_continuations_out_of_E_for_ever(c):
     """'p first' or 'p second' at (a*, s_p): no time at which the two straight flights are inside E; and
     the characterisation is exact: far on the wrong side of both, the flights do meet inside E."""
