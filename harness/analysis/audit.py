@@ -23,6 +23,9 @@ from planners.contract import Plan, VehicleLimits, held_input
 from planners.model.linear_model import double_integrator
 
 RATIO_TOL = 1e-6  # relative: ||w|| / F_w > 1 + RATIO_TOL is an exceedance
+# With a bound of zero (a nominal planner, no margins) a ratio has no scale: a step exceeds it when its
+# disturbance is above rounding of the state propagation (m/s^2), and is exactly on it (ratio 0) otherwise.
+ZERO_BOUND_TOL_MPS2 = 1e-9
 SPEED_TOL = 1e-6  # relative, for the speed band
 
 
@@ -73,7 +76,7 @@ def disturbance_series(world: WorldResult, T_s: float, limits: Mapping[str, Vehi
         arr = world.arrivals_s.get(v)
         last = (arr - T_s) if arr is not None else None
         res[v] = {"t_s": t, "w_mps2": w, "w_inf_mps2": winf,
-                  "ratio": winf / fw if fw > 0 else np.full_like(winf, np.inf),
+                  "ratio": winf / fw if fw > 0 else np.where(winf > ZERO_BOUND_TOL_MPS2, np.inf, 0.0),
                   "speed_mps": np.array(d["speed_mps"]), "accel_inf_mps2": np.array(d["accel_inf_mps2"]),
                   "phase": [phase_of(x, first[v], last) for x in t]}
     return res

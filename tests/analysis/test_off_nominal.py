@@ -312,3 +312,25 @@ def test_the_first_of_several_failed_sub_problems_is_named():
                          active=("a", "b"))]
     got = [(b.assumption, b.count, b.first_t_s, b.vehicle) for b in broken_assumptions(WorldResult("x", {}, steps), {}, T)]
     assert got == [("sub-problem feasibility", 2, 5.0, "b"), ("candidate feasibility", 2, 5.0, "b")]
+
+
+def test_a_zero_bound_is_exceeded_by_a_disturbance_and_not_by_rounding():
+    """A nominal planner (F_w = 0): the audit's ratio is infinite where there was a disturbance and zero where
+    the state followed the plan to rounding (it used to be infinite on every step)."""
+    import numpy as np
+
+    from harness.analysis.audit import ZERO_BOUND_TOL_MPS2, disturbance_series
+    from harness.sim.results import PlannerStep, Track, WorldResult
+    from planners.contract import Plan, VehicleLimits
+
+    T = 5.0
+    plan = Plan("a", 0.0, T, np.array([[0.0, 0.0], [250.0, 0.0], [500.0, 0.0]]), np.array([[50.0, 0.0]] * 3),
+                np.zeros((2, 2)))
+    x = [np.array([0.0, 0.0, 50.0, 0.0]), np.array([250.0, 1e-12, 50.0, 0.0]), np.array([500.0, 5.0, 50.0, 2.0])]
+    steps = [PlannerStep(k, k * T, {"a": x[k]}, {"a": plan} if k == 0 else {}, [], truth={"a": x[k]},
+                         active=("a",)) for k in range(3)]
+    tr = Track(np.array([0.0, 5.0, 10.0]), np.zeros((3, 3)), np.zeros((3, 3)), np.ones(3, bool))
+    world = WorldResult("linear", {"a": tr}, steps)
+    s = disturbance_series(world, T, {"a": VehicleLimits(60.0, 1.0, 0.0, 40.0)})["a"]
+    assert s["w_inf_mps2"][0] < ZERO_BOUND_TOL_MPS2 and s["ratio"][0] == 0.0
+    assert s["w_inf_mps2"][1] > 0.1 and s["ratio"][1] == np.inf
