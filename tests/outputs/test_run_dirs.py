@@ -103,8 +103,8 @@ def test_kill_9_of_a_run_takes_its_twin_process_with_it(tmp_path):
     assert not [k for k in kids if _alive(k)], "children outlived their killed parent"
 
 
-@pytest.mark.slow
-def test_sigterm_ends_a_run_as_ctrl_c_does(tmp_path):
+def _interrupt_a_run(tmp_path: Path, sig: int) -> None:
+    """Start cross5's JSBSim world, send sig once it is flying: the interrupted line, exit 130, PARTIAL kept."""
     out = tmp_path / "run"
     proc = subprocess.Popen([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"), "--out",
                              str(out), "--world", "jsbsim", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -113,27 +113,20 @@ def test_sigterm_ends_a_run_as_ctrl_c_does(tmp_path):
     while not (out / "PARTIAL").exists() and time.monotonic() < end:
         time.sleep(0.1)
     time.sleep(1.0)
-    proc.terminate()
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert (out / "PARTIAL").exists() and not (out / "report.json").exists()
+
+
+@pytest.mark.slow
+def test_sigterm_ends_a_run_as_ctrl_c_does(tmp_path):
+    _interrupt_a_run(tmp_path, signal.SIGTERM)
 
 
 def test_ctrl_c_keeps_the_partial_run_and_exits_130(tmp_path):
-    out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "harness.cli", "run", str(ROOT / "scenarios/cross5.yaml"), "--out",
-                             str(out), "--world", "jsbsim", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, cwd=ROOT)
-    end = time.monotonic() + 120
-    while not (out / "PARTIAL").exists() and time.monotonic() < end:
-        time.sleep(0.1)
-    time.sleep(1.0)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
-    assert "interrupted" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
-    assert (out / "PARTIAL").exists() and not (out / "report.json").exists()
+    _interrupt_a_run(tmp_path, signal.SIGINT)
 
 
 def test_a_reader_that_goes_away_is_no_internal_error(tmp_path):
