@@ -302,6 +302,21 @@ def parse(data: Any, source: Path) -> Campaign:
         raise CampaignError(_format_error(source, exc)) from None
 
 
+def load_base(base: str | Generator, src: Path, error: type[Exception], what: str) -> dict[str, Any] | None:
+    """The raw base scenario a campaign or search file names (a path relative to it), or None for a generator
+    (checked); ``error`` (one line) when the file is missing. what: 'campaign' or 'search'."""
+    if isinstance(base, Generator):
+        # generators.py builds scenarios with this module: imported here, not at the top, to keep no cycle
+        from harness.campaigns.generators import check_generator
+
+        check_generator(base, src)
+        return None
+    base_path = src.parent / base
+    if not base_path.is_file():
+        raise error(f"{src}: base: no scenario file {base_path} (paths are relative to the {what} file)")
+    return scn_mod.load_raw(base_path)
+
+
 def load(path: str | Path, trusted_planners: tuple[str, ...] = (), max_runs: int = MAX_RUNS) -> CampaignPlan:
     """Load, validate and expand a campaign file; every axis point's scenario is validated and
     preflighted too. trusted_planners: modules a ``module:Class`` planner may be imported from (the
@@ -309,16 +324,7 @@ def load(path: str | Path, trusted_planners: tuple[str, ...] = (), max_runs: int
 
     src = Path(path)
     c = parse(read(src, "campaign", CampaignError), src)
-    base_raw = None
-    if isinstance(c.base, Generator):
-        from harness.campaigns.generators import check_generator
-
-        check_generator(c.base, src)
-    else:
-        base_path = src.parent / c.base
-        if not base_path.is_file():
-            raise CampaignError(f"{src}: base: no scenario file {base_path} (paths are relative to the campaign file)")
-        base_raw = scn_mod.load_raw(base_path)
+    base_raw = load_base(c.base, src, CampaignError, "campaign")
     plan = CampaignPlan(c, src, base_raw, tuple(expand(c, max_runs)), tuple(trusted_planners))
     seen: set[str] = set()
     for run in plan.runs:

@@ -20,7 +20,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from harness.campaigns.spec import CampaignError, Generator, canonical, derive_seed, override_text
+from harness.campaigns.spec import CampaignError, Generator, canonical, derive_seed, load_base, override_text
 
 
 class FalsifyError(CampaignError):
@@ -268,21 +268,11 @@ def corner_points(s: Search) -> list[dict[str, Any]]:
 def load(path: str | Path, trusted_planners: tuple[str, ...] = ()) -> SearchPlan:
     """Load and validate a search file; the base scenario is built at the corners of the space and with
     the adversary's largest point. Raises FalsifyError or ScenarioError (one line) on bad input."""
-    from harness.scenario import model as scn_mod
     from harness.scenario.yaml_input import read
 
     src = Path(path)
     s = parse(read(src, "search", FalsifyError), src)
-    base_raw = None
-    if isinstance(s.base, Generator):
-        from harness.campaigns.generators import check_generator
-
-        check_generator(s.base, src)
-    else:
-        base_path = src.parent / s.base
-        if not base_path.is_file():
-            raise FalsifyError(f"{src}: base: no scenario file {base_path} (paths are relative to the search file)")
-        base_raw = scn_mod.load_raw(base_path)
+    base_raw = load_base(s.base, src, FalsifyError, "search")
     plan = SearchPlan(s, src, base_raw, tuple(trusted_planners))
     from harness.falsify.adversary import adversary_for
     from harness.falsify.requirements import check_requirement
