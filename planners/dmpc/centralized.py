@@ -15,16 +15,15 @@ from typing import Any
 
 import numpy as np
 
-from planners.contract import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
+from planners.contract import Capabilities, PlannerInput, PlannerOutput, PlannerSetup, SolveStats
 from planners.dmpc.avoidance import add_avoidance
 from planners.dmpc.candidate import candidate_from
 from planners.dmpc.plumbing import (
     MilpOptions,
+    MilpPlanner,
     Other,
-    build_models,
     check_all,
     check_reachable,
-    check_tolerance,
     coast,
     intake,
     online_budget,
@@ -97,24 +96,12 @@ def solve_centralized(setup: PlannerSetup, opts: MilpOptions, models, names: lis
     return trajs, st
 
 
-class CentralizedPlanner:
+class CentralizedPlanner(MilpPlanner):
     """All vehicles in one MILP per step. ``CentralizedPlanner(setup).step(inp) -> PlannerOutput``."""
 
     name = "centralized"
     # the claim the harness's verdict holds the planner to: ||r_p - r_q||_inf >= L between every pair
     capabilities = Capabilities(claims_separation=True, separation_metric="horizontal_inf")
-    Options = MilpOptions
-
-    def __init__(self, setup: PlannerSetup) -> None:
-        self.setup = setup
-        self.opts = MilpOptions.parse(setup.options, "centralized")
-        self.models = build_models(setup, self.opts)
-        self.order = tuple(setup.order) if setup.order else tuple(setup.vehicles)
-        self._plans: dict[str, Plan] = {}
-        self._goals: dict[str, np.ndarray] = {}
-        self._arrived: set[str] = set()
-        self.init_method: str | None = None
-        self.tol = check_tolerance(setup, self.opts, self.models)
 
     def step(self, inp: PlannerInput) -> PlannerOutput:
         t0 = time.perf_counter()

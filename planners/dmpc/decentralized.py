@@ -32,12 +32,10 @@ import numpy as np
 from planners.contract import Capabilities, Plan, PlannerInput, PlannerOutput, PlannerSetup
 from planners.dmpc.candidate import candidate_from
 from planners.dmpc.plumbing import (
-    MilpOptions,
+    MilpPlanner,
     Other,
-    build_models,
     check_all,
     check_reachable,
-    check_tolerance,
     intake,
     pair_bounds,
     plan_age,
@@ -52,27 +50,18 @@ from planners.dmpc.start_diagnosis import start_info
 from planners.dmpc.subproblem import solve_single
 
 
-class DMPCPlanner:
+class DMPCPlanner(MilpPlanner):
     """Robust DMPC. ``DMPCPlanner(setup).step(inp) -> PlannerOutput`` every T_s seconds."""
 
     name = "dmpc"
     # the claim the harness's verdict holds the planner to: ||r_p - r_q||_inf >= L between every pair
     capabilities = Capabilities(claims_separation=True, separation_metric="horizontal_inf")
-    Options = MilpOptions
 
     def __init__(self, setup: PlannerSetup) -> None:
-        self.setup = setup
-        self.opts = MilpOptions.parse(setup.options, "dmpc")
-        self.models = build_models(setup, self.opts)
-        self.order = tuple(setup.order) if setup.order else tuple(setup.vehicles)
-        self._plans: dict[str, Plan] = {}
-        self._goals: dict[str, np.ndarray] = {}
+        super().__init__(setup)
         self._replan: set[str] = set()
-        self._arrived: set[str] = set()
         self._plan_goals: dict[str, np.ndarray] = {}  # the goal each stored plan was made for
         self._route = None  # routes and legs, once some goal is beyond the horizon's reach (planners/dmpc/routes/route_planner.py)
-        self.init_method: str | None = None
-        self.tol = check_tolerance(setup, self.opts, self.models)
 
     # ------------------------------------------------------------------ helpers
     def _others(self, p: str, t: float, new: dict[str, Plan], heard: dict[str, Plan], active: list[str]) -> list[Other]:

@@ -195,3 +195,24 @@ def intake(planner: str, inp: PlannerInput, order, arrived_so_far: set, known_go
     if changed:
         info["goal_changed"] = changed
     return StepIntake(active, x, goals, arrived, changed, info)
+
+
+class MilpPlanner:
+    """What the built-in MILP planners (DMPC and centralized MPC) share: their options model,
+    the vehicle models and check tolerance built from the setup, and the plans, goals and arrivals they keep.
+    A subclass names itself (``name``, also the options' label in errors) and declares its claim
+    (``capabilities``) where a reader of the planner sees it."""
+
+    name = ""
+    Options = MilpOptions
+
+    def __init__(self, setup: PlannerSetup) -> None:
+        self.setup = setup
+        self.opts = MilpOptions.parse(setup.options, self.name)
+        self.models = build_models(setup, self.opts)
+        self.order = tuple(setup.order) if setup.order else tuple(setup.vehicles)
+        self._plans: dict[str, Plan] = {}
+        self._goals: dict[str, np.ndarray] = {}
+        self._arrived: set[str] = set()
+        self.init_method: str | None = None
+        self.tol = check_tolerance(setup, self.opts, self.models)
