@@ -91,7 +91,10 @@ def loads(text: str, max_items: Mapping[str, int] | None = None) -> Any:
     except yaml.MarkedYAMLError as exc:
         m = exc.problem_mark
         where = f"line {m.line + 1}, column {m.column + 1}: " if m is not None else ""
-        raise YamlError(f"{where}{exc.problem or exc.context or 'not valid YAML'}") from None
+        problem = exc.problem or exc.context or "not valid YAML"
+        if "nesting depth" in problem:  # libyaml's own limit, met while it scans ahead of the events
+            problem = f"nested deeper than {MAX_DEPTH} levels"
+        raise YamlError(f"{where}{problem}") from None
     except yaml.YAMLError as exc:
         raise YamlError(str(exc).splitlines()[0]) from None
     except RecursionError:
